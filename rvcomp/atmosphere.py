@@ -1,0 +1,179 @@
+"""Atmosphere models: density against altitude, numeric and symbolic.
+
+Two models are available:
+
+* :class:`US76Atmosphere`, the U.S. Standard Atmosphere 1976. Its density is
+  computed with the maintained ``ussa1976`` package by
+  ``tools/generate_us76_table.py`` and shipped as a table (0 to 200 km every
+  100 m) so that the run-time install stays light; ``ln ρ`` is interpolated by
+  a cubic B-spline, which is smooth enough for CVODES and differentiable for
+  CasADi.
+* :class:`ExponentialAtmosphere`, the paper's Eq. 12,
+  ρ = ρ_0 exp(−(h − h_ref)/H).
+
+Both give the same density to numpy (:meth:`Atmosphere.density`) and to
+CasADi expressions (:meth:`Atmosphere.casadi_density`), so the simulation and
+the closed-form theory see one atmosphere.
+"""
+
+from __future__ import annotations
+
+import functools
+import importlib.resources
+import math
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from .errors import CaseError
+
+
+class Atmosphere:
+    """Base class: density ρ(h) [kg/m³] over ``[bottom_altitude, top_altitude]`` [m]."""
+
+    bottom_altitude: float = 0.0
+    top_altitude: float = math.inf
+
+    def casadi_density(self, altitude):
+        """Density [kg/m³] as a CasADi expression of ``altitude`` [m]."""
+        raise NotImplementedError
+
+    def density(self, altitude):
+        """Density [kg/m³] at ``altitude`` [m] (scalar or array)."""
+        altitude = np.asarray(altitude, dtype=float)
+        values = np.asarray(self._density_function()(altitude.reshape(1, -1))).reshape(
+            altitude.shape)
+        return values
+
+    @functools.cached_property
+    def _numeric(self):
+        h = ca.SX.sym("h")
+        return ca.Function("density", [h], [self.casadi_density(h)])
+
+    def _density_function(self):
+        return self._numeric
+
+    def covers(self, altitude: float) -> bool:
+        """Whether ``altitude`` [m] is inside the model's range."""
+        return self.bottom_altitude <= altitude <= self.top_altitude
+
+    def scale_height(self, altitude_low: float, altitude_high: float, points: int = 201) -> float:
+        """Scale height H [m] of the exponential fit of Eq. 12 over an altitude band.
+
+        The fit is the least-squares straight line through ln ρ(h) on a
+        uniform grid of ``points`` altitudes from ``altitude_low`` to
+        ``altitude_high`` [m]; H is minus the reciprocal of its slope.
+
+        Parameters
+        ----------
+        altitude_low, altitude_high : float
+            The band [m], ``altitude_low < altitude_high``.
+        points : int
+            Number of sample altitudes.
+
+        Returns
+        -------
+        float
+            Scale height H [m].
+        """
+        if not altitude_low < altitude_high:
+            raise ValueError(
+                f"scale height band must have altitude_low < altitude_high, got "
+                f"{altitude_low} and {altitude_high} m")
+        h = np.linspace(altitude_low, altitude_high, points)
+        slope = np.polyfit(h, np.log(self.density(h)), 1)[0]
+        return -1.0 / slope
+
+
+@functools.lru_cache(maxsize=1)
+def us76_table() -> tuple[np.ndarray, np.ndarray]:
+    """The shipped US 1976 table: altitude [m] and density [kg/m³]."""
+    path = importlib.resources.files("rvcomp") / "data" / "us76_density.csv"
+    with importlib.resources.as_file(path) as file:
+        data = np.loadtxt(file, delimiter=",", comments="#")
+    return data[:, 0].copy(), data[:, 1].copy()
+
+
+@functools.lru_cache(maxsize=1)
+def _us76_log_density_spline() -> ca.Function:
+    altitude, density = us76_table()
+    return ca.interpolant("us76_log_density", "bspline", [altitude.tolist()],
+                          np.log(density).tolist())
+
+
+@dataclass(frozen=True)
+class US76Atmosphere(Atmosphere):
+    """U.S. Standard Atmosphere 1976 density, scaled by ``density_scale``.
+
+    Parameters
+    ----------
+    density_scale : float
+        Multiplies the standard density everywhere [-]; 1 is the standard
+        atmosphere. Monte Carlo studies vary it as a log-normal factor.
+    """
+
+    density_scale: float = 1.0
+    bottom_altitude: float = 0.0
+    top_altitude: float = 200_000.0
+
+    def casadi_density(self, altitude):
+        return self.density_scale * ca.exp(_us76_log_density_spline()(altitude))
+
+    def _density_function(self):
+        return _us76_numeric(self.density_scale)
+
+    def __hash__(self):
+        return hash(("us76", self.density_scale))
+
+
+@functools.lru_cache(maxsize=16)
+def _us76_numeric(scale: float) -> ca.Function:
+    h = ca.MX.sym("h")
+    return ca.Function("us76_density", [h],
+                       [scale * ca.exp(_us76_log_density_spline()(h))])
+
+
+@dataclass(frozen=True)
+class ExponentialAtmosphere(Atmosphere):
+    """The exponential atmosphere of Eq. 12: ρ = ρ_0 exp(−(h − h_ref)/H).
+
+    Parameters
+    ----------
+    reference_density : float
+        ρ_0, density at ``reference_altitude`` [kg/m³].
+    scale_height_m : float
+        H [m].
+    reference_altitude : float
+        h_ref [m] where the density is ρ_0.
+    """
+
+    reference_density: float
+    scale_height_m: float
+    reference_altitude: float = 0.0
+    bottom_altitude: float = 0.0
+    top_altitude: float = math.inf
+
+    def __post_init__(self):
+        if not (self.reference_density > 0 and math.isfinite(self.reference_density)):
+            raise CaseError("atmosphere.density", self.reference_density,
+                            "must be a positive, finite density")
+        if not (self.scale_height_m > 0 and math.isfinite(self.scale_height_m)):
+            raise CaseError("atmosphere.scale_height", self.scale_height_m,
+                            "must be a positive, finite length")
+
+    def casadi_density(self, altitude):
+        return self.reference_density * ca.exp(-(altitude - self.reference_altitude)
+                                               / self.scale_height_m)
+
+    def density(self, altitude):
+        altitude = np.asarray(altitude, dtype=float)
+        return self.reference_density * np.exp(-(altitude - self.reference_altitude)
+                                               / self.scale_height_m)
+
+    def scale_height(self, altitude_low: float, altitude_high: float, points: int = 201) -> float:
+        return self.scale_height_m
+
+
+#: Standard gravitational acceleration of the US 1976 atmosphere [m/s²].
+STANDARD_GRAVITY = 9.80665

@@ -1,0 +1,452 @@
+"""Cases: a vehicle, an entry state, an atmosphere and simulation options.
+
+A case is read from a TOML file whose quantities carry units (parsed by pint)
+and held in SI. :func:`paper_case` returns the worked case of Platus's paper;
+:func:`load_case` reads a file; :func:`case_from_dict` validates a mapping.
+Every field is checked, and the first bad one raises
+:class:`~rvcomp.errors.CaseError` naming the field, the value and what is
+allowed. Unknown sections and keys are rejected, so a typo cannot silently
+fall back to a default.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+import importlib.resources
+import math
+import pathlib
+import sys
+from dataclasses import dataclass, field, replace
+
+from .atmosphere import Atmosphere, ExponentialAtmosphere, US76Atmosphere
+from .errors import CaseError
+from .units import display_unit, parse_quantity
+from .vehicle import Vehicle
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+#: Entry motions the paper distinguishes (Fig. 3) and the general case.
+MOTIONS = ("zero-coning", "symmetric-coning", "rates")
+
+
+@dataclass(frozen=True)
+class Entry:
+    """The state at atmospheric entry (SI).
+
+    Parameters
+    ----------
+    altitude : float
+        h_0 [m].
+    speed : float
+        u_0 [m/s].
+    flight_path_angle : float
+        γ, below the horizontal [rad], 0 < γ ≤ π/2.
+    roll_rate : float
+        p [rad/s]; its sign sets the roll direction.
+    angle_of_attack : float
+        θ_0, the entry misalignment [rad], 0 ≤ θ_0 < π/2.
+    motion : str
+        ``"zero-coning"`` (no exoatmospheric coning: ψ̇(0) = 0, which gives
+        negative precession, Fig. 3c), ``"symmetric-coning"`` (coning about the
+        velocity at ψ̇(0) = μp/cos θ_0: positive precession, Fig. 3d) or
+        ``"rates"`` (``pitch_rate`` and ``precession_rate`` given).
+    misalignment_orientation : float
+        Plane of θ_0 in the cross plane, ψ(0) [rad].
+    pitch_rate : float
+        θ̇(0) [rad/s], used with ``motion = "rates"``.
+    precession_rate : float
+        ψ̇(0) [rad/s], used with ``motion = "rates"``.
+    """
+
+    altitude: float
+    speed: float
+    flight_path_angle: float
+    roll_rate: float
+    angle_of_attack: float
+    motion: str = "zero-coning"
+    misalignment_orientation: float = 0.0
+    pitch_rate: float = 0.0
+    precession_rate: float = 0.0
+
+    def validate(self, prefix: str = "entry", source: str | None = None) -> None:
+        """Check every field; raise :class:`~rvcomp.errors.CaseError` naming the first bad one."""
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if f.name != "motion" and not math.isfinite(value):
+                raise CaseError(f"{prefix}.{f.name}", value, "must be finite", source)
+        if not self.altitude > 0:
+            raise CaseError(f"{prefix}.altitude", self.altitude,
+                            "must be a positive altitude, e.g. '300 kft'", source)
+        if not self.speed > 0:
+            raise CaseError(f"{prefix}.speed", self.speed,
+                            "must be a positive speed, e.g. '23 kft/s'", source)
+        if not 0 < self.flight_path_angle <= math.pi / 2:
+            raise CaseError(f"{prefix}.flight_path_angle", _deg(self.flight_path_angle),
+                            "must be in (0, 90] deg below the horizontal", source)
+        if not 0 <= self.angle_of_attack < math.pi / 2:
+            raise CaseError(f"{prefix}.angle_of_attack", _deg(self.angle_of_attack),
+                            "must be in [0, 90) deg", source)
+        if self.motion not in MOTIONS:
+            raise CaseError(f"{prefix}.motion", self.motion,
+                            f"must be one of {', '.join(repr(m) for m in MOTIONS)}", source)
+
+    @property
+    def descent_rate(self) -> float:
+        """u sin γ [m/s] at entry."""
+        return self.speed * math.sin(self.flight_path_angle)
+
+
+@dataclass(frozen=True)
+class SimulationOptions:
+    """How a case is integrated.
+
+    Parameters
+    ----------
+    stop_altitude : float
+        Altitude where the simulation ends [m]. The default, 30 km, covers
+        well over five precession cycles of the paper case.
+    rtol, atol : float
+        CVODES relative and absolute tolerances (the states are scaled to
+        order one, see :mod:`rvcomp.dynamics`).
+    output_points : int
+        Number of output altitudes, uniformly spaced from entry to stop.
+    formulation : str
+        ``"complex"`` (the non-singular complex angle of attack
+        ζ = sin θ e^{iψ}, the default) or ``"euler"`` (Eqs. 2-4 in θ, ψ).
+    max_steps : int
+        CVODES step budget between two output points.
+    """
+
+    stop_altitude: float = 30_000.0
+    rtol: float = 1e-10
+    atol: float = 1e-10
+    output_points: int = 4001
+    formulation: str = "complex"
+    max_steps: int = 100_000
+
+    def validate(self, prefix: str = "simulation", source: str | None = None) -> None:
+        if not (self.stop_altitude >= 0 and math.isfinite(self.stop_altitude)):
+            raise CaseError(f"{prefix}.stop_altitude", self.stop_altitude,
+                            "must be a finite altitude >= 0", source)
+        for name in ("rtol", "atol"):
+            value = getattr(self, name)
+            if not (0 < value < 1):
+                raise CaseError(f"{prefix}.{name}", value, "must be in (0, 1), e.g. 1e-10",
+                                source)
+        if not (isinstance(self.output_points, int) and self.output_points >= 3):
+            raise CaseError(f"{prefix}.output_points", self.output_points,
+                            "must be an integer >= 3", source)
+        if self.formulation not in ("complex", "euler"):
+            raise CaseError(f"{prefix}.formulation", self.formulation,
+                            "must be 'complex' or 'euler'", source)
+        if not (isinstance(self.max_steps, int) and self.max_steps > 0):
+            raise CaseError(f"{prefix}.max_steps", self.max_steps,
+                            "must be a positive integer", source)
+
+
+@dataclass(frozen=True)
+class Case:
+    """A complete case: vehicle, entry, atmosphere, simulation options.
+
+    Attributes
+    ----------
+    vehicle : Vehicle
+    entry : Entry
+    atmosphere : Atmosphere
+    simulation : SimulationOptions
+    sections : dict
+        Parsed optional sections (``targeting``, ``uncertainty``) keyed by name.
+    units : dict
+        The display unit the case file used for each field, e.g.
+        ``{"entry.speed": "kft / s"}``, so results can be shown in them.
+    name : str
+        A label, by default the file name.
+    """
+
+    vehicle: Vehicle
+    entry: Entry
+    atmosphere: Atmosphere
+    simulation: SimulationOptions = field(default_factory=SimulationOptions)
+    sections: dict = field(default_factory=dict, compare=False)
+    units: dict = field(default_factory=dict, compare=False)
+    name: str = "case"
+
+    def __post_init__(self):
+        self.validate()
+
+    def validate(self, source: str | None = None) -> None:
+        """Check the fields that involve more than one section."""
+        self.vehicle.validate(source=source)
+        self.entry.validate(source=source)
+        self.simulation.validate(source=source)
+        if not self.atmosphere.covers(self.entry.altitude):
+            raise CaseError("entry.altitude", self.entry.altitude,
+                            f"lies outside the atmosphere model, which covers "
+                            f"{self.atmosphere.bottom_altitude:g} to "
+                            f"{self.atmosphere.top_altitude:g} m", source)
+        if not self.atmosphere.covers(self.simulation.stop_altitude):
+            raise CaseError("simulation.stop_altitude", self.simulation.stop_altitude,
+                            "lies outside the atmosphere model", source)
+        if not self.simulation.stop_altitude < self.entry.altitude:
+            raise CaseError("simulation.stop_altitude", self.simulation.stop_altitude,
+                            f"must be below the entry altitude ({self.entry.altitude:g} m)",
+                            source)
+
+    def with_entry(self, **changes) -> "Case":
+        """A copy with entry fields changed (SI), e.g. ``case.with_entry(roll_rate=0.0)``."""
+        return replace(self, entry=replace(self.entry, **changes))
+
+    def with_vehicle(self, **changes) -> "Case":
+        """A copy with vehicle fields changed (SI)."""
+        return replace(self, vehicle=replace(self.vehicle, **changes))
+
+    def with_simulation(self, **changes) -> "Case":
+        """A copy with simulation options changed."""
+        return replace(self, simulation=replace(self.simulation, **changes))
+
+    def with_atmosphere(self, atmosphere: Atmosphere) -> "Case":
+        """A copy with another atmosphere."""
+        return replace(self, atmosphere=atmosphere)
+
+
+# --- reading case files ---------------------------------------------------------------
+
+#: Field kinds per section: (key, unit kind, required).
+_VEHICLE_FIELDS = {
+    "mass": ("mass", True),
+    "roll_inertia": ("inertia", True),
+    "transverse_inertia": ("inertia", True),
+    "static_margin": ("length", True),
+    "reference_area": ("area", True),
+    "reference_diameter": ("length", True),
+    "axial_force_coefficient": ("dimensionless", True),
+    "normal_force_slope": ("per_angle", True),
+    "pitch_damping_sum": ("per_angle", False),
+}
+_ENTRY_FIELDS = {
+    "altitude": ("length", True),
+    "speed": ("speed", True),
+    "flight_path_angle": ("angle", True),
+    "roll_rate": ("angular_rate", True),
+    "angle_of_attack": ("angle", True),
+    "misalignment_orientation": ("angle", False),
+    "pitch_rate": ("angular_rate", False),
+    "precession_rate": ("angular_rate", False),
+}
+_SIMULATION_FIELDS = {
+    "stop_altitude": ("length", False),
+    "rtol": ("dimensionless", False),
+    "atol": ("dimensionless", False),
+}
+
+#: Optional sections parsed by other modules: name -> "module:function".
+#: Each function takes (mapping, source) and returns the parsed section.
+OPTIONAL_SECTIONS = {
+    "targeting": "rvcomp.targeting:parse_targeting_section",
+    "uncertainty": "rvcomp.studies:parse_uncertainty_section",
+}
+
+
+def _deg(angle_rad: float) -> str:
+    return f"{math.degrees(angle_rad):g} deg"
+
+
+def _check_keys(section: str, mapping, allowed, source) -> None:
+    if not isinstance(mapping, dict):
+        raise CaseError(section, mapping, "must be a TOML table ([section])", source)
+    for key in mapping:
+        if key not in allowed:
+            raise CaseError(f"{section}.{key}", mapping[key],
+                            f"unknown key; allowed keys are {', '.join(sorted(allowed))}",
+                            source)
+
+
+def _parse_fields(section: str, mapping, spec, source, units) -> dict:
+    _check_keys(section, mapping, spec, source)
+    values = {}
+    for key, (kind, required) in spec.items():
+        name = f"{section}.{key}"
+        if key not in mapping:
+            if required:
+                raise CaseError(name, "(missing)", "is required", source)
+            continue
+        values[key] = parse_quantity(mapping[key], kind, name, source)
+        unit = display_unit(mapping[key])
+        if unit:
+            units[name] = unit
+    return values
+
+
+def _parse_atmosphere(mapping, source, units) -> Atmosphere:
+    if mapping is None:
+        return US76Atmosphere()
+    _check_keys("atmosphere", mapping,
+                ("model", "density", "scale_height", "reference_altitude", "density_scale"),
+                source)
+    model = mapping.get("model", "us76")
+    scale = parse_quantity(mapping.get("density_scale", 1.0), "dimensionless",
+                           "atmosphere.density_scale", source)
+    if not scale > 0:
+        raise CaseError("atmosphere.density_scale", scale, "must be positive", source)
+    if model == "us76":
+        for key in ("density", "scale_height", "reference_altitude"):
+            if key in mapping:
+                raise CaseError(f"atmosphere.{key}", mapping[key],
+                                "applies only to model = 'exponential'", source)
+        return US76Atmosphere(density_scale=scale)
+    if model == "exponential":
+        values = _parse_fields(
+            "atmosphere", {k: v for k, v in mapping.items() if k not in ("model", "density_scale")},
+            {"density": ("density", True), "scale_height": ("length", True),
+             "reference_altitude": ("length", False)}, source, units)
+        return ExponentialAtmosphere(
+            reference_density=scale * values["density"], scale_height_m=values["scale_height"],
+            reference_altitude=values.get("reference_altitude", 0.0))
+    raise CaseError("atmosphere.model", model, "must be 'us76' or 'exponential'", source)
+
+
+def case_from_dict(data: dict, source: str | None = None, name: str = "case") -> Case:
+    """Build a validated :class:`Case` from a mapping shaped like a case file.
+
+    Parameters
+    ----------
+    data : dict
+        Sections ``vehicle``, ``entry`` (required), ``atmosphere``,
+        ``simulation`` and the optional sections of :data:`OPTIONAL_SECTIONS`,
+        with quantities as unit strings.
+    source : str, optional
+        Where the data came from, for error messages.
+    name : str
+        The case's label.
+
+    Raises
+    ------
+    CaseError
+        Naming the first field that is missing, unknown or not allowed.
+    """
+    if not isinstance(data, dict):
+        raise CaseError("(case)", data, "must be a mapping of sections", source)
+    known = {"vehicle", "entry", "atmosphere", "simulation", *OPTIONAL_SECTIONS}
+    for section in data:
+        if section not in known:
+            raise CaseError(section, data[section],
+                            f"unknown section; allowed sections are {', '.join(sorted(known))}",
+                            source)
+    for section in ("vehicle", "entry"):
+        if section not in data:
+            raise CaseError(f"[{section}]", "(missing)", "the section is required", source)
+    units: dict = {}
+    vehicle_values = _parse_fields("vehicle", data["vehicle"], _VEHICLE_FIELDS, source, units)
+    vehicle = _build(Vehicle, "vehicle", vehicle_values, source)
+
+    entry_map = dict(data["entry"])
+    motion = entry_map.pop("motion", "zero-coning")
+    if not isinstance(motion, str) or motion not in MOTIONS:
+        raise CaseError("entry.motion", motion,
+                        f"must be one of {', '.join(repr(m) for m in MOTIONS)}", source)
+    entry_values = _parse_fields("entry", entry_map, _ENTRY_FIELDS, source, units)
+    rate_keys = {"pitch_rate", "precession_rate"} & set(entry_values)
+    if motion != "rates" and rate_keys:
+        key = sorted(rate_keys)[0]
+        raise CaseError(f"entry.{key}", entry_map[key],
+                        "is used only with motion = 'rates'", source)
+    entry = _build(Entry, "entry", dict(entry_values, motion=motion), source)
+
+    atmosphere = _parse_atmosphere(data.get("atmosphere"), source, units)
+
+    sim_map = dict(data.get("simulation", {}))
+    if not isinstance(data.get("simulation", {}), dict):
+        raise CaseError("simulation", data["simulation"], "must be a TOML table", source)
+    extra = {}
+    for key, check in (("output_points", int), ("max_steps", int), ("formulation", str)):
+        if key in sim_map:
+            value = sim_map.pop(key)
+            if not isinstance(value, check) or isinstance(value, bool):
+                raise CaseError(f"simulation.{key}", value,
+                                f"must be {'an integer' if check is int else 'a string'}", source)
+            extra[key] = value
+    _check_keys("simulation", sim_map, _SIMULATION_FIELDS, source)
+    sim_values = _parse_fields("simulation", sim_map, _SIMULATION_FIELDS, source, units)
+    simulation = _build(SimulationOptions, "simulation", dict(sim_values, **extra), source)
+
+    sections = {}
+    for section, target in OPTIONAL_SECTIONS.items():
+        if section in data:
+            module_name, func_name = target.split(":")
+            try:
+                parser = getattr(importlib.import_module(module_name), func_name)
+            except (ImportError, AttributeError):
+                raise CaseError(section, data[section],
+                                "this section is not supported by this version of rvcomp",
+                                source) from None
+            sections[section] = parser(data[section], source)
+
+    try:
+        return Case(vehicle=vehicle, entry=entry, atmosphere=atmosphere, simulation=simulation,
+                    sections=sections, units=units, name=name)
+    except CaseError as exc:
+        if exc.source is None and source is not None:
+            raise CaseError(exc.field, exc.value, exc.allowed, source) from None
+        raise
+
+
+def _build(cls, section, values, source):
+    try:
+        obj = cls(**values)
+    except CaseError as exc:
+        raise CaseError(exc.field, exc.value, exc.allowed, source) from None
+    if hasattr(obj, "validate"):
+        obj.validate(section, source)
+    return obj
+
+
+def load_case(path) -> Case:
+    """Read and validate a case file (TOML with unit strings).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The case file.
+
+    Returns
+    -------
+    Case
+
+    Raises
+    ------
+    CaseError
+        If the file cannot be read, is not valid TOML, or any field is bad.
+    """
+    path = pathlib.Path(path)
+    source = str(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise CaseError("(file)", source, "no such case file", None) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise CaseError("(file)", source, f"cannot be read: {exc}", None) from None
+    return loads_case(text, source=source, name=path.stem)
+
+
+def loads_case(text: str, source: str | None = "<string>", name: str = "case") -> Case:
+    """Parse and validate a case from TOML text."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError("(toml)", text[:40] + ("..." if len(text) > 40 else ""),
+                        f"is not valid TOML: {exc}", source) from None
+    return case_from_dict(data, source=source, name=name)
+
+
+def paper_case_path() -> pathlib.Path:
+    """Path of the paper's case file shipped with rvcomp."""
+    return pathlib.Path(str(importlib.resources.files("rvcomp") / "data" / "paper_case.toml"))
+
+
+def paper_case() -> Case:
+    """The worked case of Platus's paper (h_0 = 300 kft, u_0 = 23 kft/s, θ_0 = 20 deg...)."""
+    return load_case(paper_case_path())

@@ -1,0 +1,70 @@
+"""The ``rvcomp`` command line: a thin layer over the public Python API.
+
+Each sub-command lives in its own module ``rvcomp/cli/<name>.py`` with a
+``register(subparsers)`` function that adds its parser and sets ``func``.
+A user's mistake (a bad case file or option) prints one clear message and
+exits with status 2, without a traceback; a solver failure exits with 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import importlib.util
+import sys
+import warnings
+
+from ..errors import CaseError, PhysicsWarning, RvcompError, SolverError
+
+#: Sub-commands, in the order ``rvcomp --help`` lists them.
+COMMANDS = ("simulate", "paper", "verify", "compensate", "montecarlo", "sweep", "trade")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every available sub-command."""
+    parser = argparse.ArgumentParser(
+        prog="rvcomp",
+        description=("Re-entry vehicle dispersion from entry angular misalignment "
+                     "(D. H. Platus): exact simulation, closed-form theory, verification "
+                     "and targeting compensation."),
+        epilog="Run 'rvcomp COMMAND --help' for a command's options and examples.",
+    )
+    from .. import __version__
+    parser.add_argument("--version", action="version", version=f"rvcomp {__version__}")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name in COMMANDS:
+        if importlib.util.find_spec(f"rvcomp.cli.{name}") is None:
+            continue
+        importlib.import_module(f"rvcomp.cli.{name}").register(subparsers)
+    return parser
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    prefix = "rvcomp: warning: " if issubclass(category, PhysicsWarning) else "warning: "
+    print(f"{prefix}{message}", file=sys.stderr)
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``rvcomp`` console script; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    warnings.showwarning = _show_warning
+    try:
+        status = args.func(args)
+    except CaseError as exc:
+        print(f"rvcomp: error: {exc}", file=sys.stderr)
+        return 2
+    except SolverError as exc:
+        print(f"rvcomp: solver error: {exc}", file=sys.stderr)
+        return 1
+    except RvcompError as exc:
+        print(f"rvcomp: error: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("rvcomp: interrupted", file=sys.stderr)
+        return 130
+    return int(status or 0)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

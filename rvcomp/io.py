@@ -1,0 +1,90 @@
+"""Writing results: atomic file writes and JSON in SI.
+
+Every file rvcomp writes goes through :func:`atomic_write`: the content is
+written to a temporary file in the same folder and moved into place, so an
+interrupted run never leaves a half-written CSV, JSON or PNG behind.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import os
+import pathlib
+import tempfile
+
+import numpy as np
+
+
+@contextlib.contextmanager
+def atomic_write(path, mode: str = "w", encoding: str | None = "utf-8"):
+    """Open ``path`` for writing so that it appears whole or not at all.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The destination file.
+    mode : str
+        ``"w"`` for text or ``"wb"`` for bytes.
+    encoding : str, optional
+        Text encoding (ignored for bytes).
+
+    Yields
+    ------
+    file
+        A file object on a temporary file beside ``path``; on success it is
+        flushed, synced and renamed over ``path``; on an exception it is removed.
+    """
+    path = pathlib.Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, mode, **({} if "b" in mode else {"encoding": encoding})) as file:
+            yield file
+            file.flush()
+            os.fsync(file.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def to_jsonable(obj):
+    """Convert numpy scalars and arrays, tuples and non-finite floats for JSON.
+
+    Non-finite floats become ``None`` (JSON has no NaN) so that a reader is
+    never handed an invalid document.
+    """
+    if isinstance(obj, dict):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return to_jsonable(obj.tolist())
+    if isinstance(obj, (np.bool_, bool)):
+        return bool(obj)
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        value = float(obj)
+        return value if math.isfinite(value) else None
+    return obj
+
+
+def dumps_json(obj) -> str:
+    """JSON text of ``obj`` after :func:`to_jsonable`, indented."""
+    return json.dumps(to_jsonable(obj), indent=2, allow_nan=False)
+
+
+def write_json(obj, path) -> None:
+    """Write ``obj`` as JSON to ``path`` atomically."""
+    with atomic_write(path) as file:
+        file.write(dumps_json(obj) + "\n")
+
+
+def save_figure(figure, path, dpi: int = 120) -> None:
+    """Save a matplotlib figure as PNG atomically."""
+    with atomic_write(path, "wb") as file:
+        figure.savefig(file, format="png", dpi=dpi, bbox_inches="tight")

@@ -1,0 +1,359 @@
+"""Exact simulation of the paper's model and its per-cycle dispersion.
+
+:func:`simulate` integrates Eqs. 1-5 (see :mod:`rvcomp.dynamics`) with
+CasADi's CVODES interface from the entry altitude down to the case's stop
+altitude and returns a :class:`SimulationResult`.
+
+Per-cycle means and the net dispersion velocity
+-----------------------------------------------
+The transverse velocity V = v + i w oscillates about a mean while the lift
+vector precesses: each revolution of the lift vector adds a nearly closed
+loop. The mean over one complete precession cycle is the lift-angle average
+
+    V̄_k = (1/Δψ_k) ∫_cycle V dψ,   |Δψ_k| = 2π,
+
+which removes the loop exactly when V traces a circle uniformly in ψ (the
+quasi-steady motion). The *net dispersion velocity* is the mean of V over all
+complete precession cycles between entry and the stop altitude,
+(1/Σ|Δψ_k|) ∫ V |dψ|: the deflection is complete within the first quarter
+cycle (Appendix A), later cycles add nothing to it (Eq. A14), so averaging
+over every complete cycle keeps the mean and shrinks what is left of the
+oscillation. This is the quantity the paper's "average value of v" refers to
+(Fig. 7), and the velocity increment a targeting model must compensate.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import dynamics, theory
+from .errors import CaseError, PhysicsWarning, SolverError
+
+
+@dataclass(frozen=True)
+class Cycle:
+    """One complete precession cycle of the lift vector.
+
+    Attributes
+    ----------
+    altitude_start, altitude_end : float
+        Altitudes [m] where the cycle begins and ends.
+    time_start, time_end : float
+        Times [s] since entry.
+    mean_v, mean_w : float
+        (1/Δψ)∫ V dψ over the cycle, real and imaginary parts [m/s].
+    """
+
+    altitude_start: float
+    altitude_end: float
+    time_start: float
+    time_end: float
+    mean_v: float
+    mean_w: float
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """The exact solution of a case on its output grid (SI).
+
+    Attributes
+    ----------
+    case : Case
+        The simulated case.
+    time, altitude, speed : ndarray
+        t [s], h [m], u [m/s].
+    theta, psi, psi_rate : ndarray
+        θ [rad], ψ [rad] (continuous, ψ(0) = misalignment orientation),
+        ψ̇ [rad/s]. Where θ = 0 exactly the precession angle is undefined;
+        ψ then holds its last defined value and ψ̇ is 0.
+    v, w : ndarray
+        Real and imaginary parts of V [m/s] (Eq. 1, the paper's convention).
+    cycles : list of Cycle
+        Complete precession cycles, in order.
+    precession_mode : str
+        ``"negative"``, ``"positive"`` or ``"none"`` (no precession, θ_0 = 0).
+    dispersion_velocity : complex
+        Net dispersion velocity [m/s]: the mean of V over all complete cycles
+        (see the module docstring); the final V when no cycle completes.
+    closed_form_velocity : float
+        V̄− of Eq. 23 [m/s].
+    closed_form_velocity_eq26 : float
+        V̄− of Eq. 26 [m/s].
+    K : float
+        Eq. 21 with ``scale_height``.
+    scale_height : float
+        H [m] fitted to the atmosphere over ``deflection_band``.
+    deflection_band : tuple of float
+        [h_1, h_0] [m]: from the first quarter-cycle altitude to entry.
+    eq6_constant : ndarray
+        ψ̇ sin²θ + μ p cos θ [rad/s] along the solution (Eq. 6).
+    wall_time : float
+        Integration time [s] (model build excluded).
+    """
+
+    case: object
+    time: np.ndarray
+    altitude: np.ndarray
+    speed: np.ndarray
+    theta: np.ndarray
+    psi: np.ndarray
+    psi_rate: np.ndarray
+    v: np.ndarray
+    w: np.ndarray
+    cycles: list
+    precession_mode: str
+    dispersion_velocity: complex
+    closed_form_velocity: float
+    closed_form_velocity_eq26: float
+    K: float
+    scale_height: float
+    deflection_band: tuple
+    eq6_constant: np.ndarray
+    wall_time: float = field(default=0.0, compare=False)
+
+    @property
+    def transverse_velocity(self) -> np.ndarray:
+        """V = v + i w [m/s]."""
+        return self.v + 1j * self.w
+
+    def mean_over_cycles(self, first: int = 0, count: int | None = None) -> complex:
+        """Mean of V over ``count`` complete cycles starting at cycle ``first`` [m/s]."""
+        chosen = self.cycles[first:None if count is None else first + count]
+        if not chosen:
+            raise ValueError(f"the simulation has only {len(self.cycles)} complete cycles")
+        return complex(np.mean([c.mean_v for c in chosen]), np.mean([c.mean_w for c in chosen]))
+
+    def to_dict(self) -> dict:
+        """The summary in SI with unit-suffixed keys (what ``rvcomp simulate --json`` prints)."""
+        e = self.case.entry
+        return {
+            "case": self.case.name,
+            "K": self.K,
+            "scale_height_m": self.scale_height,
+            "deflection_band_m": list(self.deflection_band),
+            "precession_mode": self.precession_mode,
+            "entry_altitude_m": e.altitude,
+            "stop_altitude_m": float(self.altitude[-1]),
+            "cycles": [
+                {"altitude_start_m": c.altitude_start, "altitude_end_m": c.altitude_end,
+                 "time_start_s": c.time_start, "time_end_s": c.time_end,
+                 "mean_v_m_s": c.mean_v, "mean_w_m_s": c.mean_w} for c in self.cycles],
+            "dispersion_velocity_m_s": [self.dispersion_velocity.real,
+                                        self.dispersion_velocity.imag],
+            "dispersion_velocity_definition": "mean of V over all complete precession cycles",
+            "closed_form_velocity_m_s": self.closed_form_velocity,
+            "closed_form_velocity_eq26_m_s": self.closed_form_velocity_eq26,
+            "final_velocity_m_s": [float(self.v[-1]), float(self.w[-1])],
+            "eq6_drift_rad_s": float(np.max(np.abs(self.eq6_constant - self.eq6_constant[0]))),
+            "wall_s": self.wall_time,
+        }
+
+
+def initial_rates(entry, vehicle) -> tuple[float, float]:
+    """θ̇(0), ψ̇(0) [rad/s] for the entry motion (Eq. 7 and Fig. 3).
+
+    ``"zero-coning"``: the axis is at rest relative to the velocity,
+    θ̇ = ψ̇ = 0, so the constant of Eq. 6 is μ p cos θ_0 (negative
+    precession). ``"symmetric-coning"``: coning about the velocity at the
+    exoatmospheric rate ψ̇ = μ p / cos θ_0, constant μ p / cos θ_0 (positive
+    precession). ``"rates"``: the given pitch and precession rates.
+    """
+    if entry.motion == "zero-coning":
+        return 0.0, 0.0
+    if entry.motion == "symmetric-coning":
+        return 0.0, vehicle.inertia_ratio * entry.roll_rate / math.cos(entry.angle_of_attack)
+    return entry.pitch_rate, entry.precession_rate
+
+
+def initial_state(case, formulation: str) -> np.ndarray:
+    """The physical initial state vector of a straight-path model."""
+    e = case.entry
+    theta_rate, psi_rate = initial_rates(e, case.vehicle)
+    theta, psi = e.angle_of_attack, e.misalignment_orientation
+    if formulation == "euler":
+        if theta == 0.0:
+            raise CaseError("simulation.formulation", "euler",
+                            "Eqs. 2-3 in Euler angles are singular at θ_0 = 0; use "
+                            "formulation = 'complex'")
+        angular = [theta, theta_rate, psi, psi_rate]
+    else:
+        # ζ = sin θ e^{iψ}, ζ̇ = (θ̇ cos θ + i ψ̇ sin θ) e^{iψ}.
+        zeta = math.sin(theta) * complex(math.cos(psi), math.sin(psi))
+        zeta_rate = complex(theta_rate * math.cos(theta), psi_rate * math.sin(theta)) * complex(
+            math.cos(psi), math.sin(psi))
+        angular = [zeta.real, zeta.imag, zeta_rate.real, zeta_rate.imag]
+    return np.array([0.0, e.speed, *angular, 0.0, 0.0])
+
+
+def warn_on_approximations(case) -> None:
+    """Warn when valid input leaves the range of an approximation of the paper."""
+    e, v = case.entry, case.vehicle
+    if e.angle_of_attack > math.radians(60):
+        warnings.warn(
+            f"entry.angle_of_attack = {math.degrees(e.angle_of_attack):.4g} deg is beyond the "
+            "range where the paper checked its small-angle Eqs. 10-11 (Fig. 4, 60 deg); the "
+            "closed-form values are less accurate, the simulation is exact", PhysicsWarning,
+            stacklevel=3)
+    if v.static_margin < 0.01 * v.reference_diameter:
+        warnings.warn(
+            f"vehicle.static_margin = {v.static_margin:.4g} m is under 1% of the diameter: "
+            "the vehicle is nearly neutrally stable and the quasi-steady motion of Eq. 8 "
+            "may not hold", PhysicsWarning, stacklevel=3)
+
+
+def _unwrapped_precession(zeta: np.ndarray, psi0: float) -> tuple[np.ndarray, np.ndarray]:
+    """Continuous ψ from ζ samples; hold the last defined angle where ζ = 0."""
+    defined = np.abs(zeta) > 0
+    if not np.any(defined):
+        return np.full(zeta.shape, psi0), defined
+    angle = np.angle(zeta)
+    filled = np.where(defined, angle, np.nan)
+    # Carry the last defined angle across samples where ζ vanishes.
+    idx = np.where(defined, np.arange(zeta.size), 0)
+    np.maximum.accumulate(idx, out=idx)
+    first = int(np.argmax(defined))
+    filled = filled[idx]
+    filled[:first] = angle[first]
+    psi = np.unwrap(filled)
+    return psi + (psi0 - psi[0]), defined
+
+
+def precession_cycles(time_, altitude, psi, v, w) -> list[Cycle]:
+    """Split the solution into complete precession cycles and average V over each.
+
+    A cycle ends when the accumulated precession angle |ψ − ψ(0)| first
+    reaches the next multiple of 2π in the direction of the net precession.
+    The mean of V over a cycle is (1/Δψ)∫V dψ by the trapezoidal rule on the
+    output grid, with the cycle ends interpolated linearly between samples.
+    """
+    turned = psi - psi[0]
+    direction = np.sign(turned[-1])
+    if direction == 0:
+        return []
+    progress = direction * turned
+    columns = np.vstack([progress, v, w, time_, altitude])
+
+    def point(j, frac):
+        return columns[:, j - 1] + frac * (columns[:, j] - columns[:, j - 1])
+
+    cycles = []
+    start_j, start = 0, columns[:, 0]
+    for k in range(1, int(progress.max() // (2 * np.pi)) + 1):
+        j = int(np.argmax(progress >= 2 * np.pi * k))
+        frac = (2 * np.pi * k - progress[j - 1]) / (progress[j] - progress[j - 1])
+        end = point(j, frac)
+        seg = np.column_stack([start, columns[:, start_j + 1:j], end])
+        dpsi = seg[0, -1] - seg[0, 0]
+        cycles.append(Cycle(
+            altitude_start=float(start[4]), altitude_end=float(end[4]),
+            time_start=float(start[3]), time_end=float(end[3]),
+            mean_v=float(np.trapezoid(seg[1], seg[0]) / dpsi),
+            mean_w=float(np.trapezoid(seg[2], seg[0]) / dpsi)))
+        start_j, start = j, end
+    return cycles
+
+
+def simulate(case, *, stop_altitude: float | None = None, output_points: int | None = None,
+             rtol: float | None = None, atol: float | None = None,
+             formulation: str | None = None) -> SimulationResult:
+    """Integrate the paper's model (Eqs. 1-5) for a case with CVODES.
+
+    Parameters
+    ----------
+    case : Case
+        The vehicle, entry state and atmosphere.
+    stop_altitude : float, optional
+        Final altitude [m]; default from ``case.simulation``.
+    output_points : int, optional
+        Number of uniformly spaced output altitudes.
+    rtol, atol : float, optional
+        CVODES tolerances on the scaled states.
+    formulation : {"complex", "euler"}, optional
+        Angular-motion formulation (see :mod:`rvcomp.dynamics`).
+
+    Returns
+    -------
+    SimulationResult
+
+    Raises
+    ------
+    CaseError
+        For options out of range.
+    SolverError
+        If CVODES fails; the message gives its status and the altitude reached.
+    """
+    changes = {k: val for k, val in {"stop_altitude": stop_altitude, "output_points": output_points,
+                                     "rtol": rtol, "atol": atol,
+                                     "formulation": formulation}.items() if val is not None}
+    if changes:
+        case = case.with_simulation(**changes)
+    opts = case.simulation
+    warn_on_approximations(case)
+    kind = dynamics.atmosphere_kind(case.atmosphere)
+    integrator = dynamics.straight_path_integrator(opts.formulation, kind, opts.output_points,
+                                                   opts.rtol, opts.atol, opts.max_steps)
+    scale = dynamics.straight_path_model(opts.formulation, kind).state_scale
+    x0 = initial_state(case, opts.formulation)
+    params = dynamics.case_parameters(case)
+    started = time.perf_counter()
+    try:
+        out = integrator(x0=x0 / scale, p=params)
+    except RuntimeError as exc:
+        raise SolverError("cvodes", f"simulate({case.name}) from {case.entry.altitude:g} m to "
+                          f"{opts.stop_altitude:g} m", _solver_status(integrator, exc),
+                          "loosen simulation.rtol/atol or raise simulation.max_steps") from None
+    wall = time.perf_counter() - started
+    X = np.asarray(out["xf"]) * scale[:, None]
+    if not np.all(np.isfinite(X)):
+        raise SolverError("cvodes", f"simulate({case.name})", "non-finite state in the solution")
+    sigma = np.linspace(0.0, 1.0, opts.output_points)
+    altitude = case.entry.altitude - sigma * (case.entry.altitude - opts.stop_altitude)
+    time_, speed, v, w = X[0], X[1], X[6], X[7]
+    mu_p = case.vehicle.inertia_ratio * case.entry.roll_rate
+    if opts.formulation == "complex":
+        zeta = X[2] + 1j * X[3]
+        zeta_rate = X[4] + 1j * X[5]
+        sin_theta = np.abs(zeta)
+        theta = np.arcsin(np.clip(sin_theta, 0.0, 1.0))
+        psi, defined = _unwrapped_precession(zeta, case.entry.misalignment_orientation)
+        # ψ̇ sin²θ = Im(conj(ζ) ζ̇): the angular momentum about the velocity.
+        h_axial = np.imag(np.conj(zeta) * zeta_rate)
+        psi_rate = np.divide(h_axial, sin_theta**2, out=np.zeros_like(h_axial), where=defined)
+        eq6 = h_axial + mu_p * np.cos(theta)
+    else:
+        theta, psi, psi_rate = X[2], X[4], X[5]
+        eq6 = psi_rate * np.sin(theta)**2 + mu_p * np.cos(theta)
+    cycles = precession_cycles(time_, altitude, psi, v, w)
+    turned = psi[-1] - psi[0]
+    mode = "none" if case.entry.angle_of_attack == 0 or turned == 0 else (
+        "negative" if turned < 0 else "positive")
+    if cycles:
+        dispersion = complex(np.mean([c.mean_v for c in cycles]),
+                             np.mean([c.mean_w for c in cycles]))
+    else:
+        dispersion = complex(v[-1], w[-1])
+    band = theory.case_deflection_band(case)
+    return SimulationResult(
+        case=case, time=time_, altitude=altitude, speed=speed, theta=theta, psi=psi,
+        psi_rate=psi_rate, v=v, w=w, cycles=cycles, precession_mode=mode,
+        dispersion_velocity=dispersion,
+        closed_form_velocity=theory.case_dispersion_velocity_eq23(case),
+        closed_form_velocity_eq26=theory.case_dispersion_velocity_eq26(case),
+        K=band["K"], scale_height=band["scale_height_m"],
+        deflection_band=tuple(band["band_m"]), eq6_constant=eq6, wall_time=wall)
+
+
+def _solver_status(integrator, exc) -> str:
+    try:
+        stats = integrator.stats()
+        flag = stats.get("return_status") or stats.get("unified_return_status")
+        if flag:
+            return f"{flag} ({str(exc).splitlines()[-1]})"
+    except Exception:
+        pass
+    return str(exc).strip().splitlines()[-1] if str(exc).strip() else repr(exc)

@@ -1,0 +1,39 @@
+import json
+import subprocess
+import sys
+
+import pytest
+
+from rvcomp.case import paper_case_path
+from rvcomp.cli import main
+
+
+def test_simulate_prints_a_summary(capsys):
+    assert main(["simulate"]) == 0
+    out = capsys.readouterr().out
+    assert "net dispersion velocity" in out and "ft/s" in out and "K = 1.68" in out
+
+
+def test_simulate_json_in_si(capsys, tmp_path):
+    plot = tmp_path / "fig7.png"
+    assert main(["simulate", "--json", "--plot", str(plot)]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["precession_mode"] == "negative"
+    assert data["K"] == pytest.approx(1.68, abs=0.05)
+    assert data["closed_form_velocity_m_s"] == pytest.approx(-2.90 * 0.3048, abs=0.002)
+    assert plot.stat().st_size > 10_000
+
+
+def test_bad_case_file_exits_2_without_traceback(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(paper_case_path().read_text().replace('"8.703 slug"', '"8.703 m"'))
+    proc = subprocess.run([sys.executable, "-m", "rvcomp.cli", "simulate", str(bad)],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert "vehicle.mass" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_unknown_option_exits_2(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["simulate", "--nope"])
+    assert info.value.code == 2

@@ -1,0 +1,150 @@
+"""The exact simulation against the paper's numbers, limits, a conservation law and scipy."""
+
+import math
+
+import numpy as np
+import pytest
+
+import rvcomp
+from rvcomp import dynamics
+from rvcomp.errors import CaseError
+
+from .conftest import FT
+
+
+def test_paper_case_mean_of_v_over_first_three_cycles(paper_result):
+    mean = paper_result.mean_over_cycles(0, 3)
+    assert mean.real / FT == pytest.approx(-2.60, abs=0.08)
+    assert abs(mean.imag / FT) < 0.3
+
+
+def test_paper_case_closed_form_and_k(paper_result):
+    assert paper_result.closed_form_velocity / FT == pytest.approx(-2.90, abs=0.005)
+    assert paper_result.K == pytest.approx(1.68, abs=0.05)
+    assert paper_result.precession_mode == "negative"
+    assert len(paper_result.cycles) >= 5
+
+
+def test_net_dispersion_velocity_is_the_mean_over_complete_cycles(paper_result):
+    d = paper_result.dispersion_velocity
+    assert d == pytest.approx(paper_result.mean_over_cycles(), abs=1e-12)
+    assert d.real / FT == pytest.approx(-2.60, abs=0.08)
+
+
+def test_cycle_means_are_the_lift_angle_average(paper_result):
+    # Independent evaluation of (1/2π)∮V dψ for the first cycle on the raw samples.
+    r = paper_result
+    c = r.cycles[0]
+    inside = r.altitude >= c.altitude_end
+    psi = r.psi[inside]
+    v = r.v[inside]
+    manual = np.trapezoid(v, psi) / (psi[-1] - psi[0])
+    assert manual == pytest.approx(c.mean_v, rel=2e-3)
+
+
+def test_symmetric_coning_disperses_an_order_of_magnitude_less(paper_case, paper_result):
+    sym = rvcomp.simulate(paper_case.with_entry(motion="symmetric-coning"))
+    assert sym.precession_mode == "positive"
+    assert abs(sym.dispersion_velocity) / FT < 0.3
+    assert abs(sym.dispersion_velocity) < 0.1 * abs(paper_result.dispersion_velocity)
+
+
+@pytest.mark.parametrize("change, expected", [
+    ({"entry": {"roll_rate": 2.0}}, 2.0),
+    ({"entry": {"angle_of_attack": 0.5}}, 0.5),
+    ({"vehicle": {"static_margin": 2.0}}, 0.5),
+])
+def test_scaling_laws_of_eq23(paper_case, change, expected):
+    base = paper_case.with_entry(angle_of_attack=math.radians(5))
+    ((section, fields),) = change.items()
+    ((name, factor),) = fields.items()
+    obj = getattr(base, section)
+    changed = (base.with_entry if section == "entry" else base.with_vehicle)(
+        **{name: getattr(obj, name) * factor})
+    ratio = rvcomp.simulate(changed).dispersion_velocity / rvcomp.simulate(base).dispersion_velocity
+    assert ratio.real == pytest.approx(expected, rel=0.05)
+    assert abs(ratio.imag) < 0.05
+
+
+def test_eq6_is_conserved_without_damping(paper_case):
+    drifts = []
+    for tol in (1e-8, 1e-11):
+        r = rvcomp.simulate(paper_case, rtol=tol, atol=tol)
+        mu_p = paper_case.vehicle.inertia_ratio * paper_case.entry.roll_rate
+        drifts.append(np.max(np.abs(r.eq6_constant - r.eq6_constant[0])) / mu_p)
+    assert drifts[1] < 1e-7
+    assert drifts[1] < drifts[0] / 10
+
+
+def test_eq6_is_not_conserved_with_damping(paper_case):
+    damped = paper_case.with_vehicle(pitch_damping_sum=-5.0)
+    r = rvcomp.simulate(damped)
+    mu_p = paper_case.vehicle.inertia_ratio * paper_case.entry.roll_rate
+    assert np.max(np.abs(r.eq6_constant - r.eq6_constant[0])) / mu_p > 1e-4
+
+
+def test_complex_and_euler_formulations_agree(paper_case, paper_result):
+    euler = rvcomp.simulate(paper_case, formulation="euler")
+    np.testing.assert_allclose(euler.theta, paper_result.theta, atol=1e-6)
+    np.testing.assert_allclose(euler.psi, paper_result.psi, atol=1e-5)
+    np.testing.assert_allclose(euler.v, paper_result.v, atol=1e-6)
+    np.testing.assert_allclose(euler.w, paper_result.w, atol=1e-6)
+
+
+def test_zero_misalignment_gives_no_dispersion(paper_case):
+    r = rvcomp.simulate(paper_case.with_entry(angle_of_attack=0.0))
+    assert r.precession_mode == "none"
+    assert np.max(np.abs(r.transverse_velocity)) < 1e-15
+    assert np.all(np.isfinite(r.psi_rate))
+    with pytest.raises(CaseError, match="singular"):
+        rvcomp.simulate(paper_case.with_entry(angle_of_attack=0.0), formulation="euler")
+
+
+def test_motion_through_zero_angle_of_attack(paper_case):
+    # No spin, no initial angle, a pitch rate: a planar oscillation through θ = 0,
+    # where Eq. 3 is singular. The lift stays in one plane, so V stays on one line.
+    planar = paper_case.with_entry(roll_rate=0.0, angle_of_attack=0.0, motion="rates",
+                                   pitch_rate=math.radians(5), precession_rate=0.0,
+                                   misalignment_orientation=math.radians(30))
+    r = rvcomp.simulate(planar)
+    assert np.max(r.theta) > math.radians(1)
+    signed = np.sin(r.theta) * np.cos(r.psi - r.psi[0])  # ζ projected on the initial plane
+    assert np.count_nonzero(np.diff(np.sign(signed)) != 0) > 2
+    V = r.transverse_velocity
+    direction = np.exp(1j * (math.radians(30) - math.pi / 2))  # −i e^{iψ}
+    assert np.max(np.abs((V / direction).imag)) < 1e-9 * max(1.0, np.max(np.abs(V)))
+
+
+def test_second_integrator_scipy_dop853_agrees(paper_case, paper_result):
+    solve_ivp = pytest.importorskip("scipy.integrate").solve_ivp
+    model = dynamics.straight_path_model("complex", "us76")
+    p = dynamics.case_parameters(paper_case)
+    gamma = paper_case.entry.flight_path_angle
+    f = model.time_rhs
+
+    def rhs(t, y):
+        h = y[-1]
+        xdot = np.array(f(y[:-1], p, h)).ravel()
+        return np.append(xdot, -y[1] * math.sin(gamma))
+
+    from rvcomp.simulation import initial_state
+    y0 = np.append(initial_state(paper_case, "complex"), paper_case.entry.altitude)
+    stop = paper_case.simulation.stop_altitude
+
+    def reached(t, y):
+        return y[-1] - stop
+    reached.terminal = True
+    sol = solve_ivp(rhs, (0, 100), y0, method="DOP853", rtol=1e-11, atol=1e-11, events=reached)
+    y_end = sol.y_events[0][0]
+    assert y_end[6] == pytest.approx(paper_result.v[-1], abs=1e-5)
+    assert y_end[7] == pytest.approx(paper_result.w[-1], abs=1e-5)
+    assert sol.t_events[0][0] == pytest.approx(paper_result.time[-1], rel=1e-9)
+
+
+def test_result_dictionary_has_the_documented_keys(paper_result):
+    d = paper_result.to_dict()
+    for key in ("K", "precession_mode", "cycles", "dispersion_velocity_m_s",
+                "closed_form_velocity_m_s"):
+        assert key in d
+    assert set(d["cycles"][0]) >= {"altitude_start_m", "altitude_end_m", "mean_v_m_s",
+                                   "mean_w_m_s"}
