@@ -314,6 +314,8 @@ def straight_path_integrator(formulation: str, atmosphere: str, output_points: i
     sigma = ca.SX.sym("sigma")
     dae = {"x": x, "p": p, "t": sigma, "ode": model.rhs(x, p, sigma)}
     grid = np.linspace(0.0, 1.0, output_points)
-    options = {"reltol": rtol, "abstol": atol, "max_num_steps": max_steps}
+    # SUNDIALS prints its own failure messages; rvcomp raises a SolverError instead.
+    options = {"reltol": rtol, "abstol": atol, "max_num_steps": max_steps,
+               "disable_internal_warnings": True}
     return ca.integrator(f"straight_path_{formulation}_{atmosphere}", "cvodes", dae, 0.0,
                          grid.tolist(), options)

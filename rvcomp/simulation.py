@@ -33,6 +33,7 @@ import numpy as np
 
 from . import dynamics, theory
 from .errors import CaseError, PhysicsWarning, SolverError
+from .solvers import cvodes_error
 
 
 @dataclass(frozen=True)
@@ -190,8 +191,71 @@ def initial_state(case, formulation: str) -> np.ndarray:
     return np.array([0.0, e.speed, *angular, 0.0, 0.0])
 
 
-def warn_on_approximations(case) -> None:
-    """Warn when valid input leaves the range of an approximation of the paper."""
+#: Largest number of angular oscillations a single simulation may have to resolve;
+#: beyond it CVODES would run for minutes, so the case is refused with a reason.
+MAX_OSCILLATIONS = 20_000
+
+
+def estimated_oscillations(case, stop_altitude: float | None = None) -> float:
+    """Estimate how many angular oscillations the integration must resolve.
+
+    The pitch frequency grows as sqrt(ρ) ∝ exp(−h/2H) along the descent, so
+    the precession angle accumulated down to h_stop is about
+    ∫ω dt ≈ 2 H ω(h_stop) / (u sin γ); the nutation adds μ|p| per unit time.
+
+    Parameters
+    ----------
+    case : Case
+    stop_altitude : float, optional
+        Final altitude [m], default the case's.
+
+    Returns
+    -------
+    float
+        Number of cycles [-].
+    """
+    e, v = case.entry, case.vehicle
+    stop = case.simulation.stop_altitude if stop_altitude is None else stop_altitude
+    descent = e.speed * math.sin(e.flight_path_angle)
+    rho = float(case.atmosphere.density(stop))
+    omega = math.sqrt(max(dynamics.pitch_frequency_squared(
+        rho, e.speed, v.normal_force_slope, v.reference_area, v.static_margin,
+        v.transverse_inertia), 0.0))
+    scale_height = case.atmosphere.scale_height(stop, max(stop + 1.0, min(e.altitude, stop + 10e3)))
+    duration = (e.altitude - stop) / descent
+    radians = 2 * scale_height * omega / descent + v.inertia_ratio * abs(e.roll_rate) * duration
+    return radians / (2 * math.pi)
+
+
+def check_tractable(case, stop_altitude: float | None = None) -> None:
+    """Refuse a case whose motion has too many oscillations to integrate in reasonable time.
+
+    Raises
+    ------
+    CaseError
+        Naming ``simulation.stop_altitude`` with the estimated count.
+    """
+    count = estimated_oscillations(case, stop_altitude)
+    if not count <= MAX_OSCILLATIONS:
+        stop = case.simulation.stop_altitude if stop_altitude is None else stop_altitude
+        raise CaseError(
+            "simulation.stop_altitude", f"{stop:g} m",
+            f"reaching it needs about {count:.3g} angular oscillations for this vehicle and "
+            f"entry (at most {MAX_OSCILLATIONS} are allowed); raise the stop altitude or check "
+            "the vehicle's inertia, static margin and roll rate")
+
+
+def warn_on_approximations(case, band: dict | None = None) -> None:
+    """Warn when valid input leaves the range of an approximation of the paper.
+
+    * θ_0 above 60 deg: the small-angle Eqs. 10-11 behind Eq. 23 were checked
+      by the paper only up to 60 deg (Fig. 4).
+    * A static margin under 1 % of the diameter: the vehicle is nearly
+      neutrally stable and the quasi-steady motion of Eq. 8 may not hold.
+    * A roll rate within 20 % of the pitch frequency where the deflection is
+      made: pitch-roll resonance there would amplify any body-fixed trim
+      asymmetry, which Eqs. 1-5 and Eq. 23 leave out.
+    """
     e, v = case.entry, case.vehicle
     if e.angle_of_attack > math.radians(60):
         warnings.warn(
@@ -204,6 +268,17 @@ def warn_on_approximations(case) -> None:
             f"vehicle.static_margin = {v.static_margin:.4g} m is under 1% of the diameter: "
             "the vehicle is nearly neutrally stable and the quasi-steady motion of Eq. 8 "
             "may not hold", PhysicsWarning, stacklevel=3)
+    band = theory.case_deflection_band(case) if band is None else band
+    h1 = band["deflection_altitude_m"]
+    omega = math.sqrt(dynamics.pitch_frequency_squared(
+        float(case.atmosphere.density(h1)), e.speed, v.normal_force_slope, v.reference_area,
+        v.static_margin, v.transverse_inertia))
+    if e.roll_rate != 0 and abs(abs(e.roll_rate) - omega) < 0.2 * omega:
+        warnings.warn(
+            f"entry.roll_rate = {abs(e.roll_rate):.4g} rad/s is within 20% of the pitch "
+            f"frequency ({omega:.4g} rad/s) at the deflection altitude {h1:.6g} m: pitch-roll "
+            "resonance there would amplify body-fixed trim asymmetries, which the paper's "
+            "model leaves out", PhysicsWarning, stacklevel=3)
 
 
 def _unwrapped_precession(zeta: np.ndarray, psi0: float) -> tuple[np.ndarray, np.ndarray]:
@@ -293,7 +368,9 @@ def simulate(case, *, stop_altitude: float | None = None, output_points: int | N
     if changes:
         case = case.with_simulation(**changes)
     opts = case.simulation
-    warn_on_approximations(case)
+    check_tractable(case)
+    band = theory.case_deflection_band(case)
+    warn_on_approximations(case, band)
     kind = dynamics.atmosphere_kind(case.atmosphere)
     integrator = dynamics.straight_path_integrator(opts.formulation, kind, opts.output_points,
                                                    opts.rtol, opts.atol, opts.max_steps)
@@ -304,9 +381,12 @@ def simulate(case, *, stop_altitude: float | None = None, output_points: int | N
     try:
         out = integrator(x0=x0 / scale, p=params)
     except RuntimeError as exc:
-        raise SolverError("cvodes", f"simulate({case.name}) from {case.entry.altitude:g} m to "
-                          f"{opts.stop_altitude:g} m", _solver_status(integrator, exc),
-                          "loosen simulation.rtol/atol or raise simulation.max_steps") from None
+        drop = case.entry.altitude - opts.stop_altitude
+        raise cvodes_error(
+            integrator, exc,
+            f"simulate({case.name}) from {case.entry.altitude:g} m to {opts.stop_altitude:g} m",
+            position=lambda sigma: f"altitude {case.entry.altitude - sigma * drop:.6g} m",
+        ) from None
     wall = time.perf_counter() - started
     X = np.asarray(out["xf"]) * scale[:, None]
     if not np.all(np.isfinite(X)):
@@ -337,7 +417,6 @@ def simulate(case, *, stop_altitude: float | None = None, output_points: int | N
                              np.mean([c.mean_w for c in cycles]))
     else:
         dispersion = complex(v[-1], w[-1])
-    band = theory.case_deflection_band(case)
     return SimulationResult(
         case=case, time=time_, altitude=altitude, speed=speed, theta=theta, psi=psi,
         psi_rate=psi_rate, v=v, w=w, cycles=cycles, precession_mode=mode,
@@ -346,14 +425,3 @@ def simulate(case, *, stop_altitude: float | None = None, output_points: int | N
         closed_form_velocity_eq26=theory.case_dispersion_velocity_eq26(case),
         K=band["K"], scale_height=band["scale_height_m"],
         deflection_band=tuple(band["band_m"]), eq6_constant=eq6, wall_time=wall)
-
-
-def _solver_status(integrator, exc) -> str:
-    try:
-        stats = integrator.stats()
-        flag = stats.get("return_status") or stats.get("unified_return_status")
-        if flag:
-            return f"{flag} ({str(exc).splitlines()[-1]})"
-    except Exception:
-        pass
-    return str(exc).strip().splitlines()[-1] if str(exc).strip() else repr(exc)

@@ -148,3 +148,56 @@ def test_result_dictionary_has_the_documented_keys(paper_result):
         assert key in d
     assert set(d["cycles"][0]) >= {"altitude_start_m", "altitude_end_m", "mean_v_m_s",
                                    "mean_w_m_s"}
+
+
+def test_step_budget_exhausted_is_a_solver_error(paper_case):
+    from rvcomp.errors import SolverError
+    with pytest.raises(SolverError) as info:
+        rvcomp.simulate(paper_case.with_simulation(max_steps=2))
+    assert info.value.solver == "cvodes"
+    assert "CV_TOO_MUCH_WORK" in info.value.status and "max_steps" in str(info.value)
+    assert "simulate(paper_case)" in info.value.where
+
+
+def test_intractable_case_is_refused_with_a_reason(paper_case):
+    with pytest.raises(CaseError, match="angular oscillations") as info:
+        rvcomp.simulate(paper_case.with_entry(roll_rate=1e5))
+    assert info.value.field == "simulation.stop_altitude"
+
+
+@pytest.mark.parametrize("change, fragment", [
+    ({"angle_of_attack": math.radians(70)}, "Eqs. 10-11"),
+    ({"static_margin": 1e-4}, "neutrally stable"),
+])
+def test_doubtful_but_valid_input_warns(paper_case, change, fragment):
+    case = (paper_case.with_vehicle(**change) if "static_margin" in change
+            else paper_case.with_entry(**change))
+    with pytest.warns(rvcomp.PhysicsWarning, match=fragment):
+        rvcomp.simulate(case)
+
+
+def test_roll_resonance_at_the_deflection_altitude_warns(paper_case):
+    from rvcomp import dynamics, theory
+    band = theory.case_deflection_band(paper_case)
+    v, e = paper_case.vehicle, paper_case.entry
+    rho = float(paper_case.atmosphere.density(band["deflection_altitude_m"]))
+    omega = math.sqrt(dynamics.pitch_frequency_squared(rho, e.speed, v.normal_force_slope,
+                                                       v.reference_area, v.static_margin,
+                                                       v.transverse_inertia))
+    # K, and so h_1, depend on p: search a roll rate whose own h_1 sits at resonance.
+    for factor in np.linspace(0.5, 1.5, 41):
+        case = paper_case.with_entry(roll_rate=omega * factor)
+        try:
+            with pytest.warns(rvcomp.PhysicsWarning, match="resonance"):
+                rvcomp.simulate(case)
+            return
+        except pytest.fail.Exception:
+            continue
+    pytest.fail("no roll rate near the deflection-altitude pitch frequency warned")
+
+
+def test_the_paper_case_raises_no_warning(paper_case):
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rvcomp.simulate(paper_case)
