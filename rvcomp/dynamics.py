@@ -314,8 +314,13 @@ def straight_path_integrator(formulation: str, atmosphere: str, output_points: i
     sigma = ca.SX.sym("sigma")
     dae = {"x": x, "p": p, "t": sigma, "ode": model.rhs(x, p, sigma)}
     grid = np.linspace(0.0, 1.0, output_points)
-    # SUNDIALS prints its own failure messages; rvcomp raises a SolverError instead.
+    # The motion is oscillatory, not stiff: Adams steps are about half as many as BDF's at
+    # the same accuracy, and functional iteration needs no Jacobian. It also keeps the
+    # invariant subspace ζ = ζ̇ = 0 exact (θ_0 = 0 gives V = 0 to the last bit), which
+    # the LU solves of a Newton iteration would seed with round-off. SUNDIALS' own
+    # failure messages are silenced; rvcomp raises a SolverError instead.
     options = {"reltol": rtol, "abstol": atol, "max_num_steps": max_steps,
+               "linear_multistep_method": "adams", "nonlinear_solver_iteration": "functional",
                "disable_internal_warnings": True}
     return ca.integrator(f"straight_path_{formulation}_{atmosphere}", "cvodes", dae, 0.0,
                          grid.tolist(), options)

@@ -10,10 +10,11 @@ import cmath
 import math
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 import rvcomp
+from rvcomp.theory import case_deflection_band
 
 BASE = rvcomp.paper_case()
 KFT = 304.8
@@ -37,7 +38,7 @@ def small_angle_cases(draw):
     return BASE.with_entry(**entry).with_vehicle(**vehicle)
 
 
-PROPERTY = settings(max_examples=12, deadline=None,
+PROPERTY = settings(max_examples=25, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow])
 
 
@@ -54,8 +55,14 @@ def test_dispersion_is_linear_as_eq23_says(case, name):
             1 / factor
     else:
         changed, expected = case.with_entry(**{name: getattr(case.entry, name) * factor}), factor
+    # The average of G is independent of K only for K of order one and more (Figs. 5-6,
+    # Appendix A); that is where Eq. 23's proportionality is claimed.
+    assume(min(case_deflection_band(c)["K"] for c in (case, changed)) >= 1.0)
     ratio = _v(changed) / _v(case)
-    assert abs(ratio - expected) < 0.02 * expected
+    assert abs(abs(ratio) - expected) < 0.02 * expected
+    # Doubling p doubles K, and Im Ḡ vanishes only as K grows (Eq. A15): the deflection
+    # may turn by a degree or two.
+    assert abs(cmath.phase(ratio)) < math.radians(3)
 
 
 @PROPERTY
@@ -81,7 +88,7 @@ def test_reversing_the_roll_mirrors_the_deflection(case):
 @given(small_angle_cases())
 def test_no_misalignment_no_dispersion(case):
     r = rvcomp.simulate(case.with_entry(angle_of_attack=0.0))
-    assert np.max(np.abs(r.transverse_velocity)) < 1e-15
+    assert np.all(r.transverse_velocity == 0)
     assert r.precession_mode == "none"
 
 

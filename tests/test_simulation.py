@@ -94,7 +94,7 @@ def test_complex_and_euler_formulations_agree(paper_case, paper_result):
 def test_zero_misalignment_gives_no_dispersion(paper_case):
     r = rvcomp.simulate(paper_case.with_entry(angle_of_attack=0.0))
     assert r.precession_mode == "none"
-    assert np.max(np.abs(r.transverse_velocity)) < 1e-15
+    assert np.all(r.transverse_velocity == 0)
     assert np.all(np.isfinite(r.psi_rate))
     with pytest.raises(CaseError, match="singular"):
         rvcomp.simulate(paper_case.with_entry(angle_of_attack=0.0), formulation="euler")

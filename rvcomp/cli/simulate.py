@@ -45,7 +45,8 @@ def summary_text(result) -> str:
     h_unit = _unit(case, "entry.altitude", "km")
     speed_unit = _unit(case, "entry.speed", "m/s")
     # A dispersion velocity reads best in the length unit of the entry speed per second.
-    v_unit = {"kft / s": "ft/s", "km / s": "m/s"}.get(speed_unit, speed_unit)
+    v_unit = {"kft/s": "ft/s", "km/s": "m/s", "kft / s": "ft/s", "km / s": "m/s"}.get(
+        speed_unit, speed_unit)
     e = case.entry
     lines = [
         f"rvcomp simulate: {case.name}",
