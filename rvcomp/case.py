@@ -137,9 +137,9 @@ class SimulationOptions:
             if not (0 < value < 1):
                 raise CaseError(f"{prefix}.{name}", value, "must be in (0, 1), e.g. 1e-10",
                                 source)
-        if not (isinstance(self.output_points, int) and self.output_points >= 3):
+        if not (isinstance(self.output_points, int) and self.output_points >= 2):
             raise CaseError(f"{prefix}.output_points", self.output_points,
-                            "must be an integer >= 3", source)
+                            "must be an integer >= 2", source)
         if self.formulation not in ("complex", "euler"):
             raise CaseError(f"{prefix}.formulation", self.formulation,
                             "must be 'complex' or 'euler'", source)

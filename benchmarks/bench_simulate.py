@@ -1,0 +1,88 @@
+"""Benchmark: the paper case to 30 km, rvcomp (CasADi CVODES) against scipy's solve_ivp.
+
+Both sides run in the same process. Accuracy is matched: for each method the
+loosest tolerance (from 1e-6 down to 1e-12) whose final transverse velocity
+is within ``TARGET`` of a tight reference (rvcomp at 1e-13) is chosen, and the
+method is timed at that tolerance (best of several repeats, build excluded).
+
+Run: ``python benchmarks/bench_simulate.py`` (prints a Markdown table).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+import rvcomp
+from straight_path_numpy import make_rhs
+
+#: Required agreement of the final V = v + i w with the reference [m/s].
+TARGET = 1e-5
+TOLERANCES = [10.0**-k for k in range(6, 13)]
+
+
+def best_time(func, repeats: int = 7) -> float:
+    func()
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        func()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def rvcomp_run(case, tol, points):
+    return rvcomp.simulate(case, rtol=tol, atol=tol, output_points=points)
+
+
+def scipy_run(case, method, tol):
+    rhs, y0 = make_rhs(case)
+    stop = case.simulation.stop_altitude
+
+    def reached(t, y):
+        return y[0] - stop
+    reached.terminal = True
+    sol = solve_ivp(rhs, (0.0, 1e3), y0, method=method, rtol=tol, atol=tol, events=reached)
+    return sol
+
+
+def main():
+    case = rvcomp.paper_case().with_simulation(stop_altitude=30e3)
+    ref = rvcomp_run(case, 1e-13, 2)
+    v_ref = complex(ref.v[-1], ref.w[-1])
+    rows = []
+
+    def pick(error_of):
+        for tol in TOLERANCES:
+            if error_of(tol) <= TARGET:
+                return tol
+        return TOLERANCES[-1]
+
+    for points in (2, 4001):
+        tol = pick(lambda t: abs(complex(*(lambda r: (r.v[-1], r.w[-1]))(
+            rvcomp_run(case, t, points))) - v_ref))
+        r = rvcomp_run(case, tol, points)
+        err = abs(complex(r.v[-1], r.w[-1]) - v_ref)
+        rows.append((f"rvcomp CVODES ({points} outputs)", tol, err,
+                     best_time(lambda: rvcomp_run(case, tol, points))))
+    for method in ("DOP853", "LSODA", "RK45"):
+        def err_of(t, method=method):
+            s = scipy_run(case, method, t)
+            y = s.y_events[0][0]
+            return abs(complex(y[6], y[7]) - v_ref)
+        tol = pick(err_of)
+        rows.append((f"scipy solve_ivp {method}", tol, err_of(tol),
+                     best_time(lambda: scipy_run(case, method, tol), repeats=3)))
+    base = rows[0][3]
+    print(f"paper case to 30 km, final V matched to {TARGET:g} m/s of the reference\n")
+    print("| method | tolerance | error of final V [m/s] | time [ms] | time / rvcomp |")
+    print("|---|---|---|---|---|")
+    for name, tol, err, t in rows:
+        print(f"| {name} | {tol:.0e} | {err:.1e} | {t * 1e3:.2f} | {t / base:.1f} |")
+
+
+if __name__ == "__main__":
+    main()
