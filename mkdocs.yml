@@ -1,0 +1,45 @@
+site_name: rvcomp
+site_description: Re-entry vehicle dispersion from entry angular misalignment — simulation, theory, verification and targeting compensation
+repo_url: ""
+strict: true
+theme:
+  name: material
+  features:
+    - navigation.sections
+    - content.code.copy
+nav:
+  - Home: index.md
+  - Getting started: getting-started.md
+  - The physics: physics.md
+  - Frames and sign conventions: frames.md
+  - How-to:
+      - Write a case file: howto/case-files.md
+      - Simulate: howto/simulate.md
+  - API reference:
+      - Cases and vehicles: api/case.md
+      - Atmosphere: api/atmosphere.md
+      - Dynamics: api/dynamics.md
+      - Simulation: api/simulation.md
+      - Theory: api/theory.md
+      - Errors, units and files: api/support.md
+plugins:
+  - search
+  - mkdocstrings:
+      handlers:
+        python:
+          options:
+            docstring_style: numpy
+            show_source: false
+            show_root_heading: true
+            heading_level: 2
+            members_order: source
+markdown_extensions:
+  - admonition
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.superfences
+  - pymdownx.details
+  - pymdownx.snippets:
+      base_path: ["."]
+      check_paths: true
