@@ -54,6 +54,50 @@ class Atmosphere:
     def _density_function(self):
         return self._numeric
 
+    def altitude_at_density(self, density):
+        """The altitude [m] where the density equals ``density`` [kg/m³] (inverse of ρ(h)).
+
+        Newton's method on ln ρ(h), started from linear interpolation of
+        ln ρ on a grid over the model's range (capped at 200 km), where ρ
+        decreases with altitude.
+
+        Parameters
+        ----------
+        density : array_like
+            Densities [kg/m³] within the model's range.
+
+        Returns
+        -------
+        ndarray
+            Altitudes [m].
+        """
+        target = np.log(np.asarray(density, dtype=float))
+        grid, log_rho = self._inverse_grid
+        # np.interp needs increasing abscissae; ln ρ decreases with altitude.
+        h = np.interp(target, log_rho[::-1], grid[::-1])
+        for _ in range(4):
+            value, slope = self._log_density_and_slope(h)
+            h = np.clip(h - (value - target) / slope, grid[0], grid[-1])
+        return h
+
+    @functools.cached_property
+    def _inverse_grid(self):
+        top = min(self.top_altitude, 200e3)
+        grid = np.linspace(self.bottom_altitude, top, 801)
+        return grid, np.log(self.density(grid))
+
+    @functools.cached_property
+    def _log_density_slope_function(self):
+        h = ca.MX.sym("h")
+        log_rho = ca.log(self.casadi_density(h))
+        return ca.Function("log_density_slope", [h], [log_rho, ca.jacobian(log_rho, h)])
+
+    def _log_density_and_slope(self, altitude):
+        altitude = np.asarray(altitude, dtype=float)
+        value, slope = self._log_density_slope_function(altitude.reshape(1, -1))
+        return (np.asarray(value).reshape(altitude.shape),
+                np.asarray(slope).reshape(altitude.shape))
+
     def covers(self, altitude: float) -> bool:
         """Whether ``altitude`` [m] is inside the model's range."""
         return self.bottom_altitude <= altitude <= self.top_altitude
@@ -173,6 +217,11 @@ class ExponentialAtmosphere(Atmosphere):
 
     def scale_height(self, altitude_low: float, altitude_high: float, points: int = 201) -> float:
         return self.scale_height_m
+
+    def altitude_at_density(self, density):
+        """h = h_ref − H ln(ρ/ρ_0) [m] (Eq. 12 inverted)."""
+        return self.reference_altitude - self.scale_height_m * np.log(
+            np.asarray(density, dtype=float) / self.reference_density)
 
 
 #: Standard gravitational acceleration of the US 1976 atmosphere [m/s²].

@@ -54,3 +54,11 @@ def test_symbolic_and_numeric_density_agree():
 def test_exponential_atmosphere_validates():
     with pytest.raises(CaseError, match="atmosphere.scale_height"):
         ExponentialAtmosphere(1e-6, -5.0)
+
+
+@pytest.mark.parametrize("atmosphere", [US76Atmosphere(), US76Atmosphere(0.7),
+                                        ExponentialAtmosphere(1e-6, 6500.0, 90e3)])
+def test_altitude_at_density_inverts_density(atmosphere):
+    h = np.array([0.0, 10_950.0, 47_000.0, 73_169.4, 86_000.0, 120_000.0, 199_000.0])
+    np.testing.assert_allclose(atmosphere.altitude_at_density(atmosphere.density(h)), h,
+                               atol=1e-6)
