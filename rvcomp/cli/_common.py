@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import textwrap
 
 from ..case import Case, load_case, paper_case
 from ..io import dumps_json, write_json
@@ -28,5 +29,23 @@ def emit_json(obj, out: str | None = None) -> None:
         sys.stdout.write(dumps_json(obj) + "\n")
 
 
-class HelpFormatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefaultsHelpFormatter):
-    """Keeps the examples in epilogs as written and shows defaults."""
+class HelpFormatter(argparse.HelpFormatter):
+    """Wraps prose paragraphs, keeps indented lines (examples) as written, shows real defaults."""
+
+    def _fill_text(self, text, width, indent):
+        paragraphs = []
+        for block in text.split("\n\n"):
+            lines = block.splitlines()
+            if any(line.startswith("  ") for line in lines) or block.rstrip().endswith(":"):
+                paragraphs.append("\n".join(indent + line for line in lines))
+            else:
+                paragraphs.append(textwrap.fill(" ".join(lines), width, initial_indent=indent,
+                                                subsequent_indent=indent))
+        return "\n\n".join(paragraphs)
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if "%(default)" not in text and action.default not in (None, False, argparse.SUPPRESS) \
+                and action.option_strings:
+            text += " (default: %(default)s)"
+        return text
