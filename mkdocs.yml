@@ -15,12 +15,14 @@ nav:
   - How-to:
       - Write a case file: howto/case-files.md
       - Simulate: howto/simulate.md
+      - Reproduce the paper: howto/paper.md
   - API reference:
       - Cases and vehicles: api/case.md
       - Atmosphere: api/atmosphere.md
       - Dynamics: api/dynamics.md
       - Simulation: api/simulation.md
       - Theory: api/theory.md
+      - The paper reproduced: api/paper.md
       - Errors, units and files: api/support.md
 plugins:
   - search

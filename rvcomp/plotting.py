@@ -52,7 +52,8 @@ def plot_transverse_velocity(result, altitude_unit: str = "kft", velocity_unit: 
     ax_v.set_xlabel(f"v, real part of dispersion velocity [{velocity_unit}]")
     ax_v.set_ylabel(f"altitude [{altitude_unit}]")
     ax_v.set_title("Fig. 7: v against altitude")
-    ax_v.legend(fontsize=8, loc="upper left")
+    # Below the axes: inside, the legend would cover the levels and the start of v.
+    ax_v.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)
     ax_w.plot(_in(result.w, "m/s", velocity_unit), h, color="C1", lw=1.0,
               label="exact solution, w")
     ax_w.axvline(_in(result.dispersion_velocity.imag, "m/s", velocity_unit), color="k", lw=1.2,
@@ -62,7 +63,7 @@ def plot_transverse_velocity(result, altitude_unit: str = "kft", velocity_unit: 
     ax_w.axvline(0.0, color="0.6", lw=0.8)
     ax_w.set_xlabel(f"w, imaginary part of dispersion velocity [{velocity_unit}]")
     ax_w.set_title("Fig. 8: w against altitude")
-    ax_w.legend(fontsize=8, loc="upper right")
+    ax_w.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13))
     for ax in (ax_v, ax_w):
         ax.grid(alpha=0.3)
     fig.suptitle(f"{result.case.name}: K = {result.K:.2f}, {result.precession_mode} precession",

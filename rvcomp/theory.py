@@ -334,7 +334,7 @@ def angle_of_attack_damped(x, theta0, damping_b):
 # --- precession angle (Eqs. 18-20) --------------------------------------------------------
 
 #: Default ε of Eq. 20: the positive mode is integrated from x = 1 + ε.
-DEFAULT_EPSILON = 1e-3
+DEFAULT_EPSILON = 1e-6
 
 
 def _check_epsilon(epsilon: float) -> float:

@@ -1,0 +1,61 @@
+"""``rvcomp paper``: regenerate every figure, table and number of Platus's paper."""
+
+from __future__ import annotations
+
+import pathlib
+
+from ..errors import CaseError
+from ..paper import reproduce_paper, report_markdown, write_paper
+from ._common import HelpFormatter, emit_json
+
+EXAMPLES = """\
+examples:
+  rvcomp paper                      # report printed; figures, report.md, paper.json in ./rvcomp-paper
+  rvcomp paper --out build/paper    # another folder
+  rvcomp paper --json > paper.json  # the same numbers in SI, unit-suffixed keys
+
+what it writes:
+  fig4.png       θ/θ0 and ψ̇− against ξ, exact Eqs. 8-9 against small-angle Eqs. 10-11
+  fig5.png       Re and Im of G (Eq. 22), positive precession, K = 0.5 ... 8
+  fig6.png       the same, negative precession, with Appendix A's inflection points
+  fig7_fig8.png  v and w of the exact solution against altitude, Eqs. 23, 26 and the
+                 corrected level
+  figA1.png      the average value of v(y) (Appendix A)
+  report.md      every number the paper states beside rvcomp's, Table 1, the reference
+                 density Table 1 implies, the factor of Eq. 28
+  paper.json     what --json prints
+"""
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "paper", help="regenerate the paper's figures, Table 1 and every number it states",
+        description=("Reproduce D. H. Platus's paper for its worked case: Figs. 4-8 and A1 as "
+                     "PNG files, Table 1 (with the reference density it implies and with the "
+                     "US 1976 density), and a report listing every number the paper states "
+                     "with rvcomp's value and the difference."),
+        epilog=EXAMPLES, formatter_class=HelpFormatter)
+    parser.add_argument("--out", metavar="DIR", default="rvcomp-paper",
+                        help="folder for the figures, report.md and paper.json")
+    parser.add_argument("--json", action="store_true",
+                        help="print the results as JSON (SI, unit-suffixed keys) instead of "
+                             "the report")
+    parser.set_defaults(func=run)
+
+
+def run(args) -> int:
+    out = pathlib.Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise CaseError("--out", args.out, "must be a folder (it is an existing file)",
+                        "command line")
+    try:
+        rep = write_paper(out, reproduce_paper())
+    except OSError as exc:
+        raise CaseError("--out", args.out, f"cannot be written: {exc.strerror or exc}",
+                        "command line") from None
+    if args.json:
+        emit_json(rep.to_dict())
+    else:
+        print(report_markdown(rep))
+        print(f"written to {out}/: " + ", ".join(f.name for f in rep.files))
+    return 0
