@@ -651,8 +651,14 @@ def _contour_limit(integrand: _Integrand) -> complex:
     r_top = (45.0 + math.log(1.0 + 1.0 / decay)) / decay
     if integrand.b > 0:
         r_top = min(r_top, 45.0 / math.sqrt(integrand.b * math.cos(math.pi / 4)) + 10.0)
-    edges = np.linspace(0.0, r_top, max(2, int(math.ceil(r_top / min(_PANEL_WIDTH,
-                                                                      _PANEL_PHASE / k)))) + 1)
+    # Panels of at most 0.5 rad of phase, 0.25 wide near the start (the nearest
+    # singularities, of sqrt and log at x = 0 and −1, are about 1 away), widening
+    # with r where the amplitude varies ever more slowly.
+    widest = _PANEL_PHASE / k
+    edges = [0.0]
+    while edges[-1] < r_top:
+        edges.append(edges[-1] + min(widest, _PANEL_WIDTH * (1.0 + 0.4 * edges[-1])))
+    edges = np.array(edges)
     ray = _cumulative(edges, lambda r: integrand(x_a + r * direction) * direction)[-1]
     head = 0.0 if integrand.sign < 0 else complex(_integral_to(integrand, np.array([2.0]))[0])
     return complex(head + ray)
