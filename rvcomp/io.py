@@ -44,11 +44,19 @@ def atomic_write(path, mode: str = "w", encoding: str | None = "utf-8"):
             yield file
             file.flush()
             os.fsync(file.fileno())
+        # mkstemp creates the file private (0600); give it the mode open() would have.
+        os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def to_jsonable(obj):

@@ -117,20 +117,16 @@ def deflection_density(reduced_roll_rate_, transverse_inertia, x1, normal_force_
 
 def altitude_of_density(atmosphere: Atmosphere, density, low: float | None = None,
                         high: float | None = None):
-    """The altitude [m] where ``atmosphere`` has ``density`` [kg/m³] (bisection).
+    """The altitude [m] where ``atmosphere`` has ``density`` [kg/m³].
 
-    The density must decrease with altitude over ``[low, high]`` (default:
-    the model's range, capped at 200 km).
+    Inverts ρ(h) with :meth:`~rvcomp.atmosphere.Atmosphere.altitude_at_density`
+    and clips the result to ``[low, high]`` (default: the model's range,
+    capped at 200 km), over which the density must decrease with altitude.
     """
     density = np.atleast_1d(np.asarray(density, dtype=float))
-    lo = np.full(density.shape, atmosphere.bottom_altitude if low is None else low)
-    hi = np.full(density.shape, min(atmosphere.top_altitude, 200e3) if high is None else high)
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        above = atmosphere.density(mid) < density
-        hi = np.where(above, mid, hi)
-        lo = np.where(above, lo, mid)
-    return 0.5 * (lo + hi)
+    low = atmosphere.bottom_altitude if low is None else low
+    high = min(atmosphere.top_altitude, 200e3) if high is None else high
+    return np.clip(atmosphere.altitude_at_density(density), low, high)
 
 
 def case_reduced_roll_rate(case) -> float:
