@@ -1,0 +1,103 @@
+"""``rvcomp verify``: re-derive the paper step by step with sympy and check every step."""
+
+from __future__ import annotations
+
+import time
+
+from ..errors import CaseError
+from ..io import atomic_write
+from ._common import HelpFormatter, emit_json
+
+EXAMPLES = """\
+examples:
+  rvcomp verify                          # one line per derivation, then the misprints found
+  rvcomp verify -v                       # every check with its residual or error
+  rvcomp verify eq18_precession_slope    # only the derivations named
+  rvcomp verify --json                   # [{name, equations, verified, discrepancy, ...}]
+  rvcomp verify --latex derivations.tex  # the derivation steps as a LaTeX document
+
+exit status: 0 when every derivation is verified, 1 when any check fails.
+"""
+
+
+def register(subparsers) -> None:
+    from ..derivations import derivation_names
+    parser = subparsers.add_parser(
+        "verify", help="re-derive the paper's equations with sympy and check each step",
+        description=(
+            "Re-derive the analysis of the paper step by step with sympy (Eqs. 6-31, "
+            "Appendices A and B) and check each result symbolically and numerically "
+            "against the CasADi model, an independent mpmath quadrature of the dispersion "
+            "integral, the exact simulation and the paper's stated numbers. Where the printed "
+            "paper differs from the derivation, says so and which form is right.\n\n"
+            "derivations: " + ", ".join(derivation_names())),
+        epilog=EXAMPLES, formatter_class=HelpFormatter)
+    parser.add_argument("names", nargs="*", metavar="NAME",
+                        help="run only these derivations (default: all)")
+    parser.add_argument("--json", action="store_true",
+                        help="print a JSON list of {name, equations, verified, discrepancy, "
+                             "checks, notes}")
+    parser.add_argument("--latex", metavar="FILE.tex",
+                        help="write the derivation steps, checks and discrepancies as a LaTeX "
+                             "document")
+    parser.add_argument("-v", "--verbose", action="store_true",
+                        help="list every check with its residual or error, and the notes")
+    parser.set_defaults(func=run)
+
+
+def _equations(result) -> str:
+    return ", ".join(e.replace("Eq. ", "") for e in result.equations)
+
+
+def summary_text(results, wall: float, verbose: bool = False) -> str:
+    """One line per derivation, then the printed-paper discrepancies in full."""
+    width = max(len(r.name) for r in results)
+    lines = ["rvcomp verify: the paper's derivations re-derived with sympy", ""]
+    for result in results:
+        status = "ok" if result.verified else "FAILED"
+        line = f"  {status:<6}  {result.name:<{width}}  Eqs. {_equations(result)}"
+        if result.discrepancy:
+            line += f"  | printed paper: {result.discrepancy}"
+        lines.append(line)
+        shown = result.checks if verbose else result.failed_checks
+        for check in shown:
+            mark = "pass" if check.passed else "FAIL"
+            lines.append(f"            {mark} [{check.kind}] {check.text}: {check.detail}")
+        if verbose:
+            lines += [f"            note: {note}" for note in result.notes]
+    discrepancies = [d for r in results for d in r.discrepancies]
+    if discrepancies:
+        lines += ["", "printed paper against the derivation:"]
+        for d in discrepancies:
+            lines.append(f"  {d.equation}: {d.summary}")
+            lines.append(f"      printed: {d.to_dict()['printed']}")
+            lines.append(f"      derived: {d.to_dict()['derived']}")
+            lines.append(f"      right:   the {d.correct} form; {d.reason}")
+    checks = sum(len(r.checks) for r in results)
+    verified = sum(r.verified for r in results)
+    lines += ["", f"  {verified} of {len(results)} derivations verified ({checks} checks, "
+                  f"{sum(1 for r in results for c in r.checks if c.kind == 'symbolic')} "
+                  f"symbolic), {len(discrepancies)} printed-paper discrepancies, "
+                  f"{wall:.1f} s"]
+    return "\n".join(lines)
+
+
+def run(args) -> int:
+    from ..derivations import derivation_names, latex_document, verify_all
+    for name in args.names:
+        if name not in derivation_names():
+            raise CaseError("verify NAME", name,
+                            "must be one of " + ", ".join(derivation_names()), "command line")
+    start = time.perf_counter()
+    results = verify_all(args.names or None)
+    wall = time.perf_counter() - start
+    if args.latex:
+        with atomic_write(args.latex) as file:
+            file.write(latex_document(results))
+    if args.json:
+        emit_json([r.to_dict() for r in results])
+    else:
+        print(summary_text(results, wall, args.verbose))
+        if args.latex:
+            print(f"  LaTeX written to {args.latex}")
+    return 0 if all(r.verified for r in results) else 1
