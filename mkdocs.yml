@@ -16,12 +16,14 @@ nav:
       - Write a case file: howto/case-files.md
       - Simulate: howto/simulate.md
       - Reproduce the paper: howto/paper.md
+      - Verify the derivations: howto/verify.md
   - API reference:
       - Cases and vehicles: api/case.md
       - Atmosphere: api/atmosphere.md
       - Dynamics: api/dynamics.md
       - Simulation: api/simulation.md
       - Theory: api/theory.md
+      - Derivations: api/derivations.md
       - The paper reproduced: api/paper.md
       - Errors, units and files: api/support.md
 plugins:

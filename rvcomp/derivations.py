@@ -47,7 +47,6 @@ import sympy as sp
 
 from . import dynamics, theory
 from .case import paper_case
-from .units import ureg
 
 __all__ = [
     "Step", "Check", "Discrepancy", "DerivationResult", "DERIVATIONS",
@@ -313,10 +312,10 @@ theta, theta0 = sp.symbols("theta theta_0", positive=True)
 psidot, psiddot, thetadot = sp.symbols("psidot psiddot thetadot", real=True)
 mu, p, pr, xi, omega, nu = sp.symbols("mu p p_r xi omega nu", positive=True)
 c = sp.Symbol("c", positive=True)           # cos θ, 0 < c ≤ 1
-x, X, y, Y, K, eps = sp.symbols("x X y Y K epsilon", positive=True)
-H, u, gamma, rho0, rho1, z = sp.symbols("H u gamma rho_0 rho_1 z", positive=True)
+x, X, y, K, eps = sp.symbols("x X y K epsilon", positive=True)
+H, u, gamma, rho0, rho1 = sp.symbols("H u gamma rho_0 rho_1", positive=True)
 m, I, Ix, x_st, S, d, l, kx = sp.symbols("m I I_x x_st S d l k_x", positive=True)
-C_Na, C_A, C_L, q = sp.symbols("C_N_alpha C_A C_L q", positive=True)
+C_Na, C_A, q = sp.symbols("C_N_alpha C_A q", positive=True)
 C_md = sp.Symbol("C_md", real=True)         # C_mq + C_mα̇, the pitch-damping sum
 b = sp.Symbol("b", positive=True)
 h0, h1, x1 = sp.symbols("h_0 h_1 x_1", positive=True)
@@ -539,12 +538,20 @@ def derive_eq6_first_integral(r: _Record) -> None:
     and ψ̇ = μp/cos θ_0 (symmetric coning, positive precession).
     """
     th, ps = sp.Function("theta")(t), sp.Function("psi")(t)
-    eq3 = sp.diff(ps.diff(t) * sp.sin(th), t) + th.diff(t) * ps.diff(t) * sp.cos(th) \
-        - mu * p * th.diff(t)
+
+    def eq3_left(rate):
+        return sp.diff(rate * sp.sin(th), t) + th.diff(t) * rate * sp.cos(th) \
+            - mu * p * th.diff(t)
+
+    eq3 = eq3_left(ps.diff(t))
     r.step("Eq. 3 without yaw damping (M_ψ̇ = 0): left side = 0", sp.Eq(eq3, 0))
     W = sp.Function("W")
     ode = sp.Eq(W(theta).diff(theta) + W(theta) * sp.cos(theta) / sp.sin(theta) - mu * p, 0)
-    r.step("with W(θ) = ψ̇ sin θ and d/dt = θ̇ d/dθ, Eq. 3 / θ̇ is linear in W", ode)
+    r.step("with W(θ) = ψ̇ sin θ along the motion, d/dt = θ̇ d/dθ: Eq. 3 / θ̇ is linear in W",
+           ode)
+    r.identity("Eq. 3 with ψ̇ = W(θ)/sin θ is θ̇ times that linear equation",
+               eq3_left(W(th) / sp.sin(th)) - th.diff(t) * ode.lhs.subs(theta, th),
+               sp.expand, lambda e: sp.expand(e.doit()))
     solution = r.step("sympy dsolve", sp.dsolve(ode, W(theta)))
     C1 = sp.Symbol("C1")
     wsym = sp.Symbol("W")
@@ -583,7 +590,8 @@ def derive_eq6_first_integral(r: _Record) -> None:
         const = eq6_printed.subs({psidot: rate, theta: theta0})
         eq7 = sp.solve(sp.Eq(eq6_printed, const), psidot)[0] * sp.sin(theta)**2
         r.step(f"{mode} precession: constant of Eq. 6 and ψ̇ sin²θ", (const, eq7))
-        r.identity(f"Eq. 7, {mode} precession: ψ̇ sin²θ = μp[(cos θ_0)^({'-' if mode == 'positive' else '+'}1) − cos θ]",
+        power = "-1" if mode == "positive" else "+1"
+        r.identity(f"Eq. 7, {mode} precession: ψ̇ sin²θ = μp[(cos θ_0)^({power}) − cos θ]",
                    (eq7 - printed7[mode]).subs(sp.sin(theta0)**2, 1 - sp.cos(theta0)**2),
                    sp.expand, sp.cancel)
 
@@ -638,7 +646,8 @@ def derive_eq8_quasi_steady_precession(r: _Record) -> None:
     r.step("divided by sin θ, with μp = 2p_r, ω² = ξ p_r², c = cos θ", sp.Eq(rates["quadratic"], 0))
     r.step("sympy solve: the two roots", (rates["positive"], rates["negative"]))
     for mode in MODES:
-        r.identity(f"the {mode} root is the printed Eq. 8 with the {'upper' if mode == 'positive' else 'lower'} sign",
+        which = "upper" if mode == "positive" else "lower"
+        r.identity(f"the {mode} root is the printed Eq. 8 with the {which} sign",
                    rates[mode] - _eq8_printed(mode), sp.expand)
     # Numerically: the CasADi Eq. 2 has θ̈ = 0 at θ̇ = 0 and ψ̇ from Eq. 8.
     grid_theta = np.radians([5.0, 20.0, 45.0, 60.0, 80.0])
@@ -648,7 +657,7 @@ def derive_eq8_quasi_steady_precession(r: _Record) -> None:
     for mode in MODES:
         rate = _np(rates[mode], pr, xi, c)(pr_value, XI, np.cos(T))
         theta_ddot, _ = _model_accelerations(T, 0.0, rate, XI * pr_value**2, 0.0, 2 * pr_value)
-        r.close(f"CasADi Eq. 2 gives θ̈ = 0 on the {mode} Eq. 8 rate (θ from 5 to 80 deg, ξ to 100)",
+        r.close(f"CasADi Eq. 2 gives θ̈ = 0 on the {mode} Eq. 8 rate (θ 5-80 deg, ξ to 100)",
                 theta_ddot / (XI * pr_value**2 * np.sin(T)), 0.0, atol=1e-13)
         r.close(f"rvcomp.theory.precession_rate_exact is the derived {mode} rate",
                 theory.precession_rate_exact(XI, T, pr_value, mode), rate, rtol=1e-13)
@@ -701,7 +710,8 @@ def derive_eq9_angle_of_attack(r: _Record) -> None:
                derived[mode]["eq7"])
         r.step(f"{mode}: solved for 2 c T_0", derived[mode]["lhs"])
         printed = 1 + c**2 + sign * sp.sqrt(1 + xi * c) * (1 - c**2)
-        r.identity(f"equals the printed right side of Eq. 9, {'upper' if sign > 0 else 'lower'} sign",
+        which = "upper" if sign > 0 else "lower"
+        r.identity(f"equals the printed right side of Eq. 9, {which} sign",
                    derived[mode]["lhs"] - printed, sp.expand)
     # Numerically against the exact dynamics: a slow ramp of ξ through Eqs. 2-3 in CasADi,
     # from the two exoatmospheric motions at θ_0 = 60 deg (Fig. 4's case).
@@ -754,7 +764,8 @@ def derive_eq10_11_small_angle(r: _Record) -> None:
     eig = np.array([_mode_eigenvalues(v_) for v_ in xis])
     r.close("the linearised CasADi model's mode frequencies are Eq. 11's |ψ̇+|, |ψ̇−| (p_r = 1)",
             np.abs(eig.imag).ravel(),
-            np.abs(np.column_stack([eq11["positive"](1.0, xis), eq11["negative"](1.0, xis)])).ravel(),
+            np.abs(np.column_stack([eq11["positive"](1.0, xis),
+                                    eq11["negative"](1.0, xis)])).ravel(),
             rtol=1e-9)
     eq10 = _np((1 + xi)**sp.Rational(-1, 4), xi)
     r.close("rvcomp.theory's small-angle θ and ψ̇± are the derived Eqs. 10-11",
@@ -841,10 +852,12 @@ def derive_eq14_lift(r: _Record) -> None:
     n = _paper_numbers()
     thetas = np.array([1e-3, 3e-3, 1e-2, 3e-2])
     rho_, speed = 2.6e-6, n["u"]
-    omega2 = dynamics.pitch_frequency_squared(rho_, speed, n["C_N_alpha"], n["S"], n["x_st"], n["I"])
-    lift_model = np.array([float(dynamics.lift_coefficient_per_sin(math.cos(v_), n["C_N_alpha"], 0.0))
-                           * dynamics.dynamic_pressure(rho_, speed) * n["S"] * math.sin(v_)
-                           for v_ in thetas]) / n["m"]
+    omega2 = dynamics.pitch_frequency_squared(rho_, speed, n["C_N_alpha"], n["S"], n["x_st"],
+                                              n["I"])
+    lift_model = np.array([
+        float(dynamics.lift_coefficient_per_sin(math.cos(v_), n["C_N_alpha"], 0.0))
+        * dynamics.dynamic_pressure(rho_, speed) * n["S"] * math.sin(v_)
+        for v_ in thetas]) / n["m"]
     eq14_f = _np(xi * pr**2 * l * theta * (1 + coefficient * theta**2), xi, pr, l, theta)
     predicted = eq14_f(omega2 / n["p_r"]**2, n["p_r"], n["I"] / (n["m"] * n["x_st"]), thetas)
     r.close("CasADi lift / m = ξ p_r² l θ (1 − 2θ²/3) to O(θ⁴) (θ = 0.001 to 0.03 rad)",
@@ -865,7 +878,8 @@ def derive_eq15_17_transverse_velocity(r: _Record) -> None:
     dξ = 2x dx turns (1 + ξ)^(−1/4) dξ into 2 sqrt(x) dx (Eq. 17).
     """
     dpsi = sp.Symbol("Delta_psi", real=True)
-    integrand_t = -sp.I * xi * pr**2 * l * theta0 * (1 + xi)**sp.Rational(-1, 4) * sp.exp(sp.I * dpsi)
+    integrand_t = (-sp.I * xi * pr**2 * l * theta0 * (1 + xi)**sp.Rational(-1, 4)
+                   * sp.exp(sp.I * dpsi))
     r.step("Eq. 1 integrand, −(i/m) L e^{iψ}, with Eqs. 10 and 14", integrand_t)
     dt_dxi = H / (u * sp.sin(gamma) * xi)
     integrand_xi = sp.cancel(integrand_t * dt_dxi)
@@ -892,9 +906,11 @@ def derive_eq15_17_transverse_velocity(r: _Record) -> None:
     T_ = K_ / 2
     xi_a = mpmath.mpf("1e-12")
     t_end = T_ * mpmath.log(upper_xi / xi_a)
-    form1 = mpmath.quad(lambda t_: (xi_a * mpmath.exp(t_ / T_)) * (1 + xi_a * mpmath.exp(t_ / T_))**-0.25
-                        * mpmath.expj(dpsi_x(mpmath.sqrt(1 + xi_a * mpmath.exp(t_ / T_)))),
-                        mpmath.linspace(0, t_end, 40)) / T_
+    def in_time(t_):
+        xi_t = xi_a * mpmath.exp(t_ / T_)
+        return xi_t * (1 + xi_t)**-0.25 * mpmath.expj(dpsi_x(mpmath.sqrt(1 + xi_t)))
+
+    form1 = mpmath.quad(in_time, mpmath.linspace(0, t_end, 40)) / T_
     r.close("∫(1+ξ)^(−1/4)e^{iΔψ}dξ = 2∫sqrt(x)e^{iΔψ}dx = (1/T)∫ξ(1+ξ)^(−1/4)e^{iΔψ}dt "
             "(mpmath, K = 1.68, ξ to 8)", [complex(form17), complex(form1)], complex(form15),
             rtol=1e-9, what="forms")
@@ -1001,7 +1017,8 @@ def derive_eq19_20_precession_angle(r: _Record) -> None:
             [float(f19(K_, v_)) for v_ in xs] + [float(f20(K_, v_, eps_)) for v_ in xs],
             rtol=1e-13)
     r.close("mpmath ∫ Eq. 18 = Eqs. 19 and 20 (K = 1.68, ε = 0.001, X to 10)",
-            quad_n + quad_p, [float(f19(K_, v_)) for v_ in xs] + [float(f20(K_, v_, eps_)) for v_ in xs],
+            quad_n + quad_p,
+            [float(f19(K_, v_)) for v_ in xs] + [float(f20(K_, v_, eps_)) for v_ in xs],
             rtol=1e-12)
     # And against the exact motion: ψ(x) − ψ(x_start) along the CasADi slow ramp.
     theta0_ = math.radians(1.0)
@@ -1011,7 +1028,8 @@ def derive_eq19_20_precession_angle(r: _Record) -> None:
         if mode == "negative":
             predicted = [float(formula(ramp["K"], v_)) for v_ in ramp["x"][keep]]
         else:
-            predicted = [float(formula(ramp["K"], v_, ramp["x_start"] - 1)) for v_ in ramp["x"][keep]]
+            predicted = [float(formula(ramp["K"], v_, ramp["x_start"] - 1))
+                         for v_ in ramp["x"][keep]]
         r.close(f"{mode}: the exact precession angle of the CasADi slow ramp follows "
                 f"Eq. {19 if mode == 'negative' else 20}",
                 ramp["psi"][keep] - ramp["psi"][0], predicted, rtol=2e-3)
@@ -1046,15 +1064,19 @@ def derive_eq23_dispersion_velocity(r: _Record) -> None:
                form3 + kx**2 * p * theta0 / x_st, sp.cancel)
     # Numerically: the paper's case.
     n = _paper_numbers()
-    value = float(_np(form2, Ix, p, theta0, m, x_st)(n["I_x"], n["p"], n["theta_0"], n["m"], n["x_st"]))
+    value = float(_np(form2, Ix, p, theta0, m, x_st)(n["I_x"], n["p"], n["theta_0"], n["m"],
+                                                     n["x_st"]))
     r.close("paper's case: Eq. 23 = −2.90 ft/s (as printed, to its 3 digits)", value / FT, -2.90,
             atol=0.005)
     r.close("rvcomp.theory.dispersion_velocity_eq23 gives the same", value,
             theory.dispersion_velocity_eq23(n["I_x"], n["p"], n["theta_0"], n["m"], n["x_st"]),
             rtol=1e-12)
-    k1, k2 = float(_np(form1, l, pr, theta0)(n["I"] / (n["m"] * n["x_st"]), n["p_r"], n["theta_0"])), \
-        float(_np(form3, kx, p, theta0, x_st)(math.sqrt(n["I_x"] / n["m"]), n["p"], n["theta_0"], n["x_st"]))
-    r.close("the three forms agree numerically", [k1, k2], value, rtol=1e-12, what="forms")
+    first = float(_np(form1, l, pr, theta0)(n["I"] / (n["m"] * n["x_st"]), n["p_r"],
+                                            n["theta_0"]))
+    third = float(_np(form3, kx, p, theta0, x_st)(math.sqrt(n["I_x"] / n["m"]), n["p"],
+                                                  n["theta_0"], n["x_st"]))
+    r.close("the three forms agree numerically", [first, third], value, rtol=1e-12,
+            what="forms")
     # Ḡ itself, from an independent mpmath quadrature of Eq. 22 (values at v'' = 0).
     g_bar, spread = _average_g(1.68)
     r.close(f"mpmath: the Appendix A average of Re G at K = 1.68 is the paper's −2.0 "
@@ -1107,7 +1129,8 @@ def derive_eq24_26_lift_curve(r: _Record) -> None:
     r.close("CasADi lift / (C_Nα q S sin θ) is the Eq. 24 factor",
             [float(dynamics.lift_coefficient_per_sin(math.cos(v_), n["C_N_alpha"], n["C_A"]))
              / n["C_N_alpha"] for v_ in (0.1, 0.35, 0.7)],
-            [float(_np(factor24, theta, C_A, C_Na)(v_, n["C_A"], n["C_N_alpha"])) for v_ in (0.1, 0.35, 0.7)],
+            [float(_np(factor24, theta, C_A, C_Na)(v_, n["C_A"], n["C_N_alpha"]))
+             for v_ in (0.1, 0.35, 0.7)],
             rtol=1e-14)
     # Ḡ with the Eq. 25 factor in the integrand, by mpmath: the paper's −1.78 and −2.59 ft/s.
     amplitude = sp.sqrt(1 + y) * factor25.subs(x, 1 + y).subs(
@@ -1158,7 +1181,8 @@ def derive_appendix_a_real_part(r: _Record) -> None:
     f_a1 = _mp(-sp.I * K * sp.sqrt(x) * sp.exp(sp.I * exponentA1), K, x)
     f_a3 = _mp(K * sp.sqrt(1 + y) * sp.sin(_psi_y()), K, y)
     uppers = [0.5, 1.5, 3.0, 6.0]
-    a1 = [complex(mpmath.quad(lambda s: f_a1(K_, s), mpmath.linspace(1, 1 + v_, 8))) for v_ in uppers]
+    a1 = [complex(mpmath.quad(lambda s: f_a1(K_, s), mpmath.linspace(1, 1 + v_, 8)))
+          for v_ in uppers]
     a3 = [float(mpmath.quad(lambda s: f_a3(K_, s), mpmath.linspace(0, v_, 8))) for v_ in uppers]
     r.close("mpmath: Re of the A1 integral = the A3 integral (K = 1.68, Y to 6)",
             [v_.real for v_ in a1], a3, rtol=1e-12)
@@ -1185,7 +1209,8 @@ def derive_appendix_a_inflection_points(r: _Record) -> None:
                v2 - sp.diff(f, y) * sp.cos(psi_) * (sp.sin(psi_) / sp.cos(psi_) - tan_a5),
                sp.expand, sp.cancel)
     r.step("ψ'(y)", sp.factor(sp.diff(psi_, y)))
-    r.identity("A6: −f ψ'/f' = 2K(1 + y)²/(2 + y)", tan_a5 - 2 * K * (1 + y)**2 / (2 + y), sp.cancel)
+    r.identity("A6: −f ψ'/f' = 2K(1 + y)²/(2 + y)", tan_a5 - 2 * K * (1 + y)**2 / (2 + y),
+               sp.cancel)
     n_, mu_n = sp.Symbol("n", integer=True, positive=True), sp.Symbol("mu_n", positive=True)
     # tan has period π, so one n stands for all; sympy 1.14 evaluates tan((2n − 1)π/2 + μ)
     # wrongly to tan(μ) for a symbolic integer n, hence concrete n here.
@@ -1304,7 +1329,8 @@ def derive_appendix_a_large_k(r: _Record) -> None:
                -boundary_v.subs(y, 0) + 2 + sp.I * boundary_w.subs(y, 0))
     r.identity("the remainders' amplitude K d/dy(f/ψ') = −d/dy[(2 + y)/sqrt(1 + y)] does not "
                "grow with K while cos ψ, sin ψ oscillate at rate ~K: R, R_w are O(1/K)",
-               sp.cancel(K * sp.diff(f / sp.diff(psi_, y), y)) + sp.diff((2 + y) / sp.sqrt(1 + y), y),
+               sp.cancel(K * sp.diff(f / sp.diff(psi_, y), y))
+               + sp.diff((2 + y) / sp.sqrt(1 + y), y),
                sp.cancel)
     # Numerically (mpmath): v at its first inflection point and w at its first one, growing K.
     ks = [2.0, 5.0, 10.0, 20.0, 50.0, 100.0]
@@ -1316,7 +1342,8 @@ def derive_appendix_a_large_k(r: _Record) -> None:
     r.condition("w at its first inflection point → 0 monotonically (K = 2 … 100)",
                 all(abs(a) > abs(b) for a, b in zip(w_first, w_first[1:])),
                 "w = " + ", ".join(f"{v_:.4f}" for v_ in w_first))
-    scaled = [k_ * abs(v_ + 2) for k_, v_ in zip(ks, v_first)] + [k_ * abs(w_) for k_, w_ in zip(ks, w_first)]
+    scaled = ([k_ * abs(v_ + 2) for k_, v_ in zip(ks, v_first)]
+              + [k_ * abs(w_) for k_, w_ in zip(ks, w_first)])
     r.condition("both deviations fall as 1/K (K·deviation bounded, between 0.5 and 3)",
                 all(0.5 < s_ < 3.0 for s_ in scaled[2:6] + scaled[8:]),
                 "K·|v + 2| = " + ", ".join(f"{s_:.3f}" for s_ in scaled[:6])
@@ -1343,8 +1370,10 @@ def derive_appendix_b_change_of_variable(r: _Record) -> None:
     f_b6 = _mp(b6.subs(dpsi, _psi_y()), K, b, y)
     uppers = [1.0, 3.0, 6.0]
     r.close("mpmath: B5 and B6 integrals agree (K = 1.68, b = 0.05)",
-            [complex(mpmath.quad(lambda s: f_b6(K_, b_, s), mpmath.linspace(0, v_, 8))) for v_ in uppers],
-            [complex(mpmath.quad(lambda s: f_b5(K_, b_, s), mpmath.linspace(1, 1 + v_, 8))) for v_ in uppers],
+            [complex(mpmath.quad(lambda s: f_b6(K_, b_, s), mpmath.linspace(0, v_, 8)))
+             for v_ in uppers],
+            [complex(mpmath.quad(lambda s: f_b5(K_, b_, s), mpmath.linspace(1, 1 + v_, 8)))
+             for v_ in uppers],
             rtol=1e-12)
 
 
@@ -1372,20 +1401,25 @@ def derive_appendix_b_damping(r: _Record) -> None:
     imag_part = sp.expand((body - real_part) / sp.I)
     r.step("ζ̈ + (ν − iμp)ζ̇ + ω²ζ, ζ = θ e^{iψ}, divided by e^{iψ}: real and imaginary parts",
            (real_part, imag_part))
-    small2 = sp.series((sp.diff(th_f, t, 2) + mu * p * ps_f.diff(t) * sp.sin(th_f)
-                        - ps_f.diff(t)**2 * sp.sin(th_f) * sp.cos(th_f) + omega**2 * sp.sin(th_f)
-                        + nu * th_f.diff(t)).subs(th_f, eps * th_f).doit(), eps, 0, 2).removeO().subs(eps, 1)
+    def first_order(expr):
+        # θ → εθ, to first order in ε, then ε = 1.
+        scaled = expr.subs(th_f, eps * th_f).doit()
+        return sp.series(scaled, eps, 0, 2).removeO().subs(eps, 1)
+
+    small2 = first_order(sp.diff(th_f, t, 2) + mu * p * ps_f.diff(t) * sp.sin(th_f)
+                         - ps_f.diff(t)**2 * sp.sin(th_f) * sp.cos(th_f)
+                         + omega**2 * sp.sin(th_f) + nu * th_f.diff(t))
     r.identity("real part = Eq. 2 with Eq. 5 and M_θ̇/I = −ν, to first order in θ",
                real_part - small2, sp.expand)
-    small3 = sp.series((sp.diff(ps_f.diff(t) * sp.sin(th_f), t) + th_f.diff(t) * ps_f.diff(t) * sp.cos(th_f)
-                        - mu * p * th_f.diff(t) + nu * ps_f.diff(t) * sp.sin(th_f)).subs(th_f, eps * th_f).doit(),
-                       eps, 0, 2).removeO().subs(eps, 1)
+    small3 = first_order(sp.diff(ps_f.diff(t) * sp.sin(th_f), t)
+                         + th_f.diff(t) * ps_f.diff(t) * sp.cos(th_f) - mu * p * th_f.diff(t)
+                         + nu * ps_f.diff(t) * sp.sin(th_f))
     r.identity("imaginary part = Eq. 3 with M_ψ̇/I = −ν, to first order in θ",
                imag_part - small3, sp.expand)
     # The amplitude equation on a quasi-steady mode, in x.
     dlnth = sp.Symbol("dlntheta_dt")
     amplitude_eq = imag_part.subs(th_f.diff(t), dlnth * th_f).subs(
-        ps_f.diff(t, 2), sp.Symbol("psiddot")).subs(ps_f.diff(t), psidot)
+        ps_f.diff(t, 2), psiddot).subs(ps_f.diff(t), psidot)
     rate_of_log = sp.solve(amplitude_eq, dlnth)[0]
     r.step("d ln θ/dt from the imaginary part", rate_of_log)
     xdot = sp.Symbol("xdot")
@@ -1393,7 +1427,7 @@ def derive_appendix_b_damping(r: _Record) -> None:
     for mode in MODES:
         sign = SIGN[mode]
         rate11 = pr * (1 + sign * x)
-        per_mode = sp.cancel(rate_of_log.subs({sp.Symbol("psiddot"): sp.diff(rate11, x) * xdot,
+        per_mode = sp.cancel(rate_of_log.subs({psiddot: sp.diff(rate11, x) * xdot,
                                                psidot: rate11, mu: 2 * pr / p}))
         undamped = sp.cancel(per_mode.subs(nu, 0) / xdot)
         damping = sp.cancel(per_mode - per_mode.subs(nu, 0))
@@ -1428,7 +1462,8 @@ def derive_appendix_b_damping(r: _Record) -> None:
                (exponents["negative"] + exponents["positive"]) / 2 + b_printed * (x**2 - 1),
                sp.expand)
     r.identity("B3's two sides agree only with the exponent −1/4: (1 + ξ)^(−1/4) = x^(−1/2)",
-               ((1 + xi)**sp.Rational(-1, 4)).subs(xi, x**2 - 1) - x**sp.Rational(-1, 2), sp.powsimp)
+               ((1 + xi)**sp.Rational(-1, 4)).subs(xi, x**2 - 1) - x**sp.Rational(-1, 2),
+               sp.powsimp)
     # b for the paper's case with C_mq + C_mα̇ = −5 and H = 20 kft.
     n = _paper_numbers()
     b_value = float(_np(b_printed, pr, I, H, u, m, x_st, gamma, d, C_md, C_Na)(
@@ -1447,7 +1482,8 @@ def derive_appendix_b_damping(r: _Record) -> None:
     eig = np.array([_mode_eigenvalues(v_, nu_small) for v_ in xis])
     xs_ = np.sqrt(1 + xis)
     r.close("linearised CasADi modes decay at −(ν/2)(1 ± 1/x)", eig.real.ravel(),
-            np.column_stack([-(nu_small / 2) * (1 + 1 / xs_), -(nu_small / 2) * (1 - 1 / xs_)]).ravel(),
+            np.column_stack([-(nu_small / 2) * (1 + 1 / xs_),
+                             -(nu_small / 2) * (1 - 1 / xs_)]).ravel(),
             rtol=1e-6)
     b_ramp = 0.02
     theta0_ = math.radians(1.0)
@@ -1572,7 +1608,8 @@ def derive_eq27_31_cross_range(r: _Record) -> None:
     # rounding of both printed columns (h_1 to 1 kft, CR/θ_0 to 3 digits).
     table_h1 = np.array([264.0, 255.0, 245.0, 234.0, 221.0]) * 1e3 * FT
     table_cr = np.array([56.9, 110.0, 212.0, 403.0, 763.0])
-    prefactor = _np(sp.expand(cr31).coeff(h0) / theta0, I, K, m, H, x_st)(n["I"], ks, n["m"], n["H"], n["x_st"])
+    prefactor = _np(sp.expand(cr31).coeff(h0) / theta0, I, K, m, H, x_st)(
+        n["I"], ks, n["m"], n["H"], n["x_st"])
     rounding = prefactor * 0.5e3 + np.array([0.05, 0.5, 0.5, 0.5, 0.5])    # ft/rad
     r.close("Table 1: CR/θ_0 = (I K/(m H x_st)) h_1 from the tabulated h_1 (H = 20 kft)",
             prefactor * table_h1 / FT, table_cr, atol=rounding, what="rows")
