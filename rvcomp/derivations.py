@@ -421,6 +421,13 @@ def _slow_ramp(theta0_: float, mode: str, damping_b: float = 0.0) -> dict:
             "x_start": math.sqrt(1 + _RAMP_START_XI)}
 
 
+def _dot_notation(expr):
+    """θ(t), ψ(t) and their time derivatives written as θ, θ̇, θ̈, ψ̇, ψ̈ (for display)."""
+    th_f, ps_f = sp.Function("theta")(t), sp.Function("psi")(t)
+    return expr.subs({th_f.diff(t, 2): sp.Symbol("thetaddot"), ps_f.diff(t, 2): psiddot}).subs(
+        {th_f.diff(t): thetadot, ps_f.diff(t): psidot}).subs({th_f: theta, ps_f: sp.Symbol("psi")})
+
+
 def _split_logs(expr):
     """Expand every logarithm after factoring its argument: ln(1 + y/2) → ln(y + 2) − ln 2."""
     return sp.expand(expr.replace(sp.log, lambda arg: sp.expand_log(sp.log(sp.factor(arg)),
@@ -544,7 +551,7 @@ def derive_eq6_first_integral(r: _Record) -> None:
             - mu * p * th.diff(t)
 
     eq3 = eq3_left(ps.diff(t))
-    r.step("Eq. 3 without yaw damping (M_ψ̇ = 0): left side = 0", sp.Eq(eq3, 0))
+    r.step("Eq. 3 without yaw damping (M_ψ̇ = 0): left side = 0", sp.Eq(_dot_notation(eq3), 0))
     W = sp.Function("W")
     ode = sp.Eq(W(theta).diff(theta) + W(theta) * sp.cos(theta) / sp.sin(theta) - mu * p, 0)
     r.step("with W(θ) = ψ̇ sin θ along the motion, d/dt = θ̇ d/dθ: Eq. 3 / θ̇ is linear in W",
@@ -1400,7 +1407,7 @@ def derive_appendix_b_damping(r: _Record) -> None:
     real_part = body.subs(sp.I, 0)
     imag_part = sp.expand((body - real_part) / sp.I)
     r.step("ζ̈ + (ν − iμp)ζ̇ + ω²ζ, ζ = θ e^{iψ}, divided by e^{iψ}: real and imaginary parts",
-           (real_part, imag_part))
+           (_dot_notation(real_part), _dot_notation(imag_part)))
     def first_order(expr):
         # θ → εθ, to first order in ε, then ε = 1.
         scaled = expr.subs(th_f, eps * th_f).doit()
@@ -1699,6 +1706,15 @@ def _mathify(text: str) -> str:
     return "".join(out)
 
 
+def _is_symbol_before(text: str, i: int) -> bool:
+    """Whether ``text[:i]`` ends in a one- or two-letter symbol (x_st, θ_0, C_A), not a word."""
+    j = i
+    while j > 0 and (text[j - 1].isalnum() or text[j - 1] in _COMBINING):
+        j -= 1
+    word = "".join(ch for ch in text[j:i] if ch not in _COMBINING)
+    return 1 <= len(word) <= 2
+
+
 def latex_text(text: str) -> str:
     """Plain text with the unicode mathematics of the step descriptions, as ASCII LaTeX.
 
@@ -1710,7 +1726,7 @@ def latex_text(text: str) -> str:
     i = 0
     while i < len(text):
         ch = text[i]
-        if ch in "_^" and i + 1 < len(text):
+        if ch in "_^" and i + 1 < len(text) and (ch == "^" or _is_symbol_before(text, i)):
             if ch == "^" and text[i + 1] == "(":
                 depth, j = 0, i + 1
                 while j < len(text):
@@ -1721,9 +1737,9 @@ def latex_text(text: str) -> str:
                 segments.append((True, "^{" + _mathify(text[i + 2:j]) + "}"))
                 i = j + 1
                 continue
-            run = re.match(r"[A-Za-z0-9]+", text[i + 1:])
+            run = re.match("[A-Za-z0-9α-ω]{1,3}(?![A-Za-z0-9_\u0304\u0307\u0308])", text[i + 1:])
             if run:
-                segments.append((True, f"{ch}{{{run.group(0)}}}"))
+                segments.append((True, f"{ch}{{{_mathify(run.group(0)).strip()}}}"))
                 i += 1 + len(run.group(0))
                 continue
             latex, j = _math_char(text, i + 1)
@@ -1758,7 +1774,8 @@ def _latex_math(obj) -> str:
     if isinstance(obj, str):
         return r"\text{" + latex_text(obj) + "}"
     if isinstance(obj, (tuple, list)):
-        return r",\quad ".join(_latex_math(o) for o in obj)
+        return (r"\begin{gathered} " + r" \\ ".join(_latex_math(o) for o in obj)
+                + r" \end{gathered}")
     return sp.latex(obj)
 
 
@@ -1769,8 +1786,10 @@ def latex_document(results) -> str:
         r"\usepackage{amsmath,amssymb}",
         r"\usepackage[margin=2cm]{geometry}",
         r"\allowdisplaybreaks",
+        r"\sloppy",
         r"\title{rvcomp: symbolic verification of Platus, ``Re-entry Vehicle Dispersion from "
         r"Entry Angular Misalignment''}",
+        r"\author{rvcomp verify}",
         r"\date{}",
         r"\begin{document}",
         r"\maketitle",

@@ -2,6 +2,8 @@
 
 import json
 import math
+import shutil
+import subprocess
 
 import numpy as np
 import pytest
@@ -214,3 +216,13 @@ def test_latex_document(results):
 ])
 def test_latex_text(plain, latex):
     assert D.latex_text(plain) == latex
+
+
+@pytest.mark.skipif(shutil.which("pdflatex") is None, reason="needs a TeX installation")
+def test_latex_document_compiles(results, tmp_path):
+    tex = tmp_path / "derivations.tex"
+    tex.write_text(D.latex_document(list(results.values())))
+    proc = subprocess.run(["pdflatex", "-interaction=nonstopmode", "-halt-on-error", tex.name],
+                          cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stdout[-2000:]
+    assert (tmp_path / "derivations.pdf").stat().st_size > 50_000
