@@ -12,6 +12,7 @@ EXAMPLES = """\
 examples:
   rvcomp verify                          # one line per derivation, then the misprints found
   rvcomp verify -v                       # every check with its residual or error
+  rvcomp verify --list                   # the derivations and their equations
   rvcomp verify eq18_precession_slope    # only the derivations named
   rvcomp verify --json                   # [{name, equations, verified, discrepancy, ...}]
   rvcomp verify --latex derivations.tex  # the derivation steps as a LaTeX document
@@ -21,7 +22,7 @@ exit status: 0 when every derivation is verified, 1 when any check fails.
 
 
 def register(subparsers) -> None:
-    from ..derivations import derivation_names
+    # sympy is imported only when the command runs, so that every other command starts fast.
     parser = subparsers.add_parser(
         "verify", help="re-derive the paper's equations with sympy and check each step",
         description=(
@@ -29,8 +30,8 @@ def register(subparsers) -> None:
             "Appendices A and B) and check each result symbolically and numerically "
             "against the CasADi model, an independent mpmath quadrature of the dispersion "
             "integral, the exact simulation and the paper's stated numbers. Where the printed "
-            "paper differs from the derivation, says so and which form is right.\n\n"
-            "derivations: " + ", ".join(derivation_names())),
+            "paper differs from the derivation, says so and which form is right. "
+            "'rvcomp verify --list' names the derivations."),
         epilog=EXAMPLES, formatter_class=HelpFormatter)
     parser.add_argument("names", nargs="*", metavar="NAME",
                         help="run only these derivations (default: all)")
@@ -40,6 +41,8 @@ def register(subparsers) -> None:
     parser.add_argument("--latex", metavar="FILE.tex",
                         help="write the derivation steps, checks and discrepancies as a LaTeX "
                              "document")
+    parser.add_argument("--list", action="store_true",
+                        help="list the derivations and the equations each covers, and exit")
     parser.add_argument("-v", "--verbose", action="store_true",
                         help="list every check with its residual or error, and the notes")
     parser.set_defaults(func=run)
@@ -83,7 +86,12 @@ def summary_text(results, wall: float, verbose: bool = False) -> str:
 
 
 def run(args) -> int:
-    from ..derivations import derivation_names, latex_document, verify_all
+    from ..derivations import DERIVATIONS, derivation_names, latex_document, verify_all
+    if args.list:
+        width = max(len(name) for name in DERIVATIONS)
+        for name, func in DERIVATIONS.items():
+            print(f"{name:<{width}}  {', '.join(func.equations)}")
+        return 0
     for name in args.names:
         if name not in derivation_names():
             raise CaseError("verify NAME", name,

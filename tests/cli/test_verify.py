@@ -79,3 +79,17 @@ def test_verify_help_has_examples(capsys):
     assert info.value.code == 0
     out = capsys.readouterr().out
     assert "rvcomp verify --latex" in out and "exit status" in out
+
+
+def test_verify_list(capsys):
+    assert main(["verify", "--list"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [ln.split()[0] for ln in lines] == list(derivations.derivation_names())
+    assert "Eq. 28" in [ln for ln in lines if ln.startswith("eq27_31_cross_range")][0]
+
+
+def test_building_the_parser_does_not_import_sympy():
+    code = ("import sys; from rvcomp.cli import build_parser; build_parser(); "
+            "print('rvcomp.derivations' in sys.modules)")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.stdout.strip() == "False"
