@@ -993,6 +993,7 @@ class MonteCarloStudy:
     aim_inverse: tuple
     fixed_correction: tuple
     iterations: int = 2
+    impact_altitude: float = 0.0
 
     @property
     def label(self) -> str:
@@ -1000,7 +1001,7 @@ class MonteCarloStudy:
 
     def fingerprint(self) -> str:
         return (f"monte-carlo:{self.case!r}:{self.earth!r}:{self.settings!r}:"
-                f"{self.iterations}")
+                f"{self.iterations}:{self.target!r}:{self.impact_altitude!r}")
 
     def _impacts(self, params: np.ndarray, threads: int, labels) -> np.ndarray:
         """Impact points (2, N) of parameter columns (n_p, N) in one mapped call."""
@@ -1049,11 +1050,14 @@ class MonteCarloStudy:
 
         labels = list(inputs.index)
         records = inputs.to_dict("records")
-        true = np.column_stack([trajectory.trajectory_parameters(apply_values(self.case, r),
-                                                                 self.earth) for r in records])
-        known_rows = [{k: v for k, v in r.items() if k in KNOWN_MISALIGNMENT} for r in records]
-        known = np.column_stack([trajectory.trajectory_parameters(
-            apply_values(self.case, r), self.earth) for r in known_rows])
+        def parameters(rows):
+            return np.column_stack([trajectory.trajectory_parameters(
+                apply_values(self.case, r), self.earth, impact_altitude=self.impact_altitude)
+                for r in rows])
+
+        true = parameters(records)
+        known = parameters([{k: v for k, v in r.items() if k in KNOWN_MISALIGNMENT}
+                            for r in records])
         delta, known_misses = self.compensate(known, threads, labels)
         rows = _correction_rows()
         same = np.array_equal(known, true)
@@ -1088,25 +1092,37 @@ def monte_carlo_study(case: Case, *, earth=None, settings=None, iterations: int 
     Parameters
     ----------
     case : Case
-        The nominal case (its θ_0 and plane give the fixed compensation).
+        The nominal case (its θ_0 and plane give the fixed compensation). Its
+        ``[targeting]`` section, if any, gives the Earth model, the impact
+        altitude and the target; without a target, the target is where the
+        nominal entry lands with θ_0 = 0 (the point it was aimed at).
     earth : rvcomp.trajectory.Earth, optional
-        Default: the case's ``[targeting]`` Earth if it has one, else flat.
+        Overrides the section's Earth.
     settings : rvcomp.trajectory.IntegratorSettings, optional
         Default :func:`monte_carlo_integrator`.
     iterations : int
         Chord-Newton steps of the compensation.
+
+    Raises
+    ------
+    SolverError
+        If the target cannot be computed or the chord steps do not bring the
+        nominal vehicle within a millimetre of it.
     """
     from . import trajectory
 
-    earth = earth if earth is not None else _case_earth(case)
+    targeting = _case_targeting(case)
+    earth = earth if earth is not None else targeting.earth
     settings = settings if settings is not None else monte_carlo_integrator()
     if not (isinstance(iterations, int) and iterations >= 1):
-        raise CaseError("iterations", iterations, "must be a positive integer")
+        raise CaseError("--iterations", iterations, "must be a positive integer")
     kind = dynamics.atmosphere_kind(case.atmosphere)
-    nominal = trajectory.nominal_parameters(trajectory.trajectory_parameters(case, earth))
+    entry = trajectory.trajectory_parameters(case, earth,
+                                             impact_altitude=targeting.impact_altitude)
     aim = _aim_jacobian_function(earth.model, kind, settings)
     try:
-        point, jacobian = (np.asarray(v, dtype=float) for v in aim(nominal, np.zeros(2)))
+        point, jacobian = (np.asarray(v, dtype=float)
+                           for v in aim(trajectory.nominal_parameters(entry), np.zeros(2)))
     except RuntimeError as exc:
         from .solvers import cvodes_error
         raise cvodes_error(aim, exc, f"Monte Carlo target of {case.name}") from None
@@ -1114,11 +1130,24 @@ def monte_carlo_study(case: Case, *, earth=None, settings=None, iterations: int 
         raise SolverError("cvodes", f"Monte Carlo target of {case.name}",
                           "the impact does not depend on the entry angles",
                           "check the entry state")
-    study = MonteCarloStudy(case, earth, settings, tuple(point.ravel()),
-                            tuple(map(tuple, np.linalg.inv(jacobian))), (0.0, 0.0), iterations)
-    nominal_case = trajectory.trajectory_parameters(case, earth)[:, None]
-    delta, misses = study.compensate(nominal_case, threads, ["nominal"])
+    target = point.ravel() if targeting.target is None else np.asarray(targeting.target, float)
+    study = MonteCarloStudy(case, earth, settings, tuple(target),
+                            tuple(map(tuple, np.linalg.inv(jacobian))), (0.0, 0.0), iterations,
+                            targeting.impact_altitude)
+    delta, misses = study.compensate(entry[:, None], threads, ["nominal"])
+    residual = float(np.hypot(*misses[-1][:, 0]))
+    if not residual < 1e-3:
+        raise SolverError("chord-newton", f"fixed compensation of {case.name}",
+                          f"residual miss {residual:.3g} m after {iterations} steps",
+                          "raise --iterations, or bring the target nearer the nominal impact")
     return replace(study, fixed_correction=tuple(delta[:, 0]))
+
+
+def _case_targeting(case: Case):
+    from . import targeting
+
+    settings = case.sections.get("targeting")
+    return settings if settings is not None else targeting.TargetingSettings()
 
 
 def monte_carlo_integrator():
@@ -1132,14 +1161,6 @@ def monte_carlo_integrator():
     from . import trajectory
 
     return trajectory.IntegratorSettings(method="adams", rtol=1e-7, atol=1e-7)
-
-
-def _case_earth(case: Case):
-    from . import trajectory
-
-    targeting = case.sections.get("targeting")
-    earth = getattr(targeting, "earth", None)
-    return earth if isinstance(earth, trajectory.Earth) else trajectory.Earth()
 
 
 def monte_carlo(case: Case, samples: int | None = None, seed: int | None = None, *,

@@ -317,11 +317,13 @@ def test_covariance_ellipse_against_explicit_sums_and_coverage():
 
 # --- Monte Carlo to impact ----------------------------------------------------------------
 
-trajectory = pytest.importorskip("rvcomp.trajectory")
+@pytest.fixture(scope="module")
+def trajectory():
+    return pytest.importorskip("rvcomp.trajectory")
 
 
 @pytest.fixture(scope="module")
-def monte_carlo_result(uncertain_case):
+def monte_carlo_result(uncertain_case, trajectory):
     return studies.monte_carlo(uncertain_case, 16, 7, progress=False)
 
 
@@ -347,7 +349,8 @@ def test_monte_carlo_statistics_match_the_table(monte_carlo_result):
     assert summary["max_aim_residual_m"] < 1e-3
 
 
-def test_monte_carlo_misses_against_independent_impacts(monte_carlo_result, uncertain_case):
+def test_monte_carlo_misses_against_independent_impacts(monte_carlo_result, uncertain_case,
+                                                       trajectory):
     r = monte_carlo_result
     settings = r.study.settings
     nominal = uncertain_case.with_entry(angle_of_attack=0.0)
@@ -371,7 +374,7 @@ def test_monte_carlo_misses_against_independent_impacts(monte_carlo_result, unce
     assert np.hypot(*hit) > 1.0
 
 
-def test_fixed_compensation_is_the_nominal_vehicles(uncertain_case):
+def test_fixed_compensation_is_the_nominal_vehicles(uncertain_case, trajectory):
     u = studies.parse_uncertainty_section({"angle_of_attack": {"dist": "uniform",
                                                                "low": "19.9 deg",
                                                                "high": "20.1 deg"}})
@@ -395,3 +398,18 @@ def test_monte_carlo_on_dask_is_identical(uncertain_case, monte_carlo_result):
         remote = studies.monte_carlo(uncertain_case, 16, 7, client=client, chunk_size=4,
                                      progress=False)
     pd.testing.assert_frame_equal(remote.table, monte_carlo_result.table, check_exact=True)
+
+
+def test_deterministic_compensation_is_the_targeting_nlp_solution(paper_case):
+    targeting = pytest.importorskip("rvcomp.targeting")
+    theta0, plane = math.radians(4.0), 1.0
+    nlp = targeting.compensate(paper_case.with_entry(angle_of_attack=theta0,
+                                                     misalignment_orientation=plane))
+    study = studies.monte_carlo_study(paper_case)
+    row = study(pd.DataFrame({"entry.angle_of_attack": [theta0],
+                              "entry.misalignment_orientation": [plane]})).iloc[0]
+    # Same aim equations; the two integrators (rtol 1e-7 here, 1e-10 in the NLP) differ by
+    # about a millimetre on the ground, 3e-9 rad in γ.
+    assert row["correction_flight_path_angle_rad"] == pytest.approx(
+        nlp.correction["flight_path_angle"], abs=1e-8)
+    assert row["correction_heading_rad"] == pytest.approx(nlp.correction["heading"], abs=1e-8)
