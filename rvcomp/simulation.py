@@ -90,7 +90,7 @@ class SimulationResult:
     scale_height : float
         H [m] fitted to the atmosphere over ``deflection_band``.
     deflection_band : tuple of float
-        [h_1, h_0] [m]: from the first quarter-cycle altitude to entry.
+        (h_1, h_0) [m]: from the first quarter-cycle altitude to entry.
     eq6_constant : ndarray
         ψ̇ sin²θ + μ p cos θ [rad/s] along the solution (Eq. 6).
     wall_time : float

@@ -318,13 +318,45 @@ def angle_of_attack_small_angle(xi, theta0):
     return np.asarray(theta0, dtype=float) * (1.0 + np.asarray(xi, dtype=float))**-0.25
 
 
-def angle_of_attack_damped(x, theta0, damping_b):
-    """Angle-of-attack convergence with damping (Eq. B3) [rad].
+def damping_exponent(x, damping_b, mode: str = "negative", form: str = "derived"):
+    """The exponent of the damping factor of θ/θ_0 (Eq. B3) [-].
 
-    θ = θ_0 x^(-1/2) exp[−b (x² − 1)], x = sqrt(1 + ξ), b from Eq. B4.
+    ``form="derived"`` (the default) is what Eqs. 2-3 with the damping of
+    Eqs. B1-B2 give on the quasi-steady modes (see
+    :func:`rvcomp.derivations.derive_appendix_b_damping`): the amplitude decays
+    at (ν/2)(1 ∓ 1/x), which integrates with Eq. 13 to −b(x − 1)² for negative
+    precession and −b(x − 1)(x + 3) for positive precession. ``form="printed"``
+    is the paper's −b(x² − 1) = −bξ, the mean of the two (the spin-free rate
+    ν/2). b is Eq. B4's either way.
+
+    Parameters
+    ----------
+    x : array_like
+        x = sqrt(1 + ξ) [-].
+    damping_b : float
+        b of Eq. B4 [-].
+    mode : {"negative", "positive"}
+    form : {"derived", "printed"}
     """
     x = np.asarray(x, dtype=float)
-    return np.asarray(theta0) * x**-0.5 * np.exp(-np.asarray(damping_b) * (x * x - 1.0))
+    b = float(damping_b)
+    if form == "printed":
+        return -b * (x * x - 1.0)
+    if form != "derived":
+        raise ValueError(f"form must be 'derived' or 'printed', got {form!r}")
+    if _mode_sign(mode) < 0:
+        return -b * (x - 1.0)**2
+    return -b * (x - 1.0) * (x + 3.0)
+
+
+def angle_of_attack_damped(x, theta0, damping_b, mode: str = "negative", form: str = "derived"):
+    """Angle-of-attack convergence with damping (Eq. B3) [rad].
+
+    θ = θ_0 x^(-1/2) exp(E) with E from :func:`damping_exponent`; the
+    printed B3 has (1 + ξ)^(−1/2) where x^(-1/2) = (1 + ξ)^(−1/4) is right.
+    """
+    x = np.asarray(x, dtype=float)
+    return np.asarray(theta0) * x**-0.5 * np.exp(damping_exponent(x, damping_b, mode, form))
 
 
 # --- precession angle (Eqs. 18-20) --------------------------------------------------------
@@ -463,10 +495,9 @@ def _lift_curve_factor_log_derivative(x, theta0, axial_over_normal):
     return np.sin(arg) * 0.5 * arg / x / (np.cos(arg) - a)
 
 
-def damping_factor(x, damping_b=0.0):
-    """exp[−b (x² − 1)] [-], the damping factor of the integrand (Eqs. B3, B5)."""
-    x = np.asarray(x)
-    return np.exp(-float(damping_b) * (x * x - 1.0))
+def damping_factor(x, damping_b=0.0, mode: str = "negative", form: str = "derived"):
+    """exp(E) [-], the damping factor of the integrand (Eqs. B3, B5); E from :func:`damping_exponent`."""
+    return np.exp(damping_exponent(x, damping_b, mode, form))
 
 
 #: Gauss-Legendre rule used on every panel of the dispersion integral.
@@ -503,14 +534,21 @@ class _Integrand:
     def amplitude(self, x):
         """q(x) = K sqrt(x) F(x): G' = −i q e^{iΔψ}."""
         return (self.k * np.sqrt(x) * lift_curve_factor(x, self.theta0, self.a)
-                * np.exp(-self.b * (x * x - 1.0)))
+                * np.exp(self._damping(x)))
+
+    def _damping(self, x):
+        # The derived factor of damping_exponent, written for complex x (contour paths).
+        if self.sign < 0:
+            return -self.b * (x - 1.0)**2
+        return -self.b * (x - 1.0) * (x + 3.0)
 
     def __call__(self, x, xm1=None):
         return -1j * self.amplitude(x) * np.exp(1j * self.phase(x, xm1))
 
     def amplitude_log_derivative(self, x):
+        damping_slope = -2.0 * self.b * (x - 1.0) if self.sign < 0 else -2.0 * self.b * (x + 1.0)
         return (0.5 / x + _lift_curve_factor_log_derivative(x, self.theta0, self.a)
-                - 2.0 * self.b * x)
+                + damping_slope)
 
     def phase_derivative(self, x):
         return self.sign * self.k * x / (x - self.sign)
@@ -869,7 +907,7 @@ def dispersion_velocity_from_integral(g, roll_inertia, roll_rate, angle_of_attac
 
 def damping_rate(density, speed, reference_area, mass, normal_force_slope, reference_diameter,
                  transverse_inertia, pitch_damping_sum):
-    """ν ≈ (ρ u S / 2m) [C_Nα − (m d² / 2I)(C_mq + C_mα̇)] [1/s] (Eqs. B1-B2)."""
+    """ν ≈ (ρ u S / 2m) (C_Nα − (m d² / 2I)(C_mq + C_mα̇)) [1/s] (Eqs. B1-B2)."""
     return (np.asarray(density) * np.asarray(speed) * reference_area / (2.0 * mass)
             * (normal_force_slope - mass * reference_diameter**2 / (2.0 * transverse_inertia)
                * np.asarray(pitch_damping_sum)))
@@ -878,7 +916,7 @@ def damping_rate(density, speed, reference_area, mass, normal_force_slope, refer
 def damping_exponent_b(reduced_roll_rate_, transverse_inertia, scale_height, speed, mass,
                        static_margin, flight_path_angle, reference_diameter, pitch_damping_sum,
                        normal_force_slope):
-    """b of the damped convergence θ/θ_0 = x^(-1/2) exp[−b(x² − 1)] [-] (Eq. B4).
+    """b of the damped convergence θ/θ_0 = x^(-1/2) exp(−b(x² − 1)) [-] (Eq. B4).
 
     b ≈ (p_r² I H / (2 u² m x_st sin γ)) [1 − (m d²/2I)(C_mq + C_mα̇)/C_Nα].
     The paper's case with C_mq + C_mα̇ = −5 gives b = 2.05e-4.

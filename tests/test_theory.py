@@ -26,7 +26,9 @@ def _quad_g(x_top, k, mode, theta0=None, a=None, b=0.0, eps=theory.DEFAULT_EPSIL
 
     def integrand(x):
         factor = 1.0 if theta0 is None else math.cos(theta0 / math.sqrt(x)) - (a or 0.0)
-        return -1j * k * math.sqrt(x) * factor * math.exp(-b * (x * x - 1)) * np.exp(
+        # The damping of the quasi-steady modes (Appendix B as re-derived, not B3's mean).
+        damping = -b * (x - 1)**2 if mode == "negative" else -b * (x - 1) * (x + 3)
+        return -1j * k * math.sqrt(x) * factor * math.exp(damping) * np.exp(
             1j * phase(x))
 
     # The positive mode spins as K ln(x − 1) near the start: split geometrically there.
@@ -289,7 +291,10 @@ def test_damped_convergence_eq_b3():
     x = np.array([1.0, 2.0, 5.0])
     np.testing.assert_allclose(theory.angle_of_attack_damped(x, 0.3, 0.0),
                                theory.angle_of_attack_small_angle(x**2 - 1, 0.3))
+    # Negative precession damps as exp[−b(x − 1)²]; B3 as printed has exp[−b(x² − 1)].
     assert theory.angle_of_attack_damped(2.0, 0.3, 0.1) == pytest.approx(
+        0.3 / math.sqrt(2) * math.exp(-0.1))
+    assert theory.angle_of_attack_damped(2.0, 0.3, 0.1, form="printed") == pytest.approx(
         0.3 / math.sqrt(2) * math.exp(-0.3))
 
 
@@ -409,3 +414,17 @@ def test_entry_x_of_the_paper_case(paper_case):
 def test_bad_input_raises_value_error(call):
     with pytest.raises(ValueError):
         call()
+
+
+def test_damping_exponent_derived_and_printed_forms():
+    x = np.array([1.0, 2.0, 5.0])
+    b = 0.01
+    np.testing.assert_allclose(theory.damping_exponent(x, b, "negative"), -b * (x - 1)**2)
+    np.testing.assert_allclose(theory.damping_exponent(x, b, "positive"), -b * (x - 1) * (x + 3))
+    np.testing.assert_allclose(theory.damping_exponent(x, b, form="printed"), -b * (x**2 - 1))
+    # B3's printed exponent is the mean of the two modes' exponents.
+    np.testing.assert_allclose(
+        0.5 * (theory.damping_exponent(x, b, "negative") + theory.damping_exponent(x, b, "positive")),
+        theory.damping_exponent(x, b, form="printed"))
+    with pytest.raises(ValueError):
+        theory.damping_exponent(x, b, form="guess")
