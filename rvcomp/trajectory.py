@@ -1,0 +1,889 @@
+"""The trajectory from atmospheric entry to impact, in three dimensions, and the miss.
+
+The vehicle is a point mass carrying the spinning axis of the core model: its
+unit axis n moves under the static and damping moments and the gyroscopic
+coupling of its roll rate (the vector form of Eqs. 2-5,
+:func:`rvcomp.dynamics.axis_acceleration`), while its centre of mass moves
+under gravity and the aerodynamic force of that axis,
+
+    F = q S [(C_Nα cos θ − C_A) n⊥ − (C_A cos θ + C_Nα sin²θ) û],
+
+with n⊥ = n − (n·û) û: the lift L = C_L q S of Eq. 24 along the component of
+the axis normal to the velocity (the physical direction of the lift vector,
+which the paper's e^{iψ} carries in the cross plane) and the drag along −û.
+Nothing is linearised: the velocity frame turns as the lift and gravity turn
+the velocity, and the axis follows the velocity as a gyroscope would. That
+turning of the velocity toward the axis is the C_Nα part of the damping rate
+of Eq. B2, so with pitch damping enabled only the moment part of Eq. B2,
+−(ρ u S d²/4I)(C_mq + C_mα̇), enters the axis equation. Without pitch damping
+the angle of attack still converges somewhat faster than Eq. 10 says, through
+that lift-induced damping, which the straight-path model leaves out.
+
+Earth models (:class:`Earth`): ``"flat"`` (uniform gravity g_0) and
+``"spherical"`` (inverse-square gravity μ/r² with μ = g_0 R²), both
+non-rotating. The frames, the reference direction of the misalignment plane
+and the mapping of the paper's V = v + i w onto them are stated in
+``docs/frames.md`` and below.
+
+Frames and conventions
+----------------------
+Ground frame G: origin on the ground directly below the entry point, x
+downrange (horizontal, along the reference heading χ = 0), y crossrange to the
+right, z down (right-handed). The spherical model puts the Earth's centre at
+z = R + h_0 below the entry point; its downrange is the great-circle arc along
+the reference ground track, R atan2(r_x, −r_z), and its crossrange the arc
+distance from that track, R asin(r_y / |r|), both from the centre.
+
+Entry velocity: u_0 (cos γ cos χ, cos γ sin χ, sin γ) in G, with γ below the
+horizontal and χ to the right of downrange.
+
+Cross plane at entry: e_2 = (sin γ cos χ, sin γ sin χ, −cos γ) is the
+direction in the vertical plane normal to the velocity pointing up (a lift
+along e_2 makes the path shallower), e_3 = û × e_2 = (−sin χ, cos χ, 0) points
+to the right. The misalignment orientation ψ(0) is measured from e_2 toward
+e_3, so the entry axis is
+
+    n_0 = cos θ_0 û + sin θ_0 (cos ψ_0 e_2 + sin ψ_0 e_3),
+
+which is the straight-path model's ζ = sin θ e^{iψ} with (e_2, e_3) as its
+real and imaginary axes (:mod:`rvcomp.dynamics` uses the same right-handed
+(û, e_2, e_3)). A transverse velocity change ΔV_phys = Δv·e_2 + i Δv·e_3 is
+related to the paper's V by V = −i ΔV_phys (the −i of Eq. 1): v is the
+crossrange (rightward) component and w is minus the upward one. The paper's
+V̄ < 0 for p > 0 is therefore a deflection to the left when ψ_0 = 0: the
+deflection leads the misalignment plane by 90 deg in the sense of the
+negative precession (ψ decreasing for p > 0).
+
+Entry angular rates: with ``"zero-coning"`` the axis is at rest in inertial
+space (no exoatmospheric coning); ``"symmetric-coning"`` cones about the
+entry velocity at ψ̇ = μ p / cos θ_0; ``"rates"`` adds the given θ̇, ψ̇ about
+the entry velocity. The slow turn of the velocity under gravity (g cos γ / u,
+about 1e-3 rad/s) is not added to the entry rates.
+
+Integration
+-----------
+Impact at the impact altitude (0 by default) is a fixed-end problem in the
+normalised altitude drop σ = (h_0 − h)/(h_0 − h_impact) ∈ [0, 1]: the
+density is evaluated at the exact altitude of σ, time is a state, and
+d/dσ = (h_0 − h_impact)/(−ḣ) d/dt with ḣ = up · v. This needs ḣ < 0 from
+entry to impact, true of ballistic re-entry; a climbing or skipping path is
+reported as a :class:`~rvcomp.errors.SolverError`. One CVODES integrator per
+structure (Earth model, atmosphere kind, integrator settings) is built, cached
+and reused for every case, so CasADi supplies exact forward sensitivities of
+the impact point through it (:func:`impact_function`, :func:`miss_jacobian`).
+
+Batched impact points (for Monte Carlo studies)
+-----------------------------------------------
+:func:`impact_function` returns a cached ``casadi.Function`` mapping one
+parameter vector (:data:`TRAJECTORY_PARAMETERS`, SI) to the impact point;
+``impact_function(...).map(N, "thread", workers)`` evaluates N columns at once
+in parallel, and :func:`impact_points` wraps that for an (N, n_p) array.
+:func:`trajectory_parameters` builds the vector of a case.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import time
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from . import dynamics, theory
+from .atmosphere import STANDARD_GRAVITY
+from .errors import CaseError, SolverError
+
+#: Mean Earth radius (IUGG) [m].
+MEAN_EARTH_RADIUS = 6_371_008.8
+
+#: Earth models.
+EARTH_MODELS = ("flat", "spherical")
+
+#: Names of the entries of the trajectory parameter vector, in order (SI).
+TRAJECTORY_PARAMETERS = (
+    "mass", "roll_inertia", "transverse_inertia", "static_margin", "reference_area",
+    "reference_diameter", "axial_force_coefficient", "normal_force_slope", "pitch_damping_sum",
+    "damping_enabled",
+    "entry_altitude", "speed", "flight_path_angle", "heading", "roll_rate", "angle_of_attack",
+    "misalignment_orientation", "pitch_rate", "precession_rate", "symmetric_coning",
+    "impact_altitude", "surface_gravity", "earth_radius",
+    "atmosphere_0", "atmosphere_1", "atmosphere_2",
+)
+
+#: SI unit of each trajectory parameter, for reports.
+PARAMETER_UNITS = {
+    "mass": "kg", "roll_inertia": "kg m^2", "transverse_inertia": "kg m^2",
+    "static_margin": "m", "reference_area": "m^2", "reference_diameter": "m",
+    "axial_force_coefficient": "1", "normal_force_slope": "1/rad", "pitch_damping_sum": "1/rad",
+    "damping_enabled": "1", "entry_altitude": "m", "speed": "m/s", "flight_path_angle": "rad",
+    "heading": "rad", "roll_rate": "rad/s", "angle_of_attack": "rad",
+    "misalignment_orientation": "rad", "pitch_rate": "rad/s", "precession_rate": "rad/s",
+    "symmetric_coning": "1", "impact_altitude": "m", "surface_gravity": "m/s^2",
+    "earth_radius": "m", "atmosphere_0": "-", "atmosphere_1": "-", "atmosphere_2": "-",
+}
+
+#: States (physical = scale × scaled): time, displacement from the entry point in G,
+#: inertial velocity in G, unit axis n and its rate ṅ.
+STATES = (("time", 10.0),
+          ("x", 1e5), ("y", 1e5), ("z", 1e5),
+          ("vx", 1e3), ("vy", 1e3), ("vz", 1e3),
+          ("nx", 1.0), ("ny", 1.0), ("nz", 1.0),
+          ("nx_rate", 1.0), ("ny_rate", 1.0), ("nz_rate", 1.0))
+STATE_SCALE = np.array([scale for _, scale in STATES])
+
+#: The parameters the miss is differentiated with respect to by default.
+SENSITIVITY_PARAMETERS = ("angle_of_attack", "misalignment_orientation", "roll_rate",
+                          "static_margin", "speed", "flight_path_angle")
+
+
+def parameter_index(name: str) -> int:
+    """Position of ``name`` in :data:`TRAJECTORY_PARAMETERS`."""
+    try:
+        return TRAJECTORY_PARAMETERS.index(name)
+    except ValueError:
+        raise ValueError(f"unknown trajectory parameter {name!r}; known: "
+                         f"{', '.join(TRAJECTORY_PARAMETERS)}") from None
+
+
+# --- settings ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Earth:
+    """A non-rotating Earth.
+
+    Parameters
+    ----------
+    model : {"flat", "spherical"}
+        Flat ground with uniform gravity, or a sphere with inverse-square gravity.
+    radius : float
+        R [m] (spherical model; with the flat model it only labels the case).
+    surface_gravity : float
+        g_0 [m/s²], gravity at zero altitude; μ = g_0 R² for the sphere.
+    """
+
+    model: str = "flat"
+    radius: float = MEAN_EARTH_RADIUS
+    surface_gravity: float = STANDARD_GRAVITY
+
+    def __post_init__(self):
+        if self.model not in EARTH_MODELS:
+            raise CaseError("targeting.earth", self.model, "must be 'flat' or 'spherical'")
+        if not (math.isfinite(self.radius) and self.radius > 0):
+            raise CaseError("targeting.earth_radius", self.radius, "must be a positive length")
+        if not (math.isfinite(self.surface_gravity) and self.surface_gravity >= 0):
+            raise CaseError("targeting.surface_gravity", self.surface_gravity,
+                            "must be a finite acceleration >= 0")
+
+
+@dataclass(frozen=True)
+class IntegratorSettings:
+    """CVODES settings of a trajectory integrator (part of the cache key).
+
+    Parameters
+    ----------
+    method : {"adams", "bdf"}
+        Adams-Moulton with functional iteration suits the non-stiff
+        oscillation of the axis (about half the steps of BDF at equal
+        accuracy); BDF with Newton iteration is the independent check.
+    rtol, atol : float
+        Tolerances on the scaled states (:data:`STATES`).
+    max_steps : int
+        Step budget from entry to impact.
+    """
+
+    method: str = "adams"
+    rtol: float = 1e-10
+    atol: float = 1e-10
+    max_steps: int = 2_000_000
+
+    def __post_init__(self):
+        if self.method not in ("adams", "bdf"):
+            raise ValueError(f"method must be 'adams' or 'bdf', got {self.method!r}")
+        if not (0 < self.rtol < 1 and 0 < self.atol < 1):
+            raise ValueError("rtol and atol must be in (0, 1)")
+
+
+#: The integrator the targeting NLP and the sensitivities use.
+DEFAULT_INTEGRATOR = IntegratorSettings()
+#: A second, independent integrator (BDF/Newton, tighter tolerances) for checks and
+#: the re-simulation of corrected entries.
+REFERENCE_INTEGRATOR = IntegratorSettings(method="bdf", rtol=1e-11, atol=1e-11)
+
+
+def trajectory_parameters(case, earth: Earth = Earth(), *, heading: float = 0.0,
+                          impact_altitude: float = 0.0) -> np.ndarray:
+    """The trajectory parameter vector (:data:`TRAJECTORY_PARAMETERS`) of a case, SI.
+
+    Parameters
+    ----------
+    case : Case
+    earth : Earth
+    heading : float
+        Entry heading χ [rad] to the right of the downrange axis.
+    impact_altitude : float
+        Altitude of the ground at impact [m], below the entry altitude.
+    """
+    v, e = case.vehicle, case.entry
+    if not (math.isfinite(impact_altitude) and 0 <= impact_altitude < e.altitude):
+        raise CaseError("targeting.impact_altitude", impact_altitude,
+                        f"must be >= 0 and below the entry altitude ({e.altitude:g} m)")
+    if not case.atmosphere.covers(impact_altitude):
+        raise CaseError("targeting.impact_altitude", impact_altitude,
+                        "lies outside the atmosphere model")
+    pitch_rate = e.pitch_rate if e.motion == "rates" else 0.0
+    precession_rate = e.precession_rate if e.motion == "rates" else 0.0
+    return np.array([
+        v.mass, v.roll_inertia, v.transverse_inertia, v.static_margin, v.reference_area,
+        v.reference_diameter, v.axial_force_coefficient, v.normal_force_slope,
+        v.pitch_damping_sum, float(v.damping_enabled),
+        e.altitude, e.speed, e.flight_path_angle, heading, e.roll_rate, e.angle_of_attack,
+        e.misalignment_orientation, pitch_rate, precession_rate,
+        float(e.motion == "symmetric-coning"),
+        impact_altitude, earth.surface_gravity, earth.radius,
+        *dynamics.atmosphere_parameters(case.atmosphere),
+    ], dtype=float)
+
+
+# --- the model --------------------------------------------------------------------------
+
+
+def entry_frame(flight_path_angle, heading):
+    """û, e_2 (up in the vertical plane), e_3 (right) at entry, in the ground frame G.
+
+    Works for CasADi symbols and floats alike; regular for a vertical entry.
+    """
+    sg, cg = ca.sin(flight_path_angle), ca.cos(flight_path_angle)
+    sc, cc = ca.sin(heading), ca.cos(heading)
+    u_hat = ca.vertcat(cg * cc, cg * sc, sg)
+    e_up = ca.vertcat(sg * cc, sg * sc, -cg)
+    e_right = ca.vertcat(-sc, cc, 0)
+    return u_hat, e_up, e_right
+
+
+def _entry_state(p):
+    """Physical initial state (:data:`STATES`) from the parameter vector ``p``."""
+    P = dict(zip(TRAJECTORY_PARAMETERS, ca.vertsplit(p)))
+    u_hat, e_up, e_right = entry_frame(P["flight_path_angle"], P["heading"])
+    theta, psi = P["angle_of_attack"], P["misalignment_orientation"]
+    e_psi = ca.cos(psi) * e_up + ca.sin(psi) * e_right
+    e_psi_normal = -ca.sin(psi) * e_up + ca.cos(psi) * e_right
+    axis = ca.cos(theta) * u_hat + ca.sin(theta) * e_psi
+    mu_p = P["roll_inertia"] / P["transverse_inertia"] * P["roll_rate"]
+    psi_rate = P["precession_rate"] + P["symmetric_coning"] * mu_p / ca.cos(theta)
+    axis_rate = (P["pitch_rate"] * (-ca.sin(theta) * u_hat + ca.cos(theta) * e_psi)
+                 + psi_rate * ca.sin(theta) * e_psi_normal)
+    return ca.vertcat(0, 0, 0, 0, P["speed"] * u_hat, axis, axis_rate)
+
+
+def _entry_position(earth_model: str, P):
+    """Position of the entry point: in G (flat), from the Earth's centre (spherical)."""
+    if earth_model == "flat":
+        return ca.vertcat(0, 0, -P["entry_altitude"])
+    return ca.vertcat(0, 0, -(P["earth_radius"] + P["entry_altitude"]))
+
+
+def _local_up_and_gravity(earth_model: str, position, P):
+    """Unit up vector and gravitational acceleration at ``position`` (see _entry_position)."""
+    if earth_model == "flat":
+        return ca.DM([0, 0, -1]), ca.vertcat(0, 0, P["surface_gravity"])
+    r = ca.norm_2(position)
+    mu = P["surface_gravity"] * P["earth_radius"]**2
+    return position / r, -mu * position / r**3
+
+
+def _time_derivatives(earth_model: str, atmosphere: str, x, p, altitude):
+    """dx/dt (physical states) and ḣ at ``altitude``."""
+    P = dict(zip(TRAJECTORY_PARAMETERS, ca.vertsplit(p)))
+    displacement, velocity = x[1:4], x[4:7]
+    axis, axis_rate = x[7:10], x[10:13]
+    up, gravity = _local_up_and_gravity(earth_model,
+                                        _entry_position(earth_model, P) + displacement, P)
+    rho = dynamics.symbolic_density(atmosphere, altitude,
+                                    [P["atmosphere_0"], P["atmosphere_1"], P["atmosphere_2"]])
+    speed = ca.norm_2(velocity)
+    u_hat = velocity / speed
+    q = dynamics.dynamic_pressure(rho, speed)
+    area, cna, ca_ = P["reference_area"], P["normal_force_slope"], P["axial_force_coefficient"]
+    cos_theta = ca.dot(axis, u_hat)
+    axis_normal = axis - cos_theta * u_hat
+    sin_theta_sq = ca.dot(axis_normal, axis_normal)
+    # Lift along n⊥ with C_L / sin θ (Eq. 24); drag C_A cos θ + C_N sin θ along −û, written
+    # with sin²θ = |n⊥|² so that θ = 0 is regular.
+    force = q * area * (dynamics.lift_coefficient_per_sin(cos_theta, cna, ca_) * axis_normal
+                        - (ca_ * cos_theta + cna * sin_theta_sq) * u_hat)
+    mu_p = P["roll_inertia"] / P["transverse_inertia"] * P["roll_rate"]
+    omega2 = dynamics.pitch_frequency_squared(rho, speed, cna, area, P["static_margin"],
+                                              P["transverse_inertia"])
+    # Only the moment part of Eq. B2: its C_Nα part is the velocity turning toward the axis
+    # under the lift, which this model integrates itself.
+    nu = P["damping_enabled"] * dynamics.damping_rate(
+        rho, speed, P["mass"], area, P["reference_diameter"], P["transverse_inertia"], 0.0,
+        P["pitch_damping_sum"])
+    axis_accel = dynamics.axis_acceleration(axis, axis_rate, u_hat, omega2, nu, mu_p)
+    xdot = ca.vertcat(1, velocity, force / P["mass"] + gravity, axis_rate, axis_accel)
+    return xdot, ca.dot(up, velocity)
+
+
+def _ground_point(earth_model: str, x, p):
+    """(downrange, crossrange) [m] of the physical state ``x`` (see the module docstring)."""
+    P = dict(zip(TRAJECTORY_PARAMETERS, ca.vertsplit(p)))
+    displacement = x[1:4]
+    if earth_model == "flat":
+        return ca.vertcat(displacement[0], displacement[1])
+    r = _entry_position(earth_model, P) + displacement
+    radius = P["earth_radius"]
+    return ca.vertcat(radius * ca.atan2(r[0], -r[2]), radius * ca.asin(r[1] / ca.norm_2(r)))
+
+
+@dataclass(frozen=True)
+class TrajectoryModel:
+    """The CasADi functions of one model structure.
+
+    Attributes
+    ----------
+    earth, atmosphere : str
+        Earth model and atmosphere kind.
+    rhs : casadi.Function
+        ``(x, p, sigma) -> dx/dσ`` in scaled states.
+    time_rhs : casadi.Function
+        ``(x, p, h) -> (dx/dt, ḣ)`` in physical states at altitude h.
+    entry_state : casadi.Function
+        ``p -> x_0`` (physical).
+    ground_point : casadi.Function
+        ``(x, p) -> (downrange, crossrange)`` [m].
+    descent_rate : casadi.Function
+        ``(x, p) -> ḣ`` [m/s] (negative while descending).
+    """
+
+    earth: str
+    atmosphere: str
+    rhs: ca.Function
+    time_rhs: ca.Function
+    entry_state: ca.Function
+    ground_point: ca.Function
+    descent_rate: ca.Function
+
+
+@functools.lru_cache(maxsize=None)
+def trajectory_model(earth: str = "flat", atmosphere: str = "us76") -> TrajectoryModel:
+    """The 3-D entry-to-impact model of a structure, built once and cached."""
+    if earth not in EARTH_MODELS:
+        raise ValueError(f"earth must be 'flat' or 'spherical', got {earth!r}")
+    nx, npar = len(STATES), len(TRAJECTORY_PARAMETERS)
+    xp, xs = ca.SX.sym("x", nx), ca.SX.sym("x_scaled", nx)
+    p, h, sigma = ca.SX.sym("p", npar), ca.SX.sym("h"), ca.SX.sym("sigma")
+    xdot, hdot = _time_derivatives(earth, atmosphere, xp, p, h)
+    time_rhs = ca.Function("trajectory_dxdt", [xp, p, h], [xdot, hdot], ["x", "p", "h"],
+                           ["xdot", "hdot"])
+    P = dict(zip(TRAJECTORY_PARAMETERS, ca.vertsplit(p)))
+    drop = P["entry_altitude"] - P["impact_altitude"]
+    scale = ca.DM(STATE_SCALE)
+    xdot_s, hdot_s = time_rhs(scale * xs, p, P["entry_altitude"] - sigma * drop)
+    # d/dσ = (dt/dσ) d/dt, dt/dσ = Δh / (−ḣ).
+    rhs = ca.Function("trajectory_rhs", [xs, p, sigma], [xdot_s * (drop / -hdot_s) / scale],
+                      ["x", "p", "sigma"], ["dxdsigma"])
+    entry_state = ca.Function("entry_state", [p], [_entry_state(p)], ["p"], ["x0"])
+    ground_point = ca.Function("ground_point", [xp, p], [_ground_point(earth, xp, p)],
+                               ["x", "p"], ["ground"])
+    up, _ = _local_up_and_gravity(earth, _entry_position(earth, P) + xp[1:4], P)
+    descent_rate = ca.Function("descent_rate", [xp, p], [ca.dot(up, xp[4:7])], ["x", "p"],
+                               ["hdot"])
+    return TrajectoryModel(earth, atmosphere, rhs, time_rhs, entry_state, ground_point,
+                           descent_rate)
+
+
+def _cvodes_options(settings: IntegratorSettings) -> dict:
+    options = {"reltol": settings.rtol, "abstol": settings.atol,
+               "max_num_steps": settings.max_steps}
+    if settings.method == "adams":
+        options.update(linear_multistep_method="adams", nonlinear_solver_iteration="functional")
+    return options
+
+
+@functools.lru_cache(maxsize=64)
+def trajectory_integrator(earth: str, atmosphere: str, settings: IntegratorSettings,
+                          output_points: int = 2) -> ca.Function:
+    """A CVODES integrator over σ ∈ [0, 1] with ``output_points`` uniform outputs, cached.
+
+    ``output_points = 2`` gives entry and impact only (what :func:`impact_function`
+    uses). The returned ``xf`` holds the scaled states, one column per output
+    after the first (σ > 0).
+    """
+    if output_points < 2:
+        raise ValueError("output_points must be >= 2")
+    model = trajectory_model(earth, atmosphere)
+    x = ca.SX.sym("x", len(STATES))
+    p = ca.SX.sym("p", len(TRAJECTORY_PARAMETERS))
+    sigma = ca.SX.sym("sigma")
+    dae = {"x": x, "p": p, "t": sigma, "ode": model.rhs(x, p, sigma)}
+    grid = np.linspace(0.0, 1.0, output_points)[1:]
+    return ca.integrator(f"trajectory_{earth}_{atmosphere}_{settings.method}", "cvodes", dae,
+                         0.0, grid.tolist(), _cvodes_options(settings))
+
+
+#: Outputs of :func:`impact_function`, in order.
+IMPACT_OUTPUTS = ("impact", "time_of_flight", "impact_speed", "impact_descent_rate",
+                  "final_state")
+
+
+@functools.lru_cache(maxsize=64)
+def impact_function(earth: str = "flat", atmosphere: str = "us76",
+                    settings: IntegratorSettings = DEFAULT_INTEGRATOR) -> ca.Function:
+    """The impact point of a parameter vector, as a cached CasADi Function.
+
+    ``impact(p)`` integrates from entry (σ = 0) to impact (σ = 1) with CVODES.
+    Its derivatives (``jacobian()``, ``forward``) are the exact forward
+    sensitivities CVODES computes through the same integration; the Function
+    prefers forward mode (``ad_weight = 0``), the cheap one for a few
+    parameters. ``impact_function(...).map(N, "thread", workers)`` evaluates
+    N parameter columns at once.
+
+    Parameters
+    ----------
+    earth : {"flat", "spherical"}
+    atmosphere : {"us76", "exponential"}
+    settings : IntegratorSettings
+
+    Returns
+    -------
+    casadi.Function
+        Input ``p`` (:data:`TRAJECTORY_PARAMETERS`, SI); outputs ``impact``
+        (downrange, crossrange) [m], ``time_of_flight`` [s], ``impact_speed``
+        [m/s], ``impact_descent_rate`` ḣ [m/s] (negative), ``final_state``
+        (:data:`STATES`, physical).
+    """
+    model = trajectory_model(earth, atmosphere)
+    integrator = trajectory_integrator(earth, atmosphere, settings, 2)
+    p = ca.MX.sym("p", len(TRAJECTORY_PARAMETERS))
+    scale = ca.DM(STATE_SCALE)
+    xf = scale * integrator(x0=model.entry_state(p) / scale, p=p)["xf"]
+    return ca.Function(
+        "impact", [p],
+        [model.ground_point(xf, p), xf[0], ca.norm_2(xf[4:7]), model.descent_rate(xf, p), xf],
+        ["p"], list(IMPACT_OUTPUTS), {"ad_weight": 0, "ad_weight_sp": 0})
+
+
+def nominal_parameters(p):
+    """The same parameters with no misalignment (θ_0 = 0): works on arrays and CasADi MX."""
+    k = parameter_index("angle_of_attack")
+    if isinstance(p, np.ndarray):
+        q = np.array(p, dtype=float, copy=True)
+        q[k, ...] = 0.0
+        return q
+    return ca.vertcat(p[:k], 0, p[k + 1:])
+
+
+@functools.lru_cache(maxsize=64)
+def miss_function(earth: str = "flat", atmosphere: str = "us76",
+                  settings: IntegratorSettings = DEFAULT_INTEGRATOR) -> ca.Function:
+    """``p -> (miss, impact, nominal_impact)``: the misaligned impact minus the θ_0 = 0 one.
+
+    Both impacts come from the same entry state; the nominal one has θ_0 = 0
+    (and so no lift but the small trim that follows the gravity turn).
+    """
+    impact = impact_function(earth, atmosphere, settings)
+    p = ca.MX.sym("p", len(TRAJECTORY_PARAMETERS))
+    actual = impact(p=p)["impact"]
+    nominal = impact(p=nominal_parameters(p))["impact"]
+    return ca.Function("miss", [p], [actual - nominal, actual, nominal],
+                       ["p"], ["miss", "impact", "nominal_impact"],
+                       {"ad_weight": 0, "ad_weight_sp": 0})
+
+
+@functools.lru_cache(maxsize=64)
+def miss_jacobian_function(earth: str, atmosphere: str, settings: IntegratorSettings,
+                           wrt: tuple) -> ca.Function:
+    """``p -> (miss, d miss / d p[wrt])``, the Jacobian by forward sensitivities, cached."""
+    miss = miss_function(earth, atmosphere, settings)
+    p = ca.MX.sym("p", len(TRAJECTORY_PARAMETERS))
+    z = ca.MX.sym("z", len(wrt))
+    selector = np.zeros((len(TRAJECTORY_PARAMETERS), len(wrt)))
+    for j, name in enumerate(wrt):
+        selector[parameter_index(name), j] = 1.0
+    m = miss(p + ca.mtimes(ca.DM(selector), z))[0]
+    return ca.Function("miss_jacobian", [p, z], [m, ca.jacobian(m, z)], ["p", "offset"],
+                       ["miss", "jacobian"])
+
+
+# --- evaluating cases ----------------------------------------------------------------
+
+
+def _call(function: ca.Function, args, what: str, hint: str = ""):
+    """Call a CasADi Function wrapping CVODES; turn its failures into SolverError."""
+    try:
+        return function(**args) if isinstance(args, dict) else function(*args)
+    except RuntimeError as exc:
+        lines = [line for line in str(exc).strip().splitlines() if line.strip()]
+        reason = lines[-1] if lines else repr(exc)
+        raise SolverError("cvodes", what, reason, hint or (
+            "the altitude must decrease monotonically from entry to impact (it is the "
+            "independent variable); a climbing or skipping path, or too tight tolerances, "
+            "stop the integration")) from None
+
+
+def _check_descending(descent_rate, time_of_flight, what: str) -> None:
+    hdot = np.atleast_1d(np.asarray(descent_rate, dtype=float))
+    tof = np.atleast_1d(np.asarray(time_of_flight, dtype=float))
+    if not (np.all(np.isfinite(hdot)) and np.all(np.isfinite(tof))):
+        raise SolverError("cvodes", what, "non-finite state at impact")
+    if np.any(hdot >= 0) or np.any(tof <= 0):
+        raise SolverError(
+            "cvodes", what, f"the path does not descend to impact (ḣ = {hdot.max():.4g} m/s at "
+            "the end)", "altitude is the independent variable and must decrease from entry to "
+            "impact: a ballistic entry steep enough not to climb or skip is required")
+
+
+@dataclass(frozen=True)
+class ImpactPoint:
+    """Where one entry lands (SI).
+
+    Attributes
+    ----------
+    downrange, crossrange : float
+        Ground coordinates [m] (see the module docstring).
+    time_of_flight : float
+        From entry to impact [s].
+    impact_speed : float
+        [m/s].
+    impact_flight_path_angle : float
+        Below the local horizontal [rad].
+    """
+
+    downrange: float
+    crossrange: float
+    time_of_flight: float
+    impact_speed: float
+    impact_flight_path_angle: float
+
+    @property
+    def vector(self) -> np.ndarray:
+        return np.array([self.downrange, self.crossrange])
+
+
+def impact_point(case, earth: Earth = Earth(), settings: IntegratorSettings = DEFAULT_INTEGRATOR,
+                 *, heading: float = 0.0, impact_altitude: float = 0.0) -> ImpactPoint:
+    """Integrate a case from entry to impact and return where it lands.
+
+    Raises
+    ------
+    SolverError
+        If CVODES fails or the path does not descend to impact.
+    """
+    p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
+    function = impact_function(earth.model, dynamics.atmosphere_kind(case.atmosphere), settings)
+    out = _call(function, (p,), f"impact_point({case.name})")
+    ground, tof, speed, hdot = (np.asarray(v, dtype=float).ravel() for v in out[:4])
+    _check_descending(hdot, tof, f"impact_point({case.name})")
+    return ImpactPoint(float(ground[0]), float(ground[1]), float(tof[0]), float(speed[0]),
+                       float(math.asin(min(1.0, -hdot[0] / speed[0]))))
+
+
+def impact_points(parameters, earth: str = "flat", atmosphere: str = "us76",
+                  settings: IntegratorSettings = DEFAULT_INTEGRATOR, workers: int = 2) -> dict:
+    """Impact points of many parameter vectors at once (threads), for Monte Carlo studies.
+
+    Parameters
+    ----------
+    parameters : array_like, shape (N, len(TRAJECTORY_PARAMETERS))
+        One parameter vector per row (see :func:`trajectory_parameters`).
+    earth, atmosphere : str
+        Model structure.
+    settings : IntegratorSettings
+    workers : int
+        Threads of ``Function.map(N, "thread", workers)``.
+
+    Returns
+    -------
+    dict of ndarray
+        ``impact`` (N, 2) [m], ``time_of_flight`` (N,) [s], ``impact_speed`` (N,) [m/s].
+    """
+    P = np.atleast_2d(np.asarray(parameters, dtype=float))
+    if P.shape[1] != len(TRAJECTORY_PARAMETERS):
+        raise ValueError(f"parameters must have {len(TRAJECTORY_PARAMETERS)} columns")
+    mapped = mapped_impact_function(earth, atmosphere, settings, P.shape[0], workers)
+    out = _call(mapped, (P.T,), f"impact_points({P.shape[0]} entries)")
+    ground, tof, speed, hdot = (np.asarray(v, dtype=float) for v in out[:4])
+    _check_descending(hdot, tof, f"impact_points({P.shape[0]} entries)")
+    return {"impact": ground.T.copy(), "time_of_flight": tof.ravel(),
+            "impact_speed": speed.ravel()}
+
+
+@functools.lru_cache(maxsize=32)
+def mapped_impact_function(earth: str, atmosphere: str, settings: IntegratorSettings, count: int,
+                           workers: int = 2) -> ca.Function:
+    """``impact_function(...).map(count, "thread", workers)``, cached."""
+    return impact_function(earth, atmosphere, settings).map(count, "thread", workers)
+
+
+@functools.lru_cache(maxsize=32)
+def mapped_miss_function(earth: str, atmosphere: str, settings: IntegratorSettings, count: int,
+                         workers: int = 2) -> ca.Function:
+    """``miss_function(...).map(count, "thread", workers)``, cached."""
+    return miss_function(earth, atmosphere, settings).map(count, "thread", workers)
+
+
+@dataclass(frozen=True)
+class Miss:
+    """The miss of a misaligned entry (SI).
+
+    Attributes
+    ----------
+    downrange, crossrange : float
+        Impact of the misaligned vehicle minus that of the same entry with
+        θ_0 = 0 [m].
+    impact, nominal_impact : ndarray
+        The two impact points (downrange, crossrange) [m].
+    """
+
+    downrange: float
+    crossrange: float
+    impact: np.ndarray
+    nominal_impact: np.ndarray
+
+    @property
+    def vector(self) -> np.ndarray:
+        return np.array([self.downrange, self.crossrange])
+
+    @property
+    def magnitude(self) -> float:
+        return float(math.hypot(self.downrange, self.crossrange))
+
+
+def miss(case, earth: Earth = Earth(), settings: IntegratorSettings = DEFAULT_INTEGRATOR,
+         *, heading: float = 0.0, impact_altitude: float = 0.0) -> Miss:
+    """The ground miss of a case's misalignment: its impact minus that with θ_0 = 0."""
+    p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
+    function = miss_function(earth.model, dynamics.atmosphere_kind(case.atmosphere), settings)
+    m, actual, nominal = (np.asarray(v, dtype=float).ravel()
+                          for v in _call(function, (p,), f"miss({case.name})"))
+    return Miss(float(m[0]), float(m[1]), actual, nominal)
+
+
+@dataclass(frozen=True)
+class MissSensitivities:
+    """The linear correction coefficients of the miss (SI).
+
+    Attributes
+    ----------
+    miss : ndarray
+        (downrange, crossrange) [m] at the case.
+    parameters : tuple of str
+        The parameters differentiated with respect to.
+    jacobian : ndarray, shape (2, len(parameters))
+        ∂(downrange, crossrange)/∂parameter [m per SI unit of the parameter].
+    units : tuple of str
+        SI unit of each parameter.
+    """
+
+    miss: np.ndarray
+    parameters: tuple
+    jacobian: np.ndarray
+    units: tuple
+
+    def to_dict(self) -> dict:
+        return {name: {f"downrange_m_per_{unit}": float(self.jacobian[0, j]),
+                       f"crossrange_m_per_{unit}": float(self.jacobian[1, j])}
+                for j, (name, unit) in enumerate(zip(self.parameters, self.units))}
+
+
+def miss_sensitivities(case, earth: Earth = Earth(),
+                       settings: IntegratorSettings = DEFAULT_INTEGRATOR,
+                       wrt: tuple = SENSITIVITY_PARAMETERS, *, heading: float = 0.0,
+                       impact_altitude: float = 0.0) -> MissSensitivities:
+    """The Jacobian of the miss by algorithmic differentiation through CVODES.
+
+    Parameters
+    ----------
+    case : Case
+    earth : Earth
+    settings : IntegratorSettings
+        Also the accuracy of the sensitivities (CVODES controls their error).
+    wrt : tuple of str
+        Names from :data:`TRAJECTORY_PARAMETERS`; by default θ_0, its orientation,
+        the roll rate, the static margin, the entry speed and flight-path angle.
+
+    Returns
+    -------
+    MissSensitivities
+    """
+    wrt = tuple(wrt)
+    for name in wrt:
+        parameter_index(name)
+    p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
+    function = miss_jacobian_function(earth.model, dynamics.atmosphere_kind(case.atmosphere),
+                                      settings, wrt)
+    m, jac = _call(function, (p, np.zeros(len(wrt))), f"miss_sensitivities({case.name})")
+    return MissSensitivities(np.asarray(m, dtype=float).ravel(), wrt,
+                             np.asarray(jac, dtype=float), tuple(PARAMETER_UNITS[n] for n in wrt))
+
+
+# --- the whole trajectory ----------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A trajectory from entry to impact on a uniform altitude grid (SI).
+
+    Attributes
+    ----------
+    case : Case
+    earth : Earth
+    altitude, time : ndarray
+        h [m] (from h_0 down to the impact altitude), t [s].
+    position : ndarray, shape (N, 3)
+        Displacement from the entry point in the ground frame G [m].
+    velocity : ndarray, shape (N, 3)
+        Inertial velocity in G [m/s].
+    axis, axis_rate : ndarray, shape (N, 3)
+        n [-] and ṅ [1/s] in G.
+    downrange, crossrange : ndarray
+        Ground track [m].
+    speed, flight_path_angle : ndarray
+        u [m/s], γ below the local horizontal [rad].
+    angle_of_attack : ndarray
+        θ = angle between n and the velocity [rad].
+    descent_rate : ndarray
+        ḣ [m/s].
+    wall_time : float
+        Integration time [s].
+    """
+
+    case: object
+    earth: Earth
+    altitude: np.ndarray
+    time: np.ndarray
+    position: np.ndarray
+    velocity: np.ndarray
+    axis: np.ndarray
+    axis_rate: np.ndarray
+    downrange: np.ndarray
+    crossrange: np.ndarray
+    speed: np.ndarray
+    flight_path_angle: np.ndarray
+    angle_of_attack: np.ndarray
+    descent_rate: np.ndarray
+    wall_time: float = field(default=0.0, compare=False)
+
+
+def simulate_trajectory(case, earth: Earth = Earth(),
+                        settings: IntegratorSettings = DEFAULT_INTEGRATOR,
+                        output_points: int = 2001, *, heading: float = 0.0,
+                        impact_altitude: float = 0.0) -> Trajectory:
+    """Integrate a case from entry to impact and return the states on an altitude grid.
+
+    Raises
+    ------
+    SolverError
+        If CVODES fails or the altitude stops decreasing somewhere on the grid.
+    """
+    kind = dynamics.atmosphere_kind(case.atmosphere)
+    model = trajectory_model(earth.model, kind)
+    integrator = trajectory_integrator(earth.model, kind, settings, output_points)
+    p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
+    x0 = np.asarray(model.entry_state(p), dtype=float).ravel()
+    what = f"simulate_trajectory({case.name})"
+    started = time.perf_counter()
+    out = _call(integrator, {"x0": x0 / STATE_SCALE, "p": p}, what)
+    wall = time.perf_counter() - started
+    X = np.column_stack([x0, np.asarray(out["xf"], dtype=float) * STATE_SCALE[:, None]])
+    if not np.all(np.isfinite(X)):
+        raise SolverError("cvodes", what, "non-finite state in the solution")
+    ground = np.asarray(model.ground_point(X, np.repeat(p[:, None], X.shape[1], axis=1)))
+    hdot = np.asarray(model.descent_rate(X, np.repeat(p[:, None], X.shape[1], axis=1))).ravel()
+    _check_descending(hdot, X[0, -1], what)
+    velocity = X[4:7].T
+    speed = np.linalg.norm(velocity, axis=1)
+    axis = X[7:10].T
+    cos_theta = np.einsum("ij,ij->i", axis, velocity) / (np.linalg.norm(axis, axis=1) * speed)
+    sigma = np.linspace(0.0, 1.0, output_points)
+    altitude = case.entry.altitude - sigma * (case.entry.altitude - impact_altitude)
+    return Trajectory(
+        case=case, earth=earth, altitude=altitude, time=X[0], position=X[1:4].T,
+        velocity=velocity, axis=axis, axis_rate=X[10:13].T, downrange=ground[0],
+        crossrange=ground[1], speed=speed,
+        flight_path_angle=np.arcsin(np.clip(-hdot / speed, -1.0, 1.0)),
+        angle_of_attack=np.arccos(np.clip(cos_theta, -1.0, 1.0)), descent_rate=hdot,
+        wall_time=wall)
+
+
+# --- the closed form -------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ClosedFormMiss:
+    """The paper's prediction of the ground miss (Eq. 27 with h_1 of Eq. 30), SI.
+
+    Attributes
+    ----------
+    downrange, crossrange : float
+        Ground miss [m]: the in-plane (vertical) part of the deflection
+        stretched by 1/sin γ onto the ground, the horizontal part as Eq. 27.
+    magnitude : float
+        |V̄| h_1 / (u sin γ) [m], Eq. 27 (the miss of a horizontal deflection).
+    dispersion_velocity : float
+        V̄− of Eq. 23 [m/s].
+    deflection_altitude : float
+        h_1 of Eq. 30 [m].
+    deflection_direction : float
+        Direction of the deflection in the cross plane, from the up direction
+        e_2 toward the right e_3 [rad]: ψ_0 − 90 deg for p > 0.
+    """
+
+    downrange: float
+    crossrange: float
+    magnitude: float
+    dispersion_velocity: float
+    deflection_altitude: float
+    deflection_direction: float
+
+    @property
+    def vector(self) -> np.ndarray:
+        return np.array([self.downrange, self.crossrange])
+
+
+def closed_form_miss(case, orientation: float | None = None) -> ClosedFormMiss:
+    """The closed-form ground miss of a case's misalignment (negative precession).
+
+    The net transverse velocity is Eq. 23, V̄− = −I_x p θ_0 / (m x_st),
+    turned by the misalignment plane: V = V̄− e^{iψ_0}, and physically
+    ΔV_phys = i V (the −i of Eq. 1), i.e. the deflection leads the plane of
+    θ_0 by 90 deg in the sense of the negative precession. It acts at h_1
+    (Eq. 30, the end of the first quarter cycle); from there to the ground the
+    path is a straight line of length h_1 / sin γ, so a horizontal velocity
+    change Δv gives the crossrange Δv h_1/(u sin γ) of Eq. 27, and a change
+    Δv in the vertical plane (normal to the velocity) turns γ by Δv/u and
+    moves the impact downrange by Δv h_1/(u sin²γ): 1/sin γ times more.
+
+    Parameters
+    ----------
+    case : Case
+        Entry motion ``"zero-coning"`` (the paper's negative precession).
+    orientation : float, optional
+        ψ_0 [rad] instead of the case's misalignment orientation.
+
+    Raises
+    ------
+    CaseError
+        For another entry motion, which the closed form does not cover.
+    """
+    e = case.entry
+    if e.motion != "zero-coning":
+        raise CaseError("entry.motion", e.motion,
+                        "the closed form (Eqs. 23, 27, 30) is for 'zero-coning' entries "
+                        "(negative precession)")
+    psi0 = e.misalignment_orientation if orientation is None else orientation
+    velocity = theory.case_dispersion_velocity_eq23(case)
+    h1 = theory.case_deflection_altitude(case) if e.roll_rate != 0 else e.altitude
+    gamma, u = e.flight_path_angle, e.speed
+    physical = 1j * velocity * complex(math.cos(psi0), math.sin(psi0))
+    path = h1 / (u * math.sin(gamma))
+    return ClosedFormMiss(
+        downrange=float(physical.real * path / math.sin(gamma)),
+        crossrange=float(physical.imag * path),
+        magnitude=float(abs(velocity) * path),
+        dispersion_velocity=float(velocity),
+        deflection_altitude=float(h1),
+        deflection_direction=float(math.atan2(physical.imag, physical.real)))
