@@ -70,3 +70,88 @@ def plot_transverse_velocity(result, altitude_unit: str = "kft", velocity_unit: 
                  fontsize=11)
     fig.tight_layout()
     return fig
+
+
+def plot_orientation_sweep(sweep, length_unit: str = "m"):
+    """The ground miss as the misalignment plane turns through 360 deg, with the closed form.
+
+    Left: the miss vectors on the ground (downrange up, crossrange to the
+    right, seen from above), one point per plane ψ_0, the arrows for
+    ψ_0 = 0, 90, 180 and 270 deg, and the closed-form loop (Eq. 27 with the
+    deflection leading the plane by 90 deg, the in-plane part stretched by
+    1/sin γ). Right: both components against ψ_0.
+
+    Parameters
+    ----------
+    sweep : rvcomp.targeting.OrientationSweep
+    length_unit : str
+        Display unit of the miss.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    psi = np.degrees(sweep.orientations)
+    down = _in(sweep.miss[:, 0], "m", length_unit)
+    cross = _in(sweep.miss[:, 1], "m", length_unit)
+    closed = None if sweep.closed_form is None else _in(sweep.closed_form, "m", length_unit)
+    fig, (ax, ax_c) = plt.subplots(1, 2, figsize=(12.5, 5.6),
+                                   gridspec_kw={"width_ratios": [1.0, 1.25]})
+
+    def loop(values):
+        return np.append(values, values[0])
+
+    ax.plot(loop(cross), loop(down), color="C0", lw=1.0, zorder=1)
+    points = ax.scatter(cross, down, c=psi, cmap="twilight", vmin=0, vmax=360, s=28,
+                        edgecolor="k", linewidth=0.4, zorder=3, label="3-D trajectory to impact")
+    if closed is not None:
+        ax.plot(loop(closed[:, 1]), loop(closed[:, 0]), color="C3", ls="--", lw=1.3, zorder=2,
+                label="closed form: Eq. 27, lead 90°, in-plane × 1/sin γ")
+    for quarter in (0, 90, 180, 270):
+        k = int(np.argmin(np.abs((psi - quarter + 180) % 360 - 180)))
+        ax.annotate("", xy=(cross[k], down[k]), xytext=(0, 0),
+                    arrowprops={"arrowstyle": "->", "color": "0.3", "lw": 1.0})
+        direction = np.array([cross[k], down[k]]) / max(np.hypot(cross[k], down[k]), 1e-300)
+        ax.annotate(f"ψ₀ = {quarter}°", xy=(cross[k], down[k]), xytext=tuple(22 * direction),
+                    textcoords="offset points", fontsize=8, ha="center", va="center",
+                    bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none",
+                          "alpha": 0.8})
+    ax.plot([0], [0], marker="+", color="k", ms=12, mew=2, ls="none",
+            label="no misalignment (θ₀ = 0)")
+    mean = _in(sweep.plane_independent_part, "m", length_unit)
+    ax.plot([mean[1]], [mean[0]], marker="x", color="C1", ms=8, mew=1.5, ls="none",
+            label=f"mean over the plane (extra drag): {mean[0]:.3g} {length_unit} downrange")
+    ax.set_xlabel(f"crossrange miss, to the right [{length_unit}]")
+    ax.set_ylabel(f"downrange miss [{length_unit}]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.margins(0.16)  # room for the ψ₀ labels outside the loop
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7.5, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=1)
+    ax.set_title("miss on the ground (seen from above)", fontsize=10)
+    fig.colorbar(points, ax=ax, label="misalignment plane ψ₀ [deg]", shrink=0.8)
+
+    turn = np.append(psi, psi[0] + 360.0)
+    ax_c.plot(turn, loop(down), color="C0", marker="o", ms=3, lw=1.2, label="downrange, 3-D")
+    ax_c.plot(turn, loop(cross), color="C2", marker="o", ms=3, lw=1.2, label="crossrange, 3-D")
+    if closed is not None:
+        ax_c.plot(turn, loop(closed[:, 0]), color="C0", ls="--", lw=1.0,
+                  label="downrange, closed form")
+        ax_c.plot(turn, loop(closed[:, 1]), color="C2", ls="--", lw=1.0,
+                  label="crossrange, closed form")
+    ax_c.axhline(0.0, color="0.6", lw=0.8)
+    ax_c.set_xlim(0, 360)
+    ax_c.set_xticks(range(0, 361, 45))
+    ax_c.set_xlabel("misalignment plane ψ₀, from up toward right [deg]")
+    ax_c.set_ylabel(f"miss [{length_unit}]")
+    ax_c.grid(alpha=0.3)
+    ax_c.legend(fontsize=7.5, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)
+    lead = np.degrees(sweep.deflection_lead())
+    sense = "ψ decreasing" if lead < 0 else "ψ increasing"
+    ax_c.set_title(f"components; the deflection leads the plane by {abs(lead):.1f}° ({sense})",
+                   fontsize=10)
+    e = sweep.case.entry
+    fig.suptitle(f"{sweep.case.name}: orientation sweep, θ₀ = {np.degrees(e.angle_of_attack):.3g}°,"
+                 f" p = {e.roll_rate / (2 * np.pi):.3g} rev/s, γ = "
+                 f"{np.degrees(e.flight_path_angle):.3g}°", fontsize=11)
+    fig.tight_layout()
+    return fig
