@@ -673,7 +673,8 @@ def fit_inverse_and_linear(roll_rates, misalignment, trim) -> tuple[float, float
 
 def roll_rate_trade(case, theta0: float, trim_angle: float, *, bounds=None,
                     trim_orientation: float = 0.0, window: TradeWindow = TradeWindow(),
-                    sweep_points: int = 9, rtol: float = 1e-10, atol: float = 1e-10) -> TradeResult:
+                    sweep_points: int = 9, rtol: float = 1e-10,
+                    atol: float = 1e-10) -> TradeResult:
     """The roll rate minimising the RSS of the misalignment and trim dispersion velocities.
 
     The design NLP (``casadi.nlpsol`` with IPOPT)
@@ -717,14 +718,16 @@ def roll_rate_trade(case, theta0: float, trim_angle: float, *, bounds=None,
     p_case = abs(case.entry.roll_rate)
     if bounds is None:
         if p_case == 0:
-            raise CaseError("--bounds", "(missing)", "give roll-rate bounds for a non-rolling case")
+            raise CaseError("--bounds", "(missing)",
+                            "give roll-rate bounds for a non-rolling case")
         bounds = (p_case / 8, 2 * p_case)
     lo, hi = (float(b) for b in bounds)
     if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
         raise CaseError("--bounds", f"{lo:g}:{hi:g} rad/s", "must satisfy 0 < low < high")
     if theta0 <= 0 or trim_angle <= 0:
-        raise CaseError("--theta0" if theta0 <= 0 else "--trim", theta0 if theta0 <= 0
-                        else trim_angle, "the trade needs both sources: give θ_0 > 0 and θ_T > 0")
+        raise CaseError("--theta0" if theta0 <= 0 else "--trim",
+                        theta0 if theta0 <= 0 else trim_angle,
+                        "the trade needs both sources: give θ_0 > 0 and θ_T > 0")
     rates = np.geomspace(lo, hi, sweep_points)
     sweep_table = dispersion_sweep(case, theta0, trim_angle, rates,
                                    trim_orientation=trim_orientation, window=window,

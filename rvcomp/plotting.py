@@ -72,6 +72,200 @@ def plot_transverse_velocity(result, altitude_unit: str = "kft", velocity_unit: 
     return fig
 
 
+def _ellipse_outline(ellipse: dict, points: int = 181) -> np.ndarray:
+    """(x, y) of a covariance ellipse from :func:`rvcomp.studies.covariance_ellipse`."""
+    t = np.linspace(0.0, 2 * np.pi, points)
+    a, b = ellipse["semi_axes_m"]
+    c, s = np.cos(ellipse["angle_rad"]), np.sin(ellipse["angle_rad"])
+    x, y = a * np.cos(t), b * np.sin(t)
+    cx, cy = ellipse["center_m"]
+    return np.vstack([cx + c * x - s * y, cy + s * x + c * y])
+
+
+def plot_monte_carlo(result, length_unit: str = "m"):
+    """Monte Carlo impact points, their 50 % covariance ellipses and CEP circles.
+
+    Left: the uncompensated impacts and those with the fixed (nominal)
+    compensation, relative to the target, crossrange against downrange.
+    Right: the deterministically compensated impacts, on their own (much
+    smaller) scale.
+
+    Parameters
+    ----------
+    result : rvcomp.studies.MonteCarloResult
+    length_unit : str
+        Display unit of both axes.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    t = result.table
+    fig, (ax, ax_c) = plt.subplots(1, 2, figsize=(12, 5.6))
+    styles = {"uncompensated": ("C0", "no compensation"),
+              "fixed": ("C1", "fixed compensation (nominal θ0, plane)"),
+              "compensated": ("C2", "compensated (known θ0, plane)")}
+    for axis, kinds in ((ax, ("uncompensated", "fixed")), (ax_c, ("compensated",))):
+        if axis is ax_c:
+            spread = np.max(np.hypot(t["compensated_downrange_m"], t["compensated_crossrange_m"]))
+            unit = length_unit if spread > 1e-2 else ("mm" if spread > 1e-5 else "µm")
+        else:
+            unit = length_unit
+        for kind in kinds:
+            color, label = styles[kind]
+            stats = result.statistics(kind)
+            x = _in(t[f"{kind}_downrange_m"], "m", unit)
+            y = _in(t[f"{kind}_crossrange_m"], "m", unit)
+            axis.scatter(x, y, s=8, color=color, alpha=0.5, lw=0,
+                         label=f"{label}: CEP {_in(stats['cep_m'], 'm', unit):.3g} {unit}")
+            outline = _in(_ellipse_outline(stats["ellipse"]), "m", unit)
+            axis.plot(outline[0], outline[1], color=color, lw=1.4,
+                      label=f"{label}: 50 % ellipse")
+            circle = np.linspace(0.0, 2 * np.pi, 181)
+            r = _in(stats["cep_m"], "m", unit)
+            axis.plot(r * np.cos(circle), r * np.sin(circle), color=color, lw=1.0, ls="--",
+                      label=f"{label}: CEP circle about the target")
+        axis.plot([0], [0], marker="+", color="k", ms=12, mew=2, ls="none", label="target")
+        axis.set_xlabel(f"downrange miss [{unit}]")
+        axis.set_ylabel(f"crossrange miss [{unit}]")
+        axis.set_aspect("equal", adjustable="datalim")
+        axis.grid(alpha=0.3)
+        axis.legend(fontsize=7.5, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=1)
+    ax.set_title("impact points relative to the target")
+    ax_c.set_title("with deterministic compensation")
+    fig.suptitle(f"{result.study.case.name}: Monte Carlo of {len(t)} samples (seed "
+                 f"{result.seed})", fontsize=11)
+    fig.tight_layout()
+    return fig
+
+
+#: Sweep outputs drawn by :func:`plot_sweep`: (exact column, closed-form column, label, kind).
+_SWEEP_PANELS = (
+    ("dispersion_speed_m_s", "eq23_m_s", "|V̄|, net dispersion velocity", "speed"),
+    ("miss_m", "closed_form_miss_m", "ground miss", "length"),
+    ("deflection_altitude_m", "eq30_deflection_altitude_m", "deflection altitude h₁", "altitude"),
+)
+
+
+def plot_sweep(table, parameters, units: dict | None = None):
+    """Sweep results against the first swept field, one line per value of the second.
+
+    Exact simulation (solid, dots) beside the closed form (dashed): |V̄| with
+    Eqs. 23 and 26, the ground miss with Eq. 27, the deflection altitude with
+    Eq. 30.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`rvcomp.studies.sweep`.
+    parameters : list of str
+        The swept fields, in order.
+    units : dict, optional
+        Display unit per swept field (e.g. ``{"entry.roll_rate": "rev/s"}``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from .units import KINDS
+    from .studies import STUDY_FIELDS
+
+    units = units or {}
+    first = parameters[0]
+
+    def display_unit(name):
+        kind = STUDY_FIELDS[name]
+        return kind, units.get(name) or {"angle": "deg", "angular_rate": "rev/s", "length": "ft",
+                                         "speed": "ft/s"}.get(kind, KINDS[kind][0] or "")
+
+    kind, x_unit = display_unit(first)
+    panels = [p for p in _SWEEP_PANELS if p[0] in table.columns]
+    fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 4.6))
+    axes = np.atleast_1d(axes)
+    groups = [(None, table)] if len(parameters) == 1 else list(table.groupby(parameters[1]))
+    display = {"speed": "ft/s", "length": "m", "altitude": "kft"}
+    for ax, (exact, closed, label, what) in zip(axes, panels):
+        unit = display[what]
+        for j, (value, group) in enumerate(groups):
+            color = f"C{j % 10}"
+            if value is None:
+                suffix = ""
+            else:
+                kind2, unit2 = display_unit(parameters[1])
+                shown = _in(value, KINDS[kind2][0] or "dimensionless", unit2) if unit2 else value
+                suffix = f", {parameters[1].split('.', 1)[1]} = {shown:.4g} {unit2}"
+            x = _in(group[first], KINDS[kind][0] or "dimensionless", x_unit) if x_unit else \
+                group[first]
+            y_exact = np.abs(group[exact]) if what != "altitude" else group[exact]
+            ax.plot(x, _in(y_exact, "m/s" if what == "speed" else "m", unit), "o-",
+                    color=color, ms=4, label=f"exact{suffix}")
+            ax.plot(x, _in(np.abs(group[closed]), "m/s" if what == "speed" else "m", unit), "--",
+                    color=color, label=f"closed form{suffix}")
+            if what == "speed" and "eq26_m_s" in group:
+                ax.plot(x, _in(np.abs(group["eq26_m_s"]), "m/s", unit), ":", color=color,
+                        label=f"Eq. 26{suffix}")
+        ax.set_xlabel(f"{first} [{x_unit}]")
+        ax.set_ylabel(f"{label} [{unit}]")
+        closed_name = {"speed": "Eq. 23", "length": "Eq. 27 with Eq. 30",
+                       "altitude": "Eq. 30"}[what]
+        ax.set_title(f"{label}: exact and {closed_name}", fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7.5)
+    fig.tight_layout()
+    return fig
+
+
+def plot_roll_rate_trade(result, rate_unit: str = "rev/s", velocity_unit: str = "ft/s"):
+    """The roll-rate trade: both dispersion velocities and their RSS against p (log-log).
+
+    Simulated (solid, dots) beside the analytic model a p and b/p (dashed),
+    with the NLP's optimum and the analytic sqrt(b/a).
+
+    Parameters
+    ----------
+    result : rvcomp.asymmetry.TradeResult
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    s = result.sweep
+    p = s.index.to_numpy()
+    fine = np.geomspace(result.bounds[0], result.bounds[1], 200)
+    x, xf = _in(p, "rad/s", rate_unit), _in(fine, "rad/s", rate_unit)
+    fig, ax = plt.subplots(figsize=(8.5, 5.6))
+
+    def v(values):
+        return _in(values, "m/s", velocity_unit)
+
+    ax.plot(x, v(s["misalignment_m_s"]), "o-", color="C0",
+            label=f"misalignment θ0 = {np.degrees(result.theta0):.3g} deg, simulated")
+    ax.plot(xf, v(result.a * fine), "--", color="C0", label="a p (Eq. 26)")
+    ax.plot(x, v(s["trim_m_s"]), "o-", color="C1",
+            label=f"trim θT = {np.degrees(result.trim_angle):.3g} deg, simulated")
+    ax.plot(xf, v(result.b / fine), "--", color="C1", label="b / p (lift nonaveraging)")
+    ax.plot(x, v(s["rss_m_s"]), "o-", color="k", label="RSS, simulated")
+    ax.plot(xf, v(np.hypot(result.a * fine, result.b / fine)), "--", color="k",
+            label="RSS of the analytic model")
+    ax.plot([_in(result.roll_rate, "rad/s", rate_unit)], [v(result.rss)], "*", color="C3",
+            ms=14, label=f"NLP optimum p* = {_in(result.roll_rate, 'rad/s', rate_unit):.3g} "
+                        f"{rate_unit}")
+    ax.axvline(_in(result.analytic_roll_rate, "rad/s", rate_unit), color="C3", ls=":",
+               label=f"sqrt(b/a) = {_in(result.analytic_roll_rate, 'rad/s', rate_unit):.3g} "
+                     f"{rate_unit}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(f"roll rate p [{rate_unit}]")
+    ax.set_ylabel(f"dispersion velocity over {result.window.low / 1e3:.0f}-"
+                  f"{result.window.high / 1e3:.0f} km [{velocity_unit}]")
+    ax.set_title("roll-rate trade: misalignment grows as p, trim falls as 1/p below "
+                 "roll resonance", fontsize=10)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)
+    fig.tight_layout()
+    return fig
+
+
 def plot_orientation_sweep(sweep, length_unit: str = "m"):
     """The ground miss as the misalignment plane turns through 360 deg, with the closed form.
 

@@ -33,12 +33,11 @@ import functools
 import hashlib
 import json
 import math
-import os
 import pathlib
 import sys
 import time
 import zlib
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -360,13 +359,14 @@ def parse_sweep_parameter(text: str, source: str = "--param") -> tuple[str, np.n
     CaseError
         Naming ``--param`` and the bad part.
     """
+    form = "must be NAME=START:STOP:N, e.g. roll_rate=1 rev/s:4 rev/s:7"
     if "=" not in text:
-        raise CaseError(source, text, "must be NAME=START:STOP:N, e.g. roll_rate=1 rev/s:4 rev/s:7")
+        raise CaseError(source, text, form)
     name, _, spec = text.partition("=")
     name = resolve_field(name.strip(), source)
     parts = spec.split(":")
     if len(parts) != 3:
-        raise CaseError(source, text, "must be NAME=START:STOP:N, e.g. roll_rate=1 rev/s:4 rev/s:7")
+        raise CaseError(source, text, form)
     start, stop, count = (p.strip() for p in parts)
     try:
         n = int(count)
@@ -388,6 +388,37 @@ def parse_sweep_parameter(text: str, source: str = "--param") -> tuple[str, np.n
     if n == 1 and lo != hi:
         raise CaseError(source, text, "with N = 1, START and STOP must be equal")
     return name, np.linspace(lo, hi, n)
+
+
+def parse_quantity_range(text: str, kind: str, field: str) -> tuple[float, float]:
+    """Parse ``LOW:HIGH`` with units, the unit possibly only on HIGH (``0.25:4 rev/s``).
+
+    Returns
+    -------
+    (float, float)
+        [SI], low < high.
+
+    Raises
+    ------
+    CaseError
+        Naming ``field``.
+    """
+    parts = [part.strip() for part in str(text).split(":")]
+    if len(parts) != 2 or not all(parts):
+        raise CaseError(field, text, "must be LOW:HIGH, e.g. '0.25:4 rev/s'")
+    low, high = parts
+    try:
+        float(low)
+        unit = high.lstrip("+-0123456789.eE ")
+        if unit and kind != "dimensionless":
+            low = f"{low} {unit}"
+    except ValueError:
+        pass
+    lo = parse_quantity(low, kind, field)
+    hi = parse_quantity(high, kind, field)
+    if not lo < hi:
+        raise CaseError(field, text, "LOW must be below HIGH")
+    return lo, hi
 
 
 def sweep_grid(parameters: dict):
@@ -508,16 +539,22 @@ class StraightPathStudy:
     ----------
     case : Case
         The nominal case; rows override its fields.
+    miss : bool
+        Also the ground miss of each row with the 3-D trajectory of
+        :mod:`rvcomp.trajectory` (misaligned impact minus θ_0 = 0 impact, one
+        mapped call of its miss function), beside the closed form of Eq. 27
+        with the h_1 of Eq. 30 (:func:`rvcomp.trajectory.closed_form_miss`).
     """
 
     case: Case
+    miss: bool = False
 
     @property
     def label(self) -> str:
         return "straight-path"
 
     def fingerprint(self) -> str:
-        return f"straight-path:{self.case!r}"
+        return f"straight-path:{self.case!r}:miss={self.miss}"
 
     def __call__(self, inputs, threads: int = 1):
         import pandas as pd
@@ -544,7 +581,42 @@ class StraightPathStudy:
             summary.update(closed_form_summary(c))
             rows.append(summary)
         table = pd.DataFrame(rows, index=inputs.index)
+        if self.miss:
+            table = pd.concat([table, ground_misses(cases, threads, inputs.index)], axis=1)
         return pd.concat([inputs, table], axis=1)
+
+
+def ground_misses(cases, threads: int, labels):
+    """The trajectory miss of each case beside the closed form (one mapped call), a table."""
+    import pandas as pd
+
+    from . import trajectory
+
+    targeting = _case_targeting(cases[0])
+    params = np.column_stack([trajectory.trajectory_parameters(
+        c, targeting.earth, impact_altitude=targeting.impact_altitude) for c in cases])
+    function = trajectory.miss_function(targeting.earth.model,
+                                        dynamics.atmosphere_kind(cases[0].atmosphere),
+                                        targeting.integrator)
+    try:
+        out = _map_evaluate(function, len(cases), threads, p=params)
+    except RuntimeError:
+        for c in cases:
+            trajectory.miss(c, targeting.earth, targeting.integrator,
+                            impact_altitude=targeting.impact_altitude)
+        raise
+    miss = np.asarray(out["miss"], dtype=float).reshape(2, len(cases))
+    if not np.all(np.isfinite(miss)):
+        raise SolverError("cvodes", "ground miss of a study", "non-finite impact point")
+    columns = {"miss_downrange_m": miss[0], "miss_crossrange_m": miss[1],
+               "miss_m": np.hypot(miss[0], miss[1])}
+    if all(c.entry.motion == "zero-coning" for c in cases):
+        closed = [trajectory.closed_form_miss(c) for c in cases]
+        columns.update({"closed_form_miss_downrange_m": [m.downrange for m in closed],
+                        "closed_form_miss_crossrange_m": [m.crossrange for m in closed],
+                        "closed_form_miss_m": [math.hypot(m.downrange, m.crossrange)
+                                               for m in closed]})
+    return pd.DataFrame(columns, index=labels)
 
 
 def integrate_batch(integrator, x0: np.ndarray, params: np.ndarray, threads: int, labels,
@@ -671,11 +743,11 @@ def write_table(table, path) -> None:
         with atomic_write(path) as file:
             table.to_csv(file, float_format="%.17g")
     elif suffix in (".parquet", ".pq"):
-        try:
-            import pyarrow  # noqa: F401
-        except ImportError:
+        import importlib.util
+
+        if importlib.util.find_spec("pyarrow") is None:
             raise CaseError("--out", str(path), "Parquet needs pyarrow: pip install "
-                            "'rvcomp[parquet]' (or write .csv)") from None
+                            "'rvcomp[parquet]' (or write .csv)")
         with atomic_write(path, "wb") as file:
             table.to_parquet(file)
     else:
@@ -825,8 +897,8 @@ def run_chunks(evaluate, inputs, *, chunk_size: int | None = None, workers: int 
 # --- sweeps -------------------------------------------------------------------------------
 
 
-def sweep(case: Case, parameters: dict, *, out=None, workers: int = 1, threads: int = 1,
-          client=None, chunk_size: int | None = None, progress: bool = True):
+def sweep(case: Case, parameters: dict, *, miss: bool = True, out=None, workers: int = 1,
+          threads: int = 1, client=None, chunk_size: int | None = None, progress: bool = True):
     """V̄ and the deflection altitude against one or two fields, exact beside closed form.
 
     Parameters
@@ -848,12 +920,15 @@ def sweep(case: Case, parameters: dict, *, out=None, workers: int = 1, threads: 
         over all complete precession cycles), ``cycles``,
         ``deflection_altitude_m`` (exact: the lift vector's first quarter
         cycle), and the closed forms ``eq23_m_s``, ``eq26_m_s``, ``K``
-        (Eq. 21), ``eq30_deflection_altitude_m`` and ``eq27_crossrange_m``.
+        (Eq. 21), ``eq30_deflection_altitude_m`` and ``eq27_crossrange_m``;
+        with ``miss``, ``miss_downrange_m``, ``miss_crossrange_m``, ``miss_m``
+        (3-D trajectory to impact) and, for zero-coning entries, the closed
+        form ``closed_form_miss_*`` (see :class:`StraightPathStudy`).
     """
     resolved = {resolve_field(name, "--param"): values for name, values in parameters.items()}
     grid = sweep_grid(resolved)
     check_rows(case, grid, "--param")
-    return run_chunks(StraightPathStudy(case), grid, chunk_size=chunk_size, workers=workers,
+    return run_chunks(StraightPathStudy(case, miss), grid, chunk_size=chunk_size, workers=workers,
                       threads=threads, client=client, out=out, progress=progress, label="sweep")
 
 

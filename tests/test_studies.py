@@ -55,7 +55,8 @@ def test_every_distribution_and_dotted_names():
 
 
 @pytest.mark.parametrize("section, field", [
-    ({"angle_of_attack": {"dist": "cauchy", "scale": "1 deg"}}, "uncertainty.angle_of_attack.dist"),
+    ({"angle_of_attack": {"dist": "cauchy", "scale": "1 deg"}},
+     "uncertainty.angle_of_attack.dist"),
     ({"angle_of_attack": {"dist": "rayleigh"}}, "uncertainty.angle_of_attack.scale"),
     ({"angle_of_attack": {"dist": "rayleigh", "scale": "3 m"}},
      "uncertainty.angle_of_attack.scale"),

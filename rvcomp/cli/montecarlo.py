@@ -1,0 +1,166 @@
+"""``rvcomp montecarlo``: impact points of sampled entries, with and without compensation."""
+
+from __future__ import annotations
+
+import math
+import time
+
+from ..errors import CaseError
+from ..io import save_figure
+from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json
+
+EXAMPLES = """\
+examples:
+  rvcomp montecarlo --samples 1000 --workers 2   # paper case: theta0 about 20 deg, any plane
+  rvcomp montecarlo my_case.toml --seed 3 --json # distributions of its [uncertainty] section
+  rvcomp montecarlo --out mc.csv --plot mc.png   # per-sample table (resumable), the scatter
+  rvcomp montecarlo --scheduler tcp://host:8786  # on a Dask cluster (pip install 'rvcomp[dask]')
+
+Without an [uncertainty] section the misalignment theta0 is Rayleigh-distributed
+with the case's theta0 as its mean, in a plane uniform over 360 deg.
+An interrupted run with --out resumes where it stopped when run again.
+"""
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "montecarlo", help="Monte Carlo of the impact points: CEP, covariance ellipse, "
+                           "compensated and not",
+        description=(
+            "Draw samples of the uncertain case fields from a seed, integrate each entry to "
+            "impact with the 3-D trajectory (CVODES, batched with CasADi Function.map) and "
+            "report the impact points relative to the target without compensation, with the "
+            "deterministic compensation of each vehicle's known theta0 and plane, and with the "
+            "fixed compensation for the case's nominal theta0 and plane: CEP, mean miss and "
+            "the 2-D covariance ellipse of each."),
+        epilog=EXAMPLES, formatter_class=HelpFormatter)
+    add_case_argument(parser)
+    parser.add_argument("--samples", type=int, metavar="N",
+                        help="number of samples (default: the [uncertainty] section's, else "
+                             "1000)")
+    parser.add_argument("--seed", type=int, metavar="S",
+                        help="random seed (default: the [uncertainty] section's, else 0)")
+    parser.add_argument("--workers", type=int, default=1, metavar="W",
+                        help="local worker processes")
+    parser.add_argument("--threads", type=int, default=1, metavar="T",
+                        help="threads of CasADi's Function.map inside each batch")
+    parser.add_argument("--scheduler", metavar="ADDRESS",
+                        help="submit the batches to this Dask scheduler, e.g. tcp://host:8786")
+    parser.add_argument("--chunk-size", type=int, metavar="N",
+                        help="samples per batch (default: a few batches per worker, at most 64)")
+    parser.add_argument("--iterations", type=int, default=2,
+                        help="chord-Newton steps of the deterministic compensation")
+    parser.add_argument("--out", metavar="FILE", help="write the per-sample table (.csv or "
+                                                      ".parquet); a rerun resumes it")
+    parser.add_argument("--plot", metavar="FILE.png",
+                        help="draw the impact points, 50%% ellipses and CEP circles")
+    parser.add_argument("--json", action="store_true", help="print the summary as JSON (SI)")
+    parser.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    parser.set_defaults(func=run)
+
+
+def default_uncertainty(case):
+    """θ_0 Rayleigh with the case's θ_0 as mean, plane uniform over 360 deg."""
+    from ..studies import Distribution, Uncertainty
+
+    theta0 = case.entry.angle_of_attack
+    if theta0 == 0:
+        raise CaseError("[uncertainty]", "(missing)",
+                        "the case has theta0 = 0 and no [uncertainty] section: give "
+                        "distributions, e.g. angle_of_attack = {dist = \"rayleigh\", "
+                        "scale = \"3 deg\"}")
+    return Uncertainty((
+        Distribution("entry.angle_of_attack", "rayleigh",
+                     {"scale": theta0 * math.sqrt(2 / math.pi)}),
+        Distribution("entry.misalignment_orientation", "uniform",
+                     {"low": 0.0, "high": 2 * math.pi})))
+
+
+def connect(address: str):
+    """A Dask client on ``address``, or a CaseError saying why not."""
+    try:
+        from distributed import Client
+    except ImportError:
+        raise CaseError("--scheduler", address, "Dask is not installed: pip install "
+                        "'rvcomp[dask]'") from None
+    try:
+        return Client(address, timeout="10s")
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise CaseError("--scheduler", address, f"cannot connect: {exc}") from None
+
+
+def _describe(distribution) -> str:
+    from ..studies import STUDY_FIELDS
+
+    kind = STUDY_FIELDS[distribution.field]
+    unit = {"angle": ("deg", 180 / math.pi)}.get(kind, ("SI", 1.0))
+    params = ", ".join(f"{k} = {v * (unit[1] if k != 'sigma' else 1):.4g}"
+                       f"{'' if k == 'sigma' else ' ' + unit[0]}"
+                       for k, v in distribution.parameters.items())
+    return f"{distribution.field}: {distribution.kind}({params})"
+
+
+def summary_text(result, uncertainty, wall: float) -> str:
+    d = result.to_dict()
+    lines = [f"rvcomp montecarlo: {result.study.case.name}, {d['samples']} samples "
+             f"(seed {d['seed']}) to impact in {wall:.2f} s",
+             *[f"  {_describe(u)}" for u in uncertainty.distributions],
+             f"  target: downrange {d['target_m']['downrange']:.1f} m, crossrange "
+             f"{d['target_m']['crossrange']:.3f} m ({result.study.earth.model} Earth)",
+             "",
+             f"  {'':34}{'CEP [m]':>12}{'mean miss down, cross [m]':>30}"
+             f"{'50% ellipse major, minor [m], angle [deg]':>46}"]
+    names = {"uncompensated": "no compensation",
+             "compensated": "compensated (known theta0, plane)",
+             "fixed": "fixed (nominal theta0, plane)"}
+    for key, name in names.items():
+        s = result.statistics(key)
+        e = s["ellipse"]
+        lines.append(f"  {name:34}{s['cep_m']:>12.4g}"
+                     f"{s['mean_miss_m']['downrange']:>15.4g}"
+                     f"{s['mean_miss_m']['crossrange']:>15.4g}"
+                     f"{e['semi_axes_m'][0]:>16.4g}{e['semi_axes_m'][1]:>15.4g}"
+                     f"{math.degrees(e['angle_rad']):>15.4g}")
+    lines.append(f"  largest aim residual of the deterministic compensation: "
+                 f"{d['max_aim_residual_m']:.3g} m")
+    return "\n".join(lines)
+
+
+def run(args) -> int:
+    from .. import studies
+
+    started = time.perf_counter()
+    case = case_from_args(args)
+    uncertainty = case.sections.get("uncertainty")
+    if uncertainty is None or not uncertainty.distributions:
+        uncertainty = default_uncertainty(case)
+    samples = args.samples if args.samples is not None else (uncertainty.samples or 1000)
+    seed = args.seed if args.seed is not None else (uncertainty.seed or 0)
+    if samples < 1:
+        raise CaseError("--samples", samples, "must be a positive integer")
+    if seed < 0:
+        raise CaseError("--seed", seed, "must be a non-negative integer")
+    if args.chunk_size is not None and args.chunk_size < 1:
+        raise CaseError("--chunk-size", args.chunk_size, "must be a positive integer")
+    client = connect(args.scheduler) if args.scheduler else None
+    try:
+        result = studies.monte_carlo(
+            case, samples, seed, uncertainty=uncertainty, out=args.out, workers=args.workers,
+            threads=args.threads, client=client, chunk_size=args.chunk_size,
+            progress=not args.quiet, iterations=args.iterations)
+    finally:
+        if client is not None:
+            client.close()
+    wall = time.perf_counter() - started
+    result.wall_time = wall
+    if args.plot:
+        from ..plotting import plot_monte_carlo
+        save_figure(plot_monte_carlo(result), args.plot)
+    if args.json:
+        emit_json(result.to_dict())
+    else:
+        print(summary_text(result, uncertainty, wall))
+        for label, path in (("table", args.out), ("figure", args.plot)):
+            if path:
+                print(f"  {label} written to {path}")
+    return 0
