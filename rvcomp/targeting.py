@@ -47,13 +47,13 @@ import numpy as np
 
 from . import dynamics
 from .errors import CaseError, SolverError
-from .trajectory import (DEFAULT_INTEGRATOR, MEAN_EARTH_RADIUS, REFERENCE_INTEGRATOR,
-                         TRAJECTORY_PARAMETERS, Earth, IntegratorSettings, _call,
-                         _check_descending, closed_form_miss, impact_function,
-                         mapped_impact_function, mapped_miss_function, miss, nominal_parameters,
-                         parameter_index, trajectory_parameters)
 from .atmosphere import STANDARD_GRAVITY
-from .units import parse_quantity
+from .trajectory import (DEFAULT_INTEGRATOR, MEAN_EARTH_RADIUS, REFERENCE_INTEGRATOR,
+                         TRAJECTORY_PARAMETERS, Earth, IntegratorSettings, _call, check_descent,
+                         closed_form_miss, impact_function, mapped_impact_function,
+                         mapped_miss_function, miss, nominal_parameters, parameter_index,
+                         refuse_ascent, trajectory_parameters)
+from .units import Quantity, parse_quantity
 
 #: Entry variables the targeting model may change.
 CORRECTION_VARIABLES = ("flight_path_angle", "heading", "speed")
@@ -305,7 +305,6 @@ def _parse_gravity(mapping, source) -> float:
         return STANDARD_GRAVITY
     field_name = "targeting.surface_gravity"
     # No "acceleration" kind in rvcomp.units: a speed per time is checked by hand.
-    from .units import Quantity
     try:
         quantity = Quantity(value) if isinstance(value, str) else None
         result = float(quantity.to("m/s**2").magnitude)
@@ -651,7 +650,7 @@ def compensate(case, settings: TargetingSettings | None = None, *,
     what = f"compensate({case.name}): re-simulation of the corrected entry"
     both = _call(reference.map(2), (np.column_stack([corrected, nominal_parameters(corrected)]),),
                  what)
-    _check_descending(np.asarray(both[3]), np.asarray(both[1]), what)
+    check_descent(both, what)
     impacts = np.asarray(both[0], dtype=float)
     corrected_impact, corrected_nominal = impacts[:, 0], impacts[:, 1]
     residual = float(np.hypot(*(corrected_impact - target)))
@@ -839,7 +838,7 @@ def robust_compensate(case, settings: TargetingSettings | None = None, *,
                                     workers)
     what = f"robust_compensate({case.name}): out-of-sample re-simulation"
     out = _call(mapped, (columns,), what)
-    _check_descending(np.asarray(out[3]), np.asarray(out[1]), what)
+    check_descent(out, what)
     impacts = np.asarray(out[0], dtype=float)
     m = robust.validation_samples
     statistics_ = {name: _statistics(impacts[:, k * m:(k + 1) * m], target)
@@ -904,8 +903,9 @@ def orientation_sweep(case, settings: TargetingSettings | None = None, points: i
     columns[parameter_index("misalignment_orientation")] = orientations
     mapped = mapped_miss_function(settings.earth.model, dynamics.atmosphere_kind(case.atmosphere),
                                   settings.integrator, points, workers)
-    misses = np.asarray(_call(mapped, (columns,), f"orientation_sweep({case.name})")[0],
-                        dtype=float).T
+    out = _call(mapped, (columns,), f"orientation_sweep({case.name})")
+    refuse_ascent(out[3], f"orientation_sweep({case.name})")
+    misses = np.asarray(out[0], dtype=float).T
     closed = (np.array([closed_form_miss(case, psi).vector for psi in orientations])
               if case.entry.motion == "zero-coning" else None)
     return OrientationSweep(case, orientations, misses, closed, misses.mean(axis=0))

@@ -125,13 +125,21 @@ PARAMETER_UNITS = {
 }
 
 #: States (physical = scale × scaled): time, displacement from the entry point in G,
-#: inertial velocity in G, unit axis n and its rate ṅ.
+#: inertial velocity in G, unit axis n and its rate ṅ, and the ascent measure
+#: ∫ max(0, ḣ + ḣ_min) dσ [m/s], exactly zero while the path descends faster than
+#: :data:`MINIMUM_DESCENT_RATE`.
 STATES = (("time", 10.0),
           ("x", 1e5), ("y", 1e5), ("z", 1e5),
           ("vx", 1e3), ("vy", 1e3), ("vz", 1e3),
           ("nx", 1.0), ("ny", 1.0), ("nz", 1.0),
-          ("nx_rate", 1.0), ("ny_rate", 1.0), ("nz_rate", 1.0))
+          ("nx_rate", 1.0), ("ny_rate", 1.0), ("nz_rate", 1.0),
+          ("ascent", 1.0))
 STATE_SCALE = np.array([scale for _, scale in STATES])
+
+#: ḣ_min [m/s]: the slowest descent the altitude-as-independent-variable form accepts.
+#: Below it (a climbing or skipping path) dt/dσ is held finite, the ascent measure grows, and
+#: the result is refused with a SolverError instead of CVODES grinding to a failure.
+MINIMUM_DESCENT_RATE = 1.0
 
 #: The parameters the miss is differentiated with respect to by default.
 SENSITIVITY_PARAMETERS = ("angle_of_attack", "misalignment_orientation", "roll_rate",
@@ -275,7 +283,7 @@ def _entry_state(p):
     psi_rate = P["precession_rate"] + P["symmetric_coning"] * mu_p / ca.cos(theta)
     axis_rate = (P["pitch_rate"] * (-ca.sin(theta) * u_hat + ca.cos(theta) * e_psi)
                  + psi_rate * ca.sin(theta) * e_psi_normal)
-    return ca.vertcat(0, 0, 0, 0, P["speed"] * u_hat, axis, axis_rate)
+    return ca.vertcat(0, 0, 0, 0, P["speed"] * u_hat, axis, axis_rate, 0)
 
 
 def _entry_position(earth_model: str, P):
@@ -349,7 +357,8 @@ class TrajectoryModel:
     rhs : casadi.Function
         ``(x, p, sigma) -> dx/dσ`` in scaled states.
     time_rhs : casadi.Function
-        ``(x, p, h) -> (dx/dt, ḣ)`` in physical states at altitude h.
+        ``(x, p, h) -> (dx/dt, ḣ)`` in physical states at altitude h (dx/dt of
+        the 13 motion states, without the ascent measure).
     entry_state : casadi.Function
         ``p -> x_0`` (physical).
     ground_point : casadi.Function
@@ -382,8 +391,11 @@ def trajectory_model(earth: str = "flat", atmosphere: str = "us76") -> Trajector
     drop = P["entry_altitude"] - P["impact_altitude"]
     scale = ca.DM(STATE_SCALE)
     xdot_s, hdot_s = time_rhs(scale * xs, p, P["entry_altitude"] - sigma * drop)
-    # d/dσ = (dt/dσ) d/dt, dt/dσ = Δh / (−ḣ).
-    rhs = ca.Function("trajectory_rhs", [xs, p, sigma], [xdot_s * (drop / -hdot_s) / scale],
+    # d/dσ = (dt/dσ) d/dt, dt/dσ = Δh / (−ḣ); both max() are inactive on a valid path.
+    descent = ca.fmax(-hdot_s, MINIMUM_DESCENT_RATE)
+    ascent = ca.fmax(hdot_s + MINIMUM_DESCENT_RATE, 0)
+    rhs = ca.Function("trajectory_rhs", [xs, p, sigma],
+                      [ca.vertcat(xdot_s * (drop / descent), ascent) / scale],
                       ["x", "p", "sigma"], ["dxdsigma"])
     entry_state = ca.Function("entry_state", [p], [_entry_state(p)], ["p"], ["x0"])
     ground_point = ca.Function("ground_point", [xp, p], [_ground_point(earth, xp, p)],
@@ -396,8 +408,11 @@ def trajectory_model(earth: str = "flat", atmosphere: str = "us76") -> Trajector
 
 
 def _cvodes_options(settings: IntegratorSettings) -> dict:
+    # A failing integration is reported once, as a SolverError; SUNDIALS' and CasADi's own
+    # warnings would only repeat it on stderr.
     options = {"reltol": settings.rtol, "abstol": settings.atol,
-               "max_num_steps": settings.max_steps}
+               "max_num_steps": settings.max_steps, "disable_internal_warnings": True,
+               "show_eval_warnings": False}
     if settings.method == "adams":
         options.update(linear_multistep_method="adams", nonlinear_solver_iteration="functional")
     return options
@@ -426,7 +441,7 @@ def trajectory_integrator(earth: str, atmosphere: str, settings: IntegratorSetti
 
 #: Outputs of :func:`impact_function`, in order.
 IMPACT_OUTPUTS = ("impact", "time_of_flight", "impact_speed", "impact_descent_rate",
-                  "final_state")
+                  "ascent", "final_state")
 
 
 @functools.lru_cache(maxsize=64)
@@ -452,8 +467,9 @@ def impact_function(earth: str = "flat", atmosphere: str = "us76",
     casadi.Function
         Input ``p`` (:data:`TRAJECTORY_PARAMETERS`, SI); outputs ``impact``
         (downrange, crossrange) [m], ``time_of_flight`` [s], ``impact_speed``
-        [m/s], ``impact_descent_rate`` ḣ [m/s] (negative), ``final_state``
-        (:data:`STATES`, physical).
+        [m/s], ``impact_descent_rate`` ḣ [m/s] (negative), ``ascent`` (the
+        ascent measure of :data:`STATES`: 0 unless the path failed to descend,
+        see :func:`check_descent`), ``final_state`` (:data:`STATES`, physical).
     """
     model = trajectory_model(earth, atmosphere)
     integrator = trajectory_integrator(earth, atmosphere, settings, 2)
@@ -462,7 +478,8 @@ def impact_function(earth: str = "flat", atmosphere: str = "us76",
     xf = scale * integrator(x0=model.entry_state(p) / scale, p=p)["xf"]
     return ca.Function(
         "impact", [p],
-        [model.ground_point(xf, p), xf[0], ca.norm_2(xf[4:7]), model.descent_rate(xf, p), xf],
+        [model.ground_point(xf, p), xf[0], ca.norm_2(xf[4:7]), model.descent_rate(xf, p),
+         xf[13], xf],
         ["p"], list(IMPACT_OUTPUTS), {"ad_weight": 0, "ad_weight_sp": 0})
 
 
@@ -479,17 +496,21 @@ def nominal_parameters(p):
 @functools.lru_cache(maxsize=64)
 def miss_function(earth: str = "flat", atmosphere: str = "us76",
                   settings: IntegratorSettings = DEFAULT_INTEGRATOR) -> ca.Function:
-    """``p -> (miss, impact, nominal_impact)``: the misaligned impact minus the θ_0 = 0 one.
+    """``p -> (miss, impact, nominal_impact, ascent)``: the misaligned impact minus the
+    θ_0 = 0 one.
 
     Both impacts come from the same entry state; the nominal one has θ_0 = 0
     (and so no lift but the small trim that follows the gravity turn).
+    ``ascent`` is the sum of both paths' ascent measures (zero for valid
+    paths, see :func:`check_descent`).
     """
     impact = impact_function(earth, atmosphere, settings)
     p = ca.MX.sym("p", len(TRAJECTORY_PARAMETERS))
-    actual = impact(p=p)["impact"]
-    nominal = impact(p=nominal_parameters(p))["impact"]
-    return ca.Function("miss", [p], [actual - nominal, actual, nominal],
-                       ["p"], ["miss", "impact", "nominal_impact"],
+    actual = impact(p=p)
+    nominal = impact(p=nominal_parameters(p))
+    return ca.Function("miss", [p], [actual["impact"] - nominal["impact"], actual["impact"],
+                                     nominal["impact"], actual["ascent"] + nominal["ascent"]],
+                       ["p"], ["miss", "impact", "nominal_impact", "ascent"],
                        {"ad_weight": 0, "ad_weight_sp": 0})
 
 
@@ -524,16 +545,42 @@ def _call(function: ca.Function, args, what: str, hint: str = ""):
             "stop the integration")) from None
 
 
-def _check_descending(descent_rate, time_of_flight, what: str) -> None:
-    hdot = np.atleast_1d(np.asarray(descent_rate, dtype=float))
-    tof = np.atleast_1d(np.asarray(time_of_flight, dtype=float))
-    if not (np.all(np.isfinite(hdot)) and np.all(np.isfinite(tof))):
+def check_descent(out, what: str) -> None:
+    """Refuse an :func:`impact_function` result whose path did not descend all the way.
+
+    Parameters
+    ----------
+    out : sequence
+        The outputs of an impact Function call (mapped or not), in the order
+        of :data:`IMPACT_OUTPUTS`.
+    what : str
+        What was being computed, for the message.
+
+    Raises
+    ------
+    SolverError
+        If a state is not finite, or the ascent measure is not zero (the
+        descent rate fell below :data:`MINIMUM_DESCENT_RATE` somewhere).
+    """
+    values = {name: np.asarray(v, dtype=float) for name, v in zip(IMPACT_OUTPUTS, out)}
+    if not all(np.all(np.isfinite(v)) for v in values.values()):
         raise SolverError("cvodes", what, "non-finite state at impact")
-    if np.any(hdot >= 0) or np.any(tof <= 0):
+    refuse_ascent(values["ascent"], what)
+
+
+def refuse_ascent(ascent, what: str) -> None:
+    """Raise a SolverError if any ascent measure (see :data:`STATES`) is not zero."""
+    ascent = np.atleast_1d(np.asarray(ascent, dtype=float)).ravel()
+    if not np.all(np.isfinite(ascent)):
+        raise SolverError("cvodes", what, "non-finite state at impact")
+    if np.any(ascent > 0):
+        k = int(np.argmax(ascent))
         raise SolverError(
-            "cvodes", what, f"the path does not descend to impact (ḣ = {hdot.max():.4g} m/s at "
-            "the end)", "altitude is the independent variable and must decrease from entry to "
-            "impact: a ballistic entry steep enough not to climb or skip is required")
+            "cvodes", what,
+            f"the path does not descend all the way to impact (entry {k}: the descent rate "
+            f"fell below {MINIMUM_DESCENT_RATE:g} m/s)",
+            "altitude is the independent variable and must decrease monotonically from entry "
+            "to impact: a ballistic entry that neither climbs nor skips is required")
 
 
 @dataclass(frozen=True)
@@ -575,8 +622,8 @@ def impact_point(case, earth: Earth = Earth(), settings: IntegratorSettings = DE
     p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
     function = impact_function(earth.model, dynamics.atmosphere_kind(case.atmosphere), settings)
     out = _call(function, (p,), f"impact_point({case.name})")
+    check_descent(out, f"impact_point({case.name})")
     ground, tof, speed, hdot = (np.asarray(v, dtype=float).ravel() for v in out[:4])
-    _check_descending(hdot, tof, f"impact_point({case.name})")
     return ImpactPoint(float(ground[0]), float(ground[1]), float(tof[0]), float(speed[0]),
                        float(math.asin(min(1.0, -hdot[0] / speed[0]))))
 
@@ -605,8 +652,8 @@ def impact_points(parameters, earth: str = "flat", atmosphere: str = "us76",
         raise ValueError(f"parameters must have {len(TRAJECTORY_PARAMETERS)} columns")
     mapped = mapped_impact_function(earth, atmosphere, settings, P.shape[0], workers)
     out = _call(mapped, (P.T,), f"impact_points({P.shape[0]} entries)")
-    ground, tof, speed, hdot = (np.asarray(v, dtype=float) for v in out[:4])
-    _check_descending(hdot, tof, f"impact_points({P.shape[0]} entries)")
+    check_descent(out, f"impact_points({P.shape[0]} entries)")
+    ground, tof, speed = (np.asarray(v, dtype=float) for v in out[:3])
     return {"impact": ground.T.copy(), "time_of_flight": tof.ravel(),
             "impact_speed": speed.ravel()}
 
@@ -657,8 +704,9 @@ def miss(case, earth: Earth = Earth(), settings: IntegratorSettings = DEFAULT_IN
     """The ground miss of a case's misalignment: its impact minus that with θ_0 = 0."""
     p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
     function = miss_function(earth.model, dynamics.atmosphere_kind(case.atmosphere), settings)
-    m, actual, nominal = (np.asarray(v, dtype=float).ravel()
-                          for v in _call(function, (p,), f"miss({case.name})"))
+    m, actual, nominal, ascent = (np.asarray(v, dtype=float).ravel()
+                                  for v in _call(function, (p,), f"miss({case.name})"))
+    refuse_ascent(ascent, f"miss({case.name})")
     return Miss(float(m[0]), float(m[1]), actual, nominal)
 
 
@@ -793,7 +841,7 @@ def simulate_trajectory(case, earth: Earth = Earth(),
         raise SolverError("cvodes", what, "non-finite state in the solution")
     ground = np.asarray(model.ground_point(X, np.repeat(p[:, None], X.shape[1], axis=1)))
     hdot = np.asarray(model.descent_rate(X, np.repeat(p[:, None], X.shape[1], axis=1))).ravel()
-    _check_descending(hdot, X[0, -1], what)
+    check_descent((ground[:, -1], X[0, -1], 0.0, hdot[-1], X[13, -1]), what)
     velocity = X[4:7].T
     speed = np.linalg.norm(velocity, axis=1)
     axis = X[7:10].T

@@ -1,0 +1,151 @@
+"""``rvcomp compensate``: the entry correction and aim-point offset that cancel the miss."""
+
+from __future__ import annotations
+
+import math
+
+from ..errors import CaseError
+from ..io import save_figure
+from ..targeting import case_targeting_settings, compensate, orientation_sweep, robust_compensate
+from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json
+
+EXAMPLES = """\
+examples:
+  rvcomp compensate                        # the paper's case, flat Earth
+  rvcomp compensate my_case.toml --json    # SI, the [targeting] section of the case
+  rvcomp compensate --robust 16            # also robust compensation over 16 scenarios
+  rvcomp compensate --plot sweep.png       # the miss as the misalignment plane turns
+"""
+
+_LABELS = {"flight_path_angle": "flight-path angle", "heading": "heading", "speed": "speed"}
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "compensate",
+        help="predict the ground miss of a misalignment and find the entry correction that "
+             "cancels it",
+        description=(
+            "Integrate the misaligned vehicle from entry to impact in 3-D (CVODES), compare its "
+            "miss with the closed form (Eq. 27 with h_1 of Eq. 30), and solve the targeting "
+            "NLP (IPOPT) for the smallest correction of the entry flight-path angle and heading "
+            "(and speed, if the [targeting] section allows it) whose misaligned trajectory hits "
+            "the target. The aim-point offset is where the corrected entry would land without "
+            "misalignment, minus the target; the residual miss is measured by an independent "
+            "re-simulation."),
+        epilog=EXAMPLES, formatter_class=HelpFormatter)
+    add_case_argument(parser)
+    parser.add_argument("--json", action="store_true", help="print the results as JSON (SI)")
+    parser.add_argument("--robust", metavar="N", type=int,
+                        help="also minimise the expected squared miss over N scenarios of the "
+                             "uncertain plane, magnitude and roll rate ([targeting.robust]; "
+                             "default: plane uniform within +-30 deg) and compare out of sample")
+    parser.add_argument("--plot", metavar="FILE.png",
+                        help="draw the miss on the ground as the misalignment plane turns "
+                             "through 360 deg, beside the closed form")
+    parser.add_argument("--sweep-points", metavar="N", type=int, default=36,
+                        help="misalignment planes in the --plot sweep")
+    parser.add_argument("--out", metavar="FILE.json", help="write the JSON results to a file")
+    parser.set_defaults(func=run)
+
+
+def _m(value: float) -> str:
+    return f"{value:+.4g} m"
+
+
+def _pair(vector) -> str:
+    return f"downrange {_m(vector[0])}, crossrange {_m(vector[1])}"
+
+
+def _correction_text(correction: dict) -> str:
+    parts = []
+    for name, value in correction.items():
+        if name == "speed":
+            parts.append(f"{_LABELS[name]} {value:+.4g} m/s")
+        else:
+            parts.append(f"{_LABELS[name]} {value * 1e6:+.4g} µrad ({math.degrees(value):+.3g} "
+                         "deg)")
+    return ", ".join(parts)
+
+
+def summary_text(result, robust=None, plot: str | None = None) -> str:
+    """The readable summary (SI lengths, angles in µrad and deg)."""
+    s, cf = result.settings, result.closed_form
+    lines = [
+        f"rvcomp compensate: {result.case.name} ({s.earth.model} Earth; may change "
+        f"{', '.join(_LABELS[v] for v in s.variables)})",
+        f"  target                {_pair(result.target)}",
+        f"  uncompensated miss    {_pair(result.miss.vector)}   (|miss| "
+        f"{result.miss.magnitude:.4g} m)",
+    ]
+    if cf is not None:
+        lines.append(
+            f"  closed form           {_pair(cf.vector)}   (Eq. 27 with h1 = "
+            f"{cf.deflection_altitude / 1e3:.4g} km of Eq. 30; the deflection leads the plane "
+            "by 90 deg)")
+    else:
+        lines.append("  closed form           (only for zero-coning entries)")
+    lines += [
+        f"  entry correction      {_correction_text(result.correction)}",
+        f"  aim-point offset      {_pair(result.aim_offset)}",
+        f"  residual miss         {result.residual_miss:.3g} m   (independent re-simulation, "
+        f"{s.reference_integrator.method.upper()} rtol {s.reference_integrator.rtol:g})",
+        f"  IPOPT                 {result.solver.status} in {result.solver.iterations} "
+        f"iterations, {result.solver.wall_time:.3f} s",
+    ]
+    if robust is not None:
+        r = s.robust
+        lines += [
+            "",
+            f"  robust compensation over {robust.samples} scenarios ({r.distribution}: plane "
+            f"+-{math.degrees(r.orientation_spread):.3g} deg, theta0 "
+            f"+-{math.degrees(r.angle_of_attack_spread):.3g} deg, p "
+            f"+-{r.roll_rate_spread / (2 * math.pi):.3g} rev/s)",
+            f"    entry correction    {_correction_text(robust.correction)}",
+            f"    IPOPT               {robust.solver.status} in {robust.solver.iterations} "
+            f"iterations, {robust.solver.wall_time:.3f} s",
+            f"    out of sample ({robust.validation_samples} independent scenarios):",
+            f"    {'strategy':<16}{'RMS miss':>12}{'mean miss':>12}{'max miss':>12}",
+        ]
+        for name, stats in robust.statistics.items():
+            lines.append(f"    {name:<16}{stats.rms_miss:>10.4g} m{stats.mean_miss:>10.4g} m"
+                         f"{stats.max_miss:>10.4g} m")
+    if plot:
+        lines += ["", f"  orientation sweep written to {plot}"]
+    return "\n".join(lines)
+
+
+def run(args) -> int:
+    if args.robust is not None and not 2 <= args.robust <= 4096:
+        raise CaseError("--robust", args.robust, "must be a number of scenarios from 2 to 4096")
+    if not 4 <= args.sweep_points <= 3600:
+        raise CaseError("--sweep-points", args.sweep_points, "must be from 4 to 3600")
+    case = case_from_args(args)
+    settings = case_targeting_settings(case)
+    result = compensate(case, settings)
+    robust = None
+    if args.robust is not None:
+        robust = robust_compensate(case, settings, samples=args.robust, deterministic=result)
+    data = result.to_dict()
+    if robust is not None:
+        data["robust"] = robust.to_dict()
+    if args.plot:
+        from ..plotting import plot_orientation_sweep
+        sweep = orientation_sweep(case, settings, points=args.sweep_points)
+        save_figure(plot_orientation_sweep(sweep), args.plot)
+        data["orientation_sweep"] = {
+            "orientations_rad": sweep.orientations,
+            "miss_m": sweep.miss,
+            "closed_form_miss_m": sweep.closed_form,
+            "deflection_lead_rad": sweep.deflection_lead(),
+            "plane_independent_miss_m": sweep.plane_independent_part,
+        }
+    if args.out:
+        emit_json(data, args.out)
+    if args.json:
+        emit_json(data)
+    else:
+        print(summary_text(result, robust, args.plot))
+        if args.out:
+            print(f"  JSON written to {args.out}")
+    return 0
