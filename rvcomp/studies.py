@@ -504,24 +504,15 @@ def closed_form_summary(case: Case) -> dict:
 
 def _map_evaluate(function, count: int, threads: int, **inputs) -> dict:
     """Evaluate ``function`` on ``count`` columns of inputs with one ``Function.map`` call."""
-    mapped = _mapped(function, count, threads)
-    return mapped(**inputs)
+    return _mapped(function, count, threads)(**inputs)
 
 
-_MAPS: dict = {}
-
-
+@functools.lru_cache(maxsize=64)
 def _mapped(function, count: int, threads: int):
-    key = (id(function), function.name(), count, threads)
-    mapped = _MAPS.get(key)
-    if mapped is None:
-        mapped = (function.map(count, "thread", threads) if threads > 1
-                  else function.map(count, "serial"))
-        if len(_MAPS) > 64:
-            _MAPS.clear()
-        _MAPS[key] = (mapped, function)
-        return mapped
-    return mapped[0]
+    """``function.map(count)``, serial or with CasADi threads, cached per chunk size."""
+    if threads > 1:
+        return function.map(count, "thread", threads)
+    return function.map(count, "serial")
 
 
 @dataclass(frozen=True)

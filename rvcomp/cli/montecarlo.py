@@ -48,7 +48,7 @@ def register(subparsers) -> None:
                         help="submit the batches to this Dask scheduler, e.g. tcp://host:8786")
     parser.add_argument("--chunk-size", type=int, metavar="N",
                         help="samples per batch (default: a few batches per worker, at most 64)")
-    parser.add_argument("--iterations", type=int, default=2,
+    parser.add_argument("--iterations", type=int, default=2, metavar="K",
                         help="chord-Newton steps of the deterministic compensation")
     parser.add_argument("--out", metavar="FILE", help="write the per-sample table (.csv or "
                                                       ".parquet); a rerun resumes it")
