@@ -298,8 +298,10 @@ def plot_orientation_sweep(sweep, length_unit: str = "m"):
     ax.plot(loop(cross), loop(down), color="C0", lw=1.0, zorder=1)
     points = ax.scatter(cross, down, c=psi, cmap="twilight", vmin=0, vmax=360, s=28,
                         edgecolor="k", linewidth=0.4, zorder=3, label="3-D trajectory to impact")
+    fine = np.linspace(0.0, 2 * np.pi, 361)
+    smooth = None if closed is None else _in(sweep.closed_form_at(fine), "m", length_unit)
     if closed is not None:
-        ax.plot(loop(closed[:, 1]), loop(closed[:, 0]), color="C3", ls="--", lw=1.3, zorder=2,
+        ax.plot(smooth[:, 1], smooth[:, 0], color="C3", ls="--", lw=1.3, zorder=2,
                 label="closed form: Eq. 27, lead 90°, in-plane × 1/sin γ")
     for quarter in (0, 90, 180, 270):
         k = int(np.argmin(np.abs((psi - quarter + 180) % 360 - 180)))
@@ -328,9 +330,9 @@ def plot_orientation_sweep(sweep, length_unit: str = "m"):
     ax_c.plot(turn, loop(down), color="C0", marker="o", ms=3, lw=1.2, label="downrange, 3-D")
     ax_c.plot(turn, loop(cross), color="C2", marker="o", ms=3, lw=1.2, label="crossrange, 3-D")
     if closed is not None:
-        ax_c.plot(turn, loop(closed[:, 0]), color="C0", ls="--", lw=1.0,
+        ax_c.plot(np.degrees(fine), smooth[:, 0], color="C0", ls="--", lw=1.0,
                   label="downrange, closed form")
-        ax_c.plot(turn, loop(closed[:, 1]), color="C2", ls="--", lw=1.0,
+        ax_c.plot(np.degrees(fine), smooth[:, 1], color="C2", ls="--", lw=1.0,
                   label="crossrange, closed form")
     ax_c.axhline(0.0, color="0.6", lw=0.8)
     ax_c.set_xlim(0, 360)

@@ -874,6 +874,14 @@ class OrientationSweep:
     closed_form: np.ndarray | None
     plane_independent_part: np.ndarray
 
+    def closed_form_at(self, orientations) -> np.ndarray:
+        """The closed-form miss (N, 2) [m] at any planes ψ_0 [rad], e.g. a fine grid to draw."""
+        if self.closed_form is None:
+            raise CaseError("entry.motion", self.case.entry.motion,
+                            "the closed form is for 'zero-coning' entries")
+        return np.array([closed_form_miss(self.case, psi).vector
+                         for psi in np.atleast_1d(orientations)])
+
     def deflection_lead(self) -> float:
         """By how much the deflection leads the misalignment plane [rad], from the sweep.
 

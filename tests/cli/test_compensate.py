@@ -1,0 +1,72 @@
+import json
+import subprocess
+import sys
+
+import pytest
+
+from rvcomp.case import paper_case_path
+from rvcomp.cli import main
+
+
+def _case_with(tmp_path, section: str):
+    path = tmp_path / "case.toml"
+    path.write_text(paper_case_path().read_text() + section)
+    return str(path)
+
+
+def test_compensate_prints_a_summary(capsys):
+    assert main(["compensate"]) == 0
+    out = capsys.readouterr().out
+    for text in ("uncompensated miss", "closed form", "entry correction", "aim-point offset",
+                 "residual miss", "Solve_Succeeded"):
+        assert text in out
+
+
+def test_compensate_json_in_si(capsys):
+    assert main(["compensate", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    for key in ("miss_m", "closed_form_miss_m", "aim_offset_m"):
+        assert set(data[key]) == {"downrange", "crossrange"}
+    assert set(data["entry_correction"]) == {"flight_path_angle_rad", "heading_rad"}
+    assert data["residual_miss_m"] < 0.01
+    assert data["solver"]["status"] == "Solve_Succeeded"
+    assert data["solver"]["iterations"] < 20 and data["solver"]["wall_s"] > 0
+    assert data["miss_m"]["crossrange"] == pytest.approx(-17.4, abs=0.5)  # metres, paper case
+    assert data["aim_offset_m"]["crossrange"] == pytest.approx(
+        -data["miss_m"]["crossrange"], rel=0.02)
+
+
+def test_compensate_robust_and_plot(capsys, tmp_path):
+    case = _case_with(tmp_path, "\n[targeting.robust]\nvalidation_samples = 6\n")
+    plot, out_file = tmp_path / "sweep.png", tmp_path / "out.json"
+    assert main(["compensate", case, "--robust", "4", "--plot", str(plot), "--sweep-points", "8",
+                 "--out", str(out_file)]) == 0
+    text = capsys.readouterr().out
+    assert "robust compensation over 4 scenarios" in text and "out of sample" in text
+    assert plot.stat().st_size > 10_000
+    data = json.loads(out_file.read_text())
+    assert data["robust"]["samples"] == 4 and data["robust"]["validation_samples"] == 6
+    assert set(data["robust"]["out_of_sample"]) == {"none", "deterministic", "robust"}
+    assert len(data["orientation_sweep"]["miss_m"]) == 8
+
+
+def test_unreachable_target_exits_1_with_ipopt_reason_and_no_traceback(tmp_path):
+    case = _case_with(tmp_path, '\n[targeting]\ntarget_downrange = "600 km"\n'
+                                'target_crossrange = "0 km"\n')
+    proc = subprocess.run([sys.executable, "-m", "rvcomp.cli", "compensate", case],
+                          capture_output=True, text=True)
+    assert proc.returncode == 1
+    assert "ipopt failed" in proc.stderr and "unreachable" in proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert proc.stderr.count("\n") == 1  # one line, nothing from CVODES or IPOPT
+
+
+def test_bad_targeting_key_exits_2(tmp_path, capsys):
+    case = _case_with(tmp_path, '\n[targeting]\nvary = ["flight_path_angle", "mass"]\n')
+    assert main(["compensate", case]) == 2
+    assert "targeting.vary" in capsys.readouterr().err
+
+
+def test_bad_robust_count_exits_2(capsys):
+    assert main(["compensate", "--robust", "1"]) == 2
+    assert "--robust" in capsys.readouterr().err
