@@ -215,8 +215,8 @@ class Case:
 
 # --- reading case files ---------------------------------------------------------------
 
-#: Field kinds per section: (key, unit kind, required).
-_VEHICLE_FIELDS = {
+#: Field kinds per section: key -> (unit kind of rvcomp.units.KINDS, required).
+VEHICLE_FIELDS = {
     "mass": ("mass", True),
     "roll_inertia": ("inertia", True),
     "transverse_inertia": ("inertia", True),
@@ -227,7 +227,7 @@ _VEHICLE_FIELDS = {
     "normal_force_slope": ("per_angle", True),
     "pitch_damping_sum": ("per_angle", False),
 }
-_ENTRY_FIELDS = {
+ENTRY_FIELDS = {
     "altitude": ("length", True),
     "speed": ("speed", True),
     "flight_path_angle": ("angle", True),
@@ -237,7 +237,7 @@ _ENTRY_FIELDS = {
     "pitch_rate": ("angular_rate", False),
     "precession_rate": ("angular_rate", False),
 }
-_SIMULATION_FIELDS = {
+SIMULATION_FIELDS = {
     "stop_altitude": ("length", False),
     "rtol": ("dimensionless", False),
     "atol": ("dimensionless", False),
@@ -340,7 +340,7 @@ def case_from_dict(data: dict, source: str | None = None, name: str = "case") ->
         if section not in data:
             raise CaseError(f"[{section}]", "(missing)", "the section is required", source)
     units: dict = {}
-    vehicle_values = _parse_fields("vehicle", data["vehicle"], _VEHICLE_FIELDS, source, units)
+    vehicle_values = _parse_fields("vehicle", data["vehicle"], VEHICLE_FIELDS, source, units)
     vehicle = _build(Vehicle, "vehicle", vehicle_values, source)
 
     entry_map = dict(data["entry"])
@@ -348,7 +348,7 @@ def case_from_dict(data: dict, source: str | None = None, name: str = "case") ->
     if not isinstance(motion, str) or motion not in MOTIONS:
         raise CaseError("entry.motion", motion,
                         f"must be one of {', '.join(repr(m) for m in MOTIONS)}", source)
-    entry_values = _parse_fields("entry", entry_map, _ENTRY_FIELDS, source, units)
+    entry_values = _parse_fields("entry", entry_map, ENTRY_FIELDS, source, units)
     rate_keys = {"pitch_rate", "precession_rate"} & set(entry_values)
     if motion != "rates" and rate_keys:
         key = sorted(rate_keys)[0]
@@ -369,8 +369,8 @@ def case_from_dict(data: dict, source: str | None = None, name: str = "case") ->
                 raise CaseError(f"simulation.{key}", value,
                                 f"must be {'an integer' if check is int else 'a string'}", source)
             extra[key] = value
-    _check_keys("simulation", sim_map, _SIMULATION_FIELDS, source)
-    sim_values = _parse_fields("simulation", sim_map, _SIMULATION_FIELDS, source, units)
+    _check_keys("simulation", sim_map, SIMULATION_FIELDS, source)
+    sim_values = _parse_fields("simulation", sim_map, SIMULATION_FIELDS, source, units)
     simulation = _build(SimulationOptions, "simulation", dict(sim_values, **extra), source)
 
     sections = {}

@@ -281,8 +281,23 @@ def warn_on_approximations(case, band: dict | None = None) -> None:
             "model leaves out", PhysicsWarning, stacklevel=3)
 
 
-def _unwrapped_precession(zeta: np.ndarray, psi0: float) -> tuple[np.ndarray, np.ndarray]:
-    """Continuous ψ from ζ samples; hold the last defined angle where ζ = 0."""
+def unwrapped_precession(zeta: np.ndarray, psi0: float) -> tuple[np.ndarray, np.ndarray]:
+    """Continuous precession angle ψ [rad] from samples of ζ = sin θ e^{iψ}.
+
+    Parameters
+    ----------
+    zeta : ndarray of complex
+        The complex angle of attack along the solution.
+    psi0 : float
+        ψ(0) [rad]; the result starts there exactly.
+
+    Returns
+    -------
+    psi : ndarray
+        ψ unwrapped [rad]; where ζ = 0 it holds the last defined angle.
+    defined : ndarray of bool
+        Where ζ ≠ 0, so that ψ is defined.
+    """
     defined = np.abs(zeta) > 0
     if not np.any(defined):
         return np.full(zeta.shape, psi0), defined
@@ -400,7 +415,7 @@ def simulate(case, *, stop_altitude: float | None = None, output_points: int | N
         zeta_rate = X[4] + 1j * X[5]
         sin_theta = np.abs(zeta)
         theta = np.arcsin(np.clip(sin_theta, 0.0, 1.0))
-        psi, defined = _unwrapped_precession(zeta, case.entry.misalignment_orientation)
+        psi, defined = unwrapped_precession(zeta, case.entry.misalignment_orientation)
         # ψ̇ sin²θ = Im(conj(ζ) ζ̇): the angular momentum about the velocity.
         h_axial = np.imag(np.conj(zeta) * zeta_rate)
         psi_rate = np.divide(h_axial, sin_theta**2, out=np.zeros_like(h_axial), where=defined)

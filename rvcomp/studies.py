@@ -42,7 +42,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from . import dynamics, simulation, theory
-from .case import _ENTRY_FIELDS, _VEHICLE_FIELDS, Case
+from .case import ENTRY_FIELDS, VEHICLE_FIELDS, Case
 from .errors import CaseError, SolverError
 from .io import atomic_write, write_json
 from .units import parse_quantity
@@ -51,8 +51,8 @@ from .units import parse_quantity
 
 #: Fields a study may vary: dotted name -> unit kind (see :data:`rvcomp.units.KINDS`).
 STUDY_FIELDS = {
-    **{f"entry.{name}": kind for name, (kind, _) in _ENTRY_FIELDS.items()},
-    **{f"vehicle.{name}": kind for name, (kind, _) in _VEHICLE_FIELDS.items()},
+    **{f"entry.{name}": kind for name, (kind, _) in ENTRY_FIELDS.items()},
+    **{f"vehicle.{name}": kind for name, (kind, _) in VEHICLE_FIELDS.items()},
     "atmosphere.density_scale": "dimensionless",
 }
 
@@ -473,7 +473,7 @@ def summarise_straight_path(case: Case, states: np.ndarray) -> dict:
     altitude = case.entry.altitude - sigma * (case.entry.altitude - opts.stop_altitude)
     time_, v, w = states[0], states[6], states[7]
     if opts.formulation == "complex":
-        psi, _ = simulation._unwrapped_precession(states[2] + 1j * states[3],
+        psi, _ = simulation.unwrapped_precession(states[2] + 1j * states[3],
                                                   case.entry.misalignment_orientation)
     else:
         psi = states[4]
