@@ -359,7 +359,12 @@ def _correction_weights(variables: tuple, p):
 
 
 def _ipopt_options(warm_start: bool, tol: float) -> dict:
-    """IPOPT options; ``tol`` sits above the noise of the adaptive integration (~1e-6 m)."""
+    """IPOPT options.
+
+    ``tol`` (on the constraints in metres and the scaled corrections) sits above the noise
+    of the adaptive integration, a few micrometres of impact point: below it IPOPT would
+    only chase that noise. The residual miss is checked independently anyway.
+    """
     options = {
         "ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False,
         "ipopt.tol": tol, "ipopt.constr_viol_tol": 1e-5, "ipopt.max_iter": 50,
@@ -398,7 +403,7 @@ def compensation_solver(earth: str, atmosphere: str, settings: IntegratorSetting
     objective = ca.sum1(_correction_weights(variables, p) * y**2)
     nlp = {"x": y, "p": ca.vertcat(p, target), "f": objective,
            "g": impact(p=corrected)["impact"] - target}
-    return ca.nlpsol("compensation", "ipopt", nlp, _ipopt_options(warm_start, 1e-6))
+    return ca.nlpsol("compensation", "ipopt", nlp, _ipopt_options(warm_start, 1e-5))
 
 
 @functools.lru_cache(maxsize=16)
