@@ -732,8 +732,9 @@ class MissSensitivities:
     units: tuple
 
     def to_dict(self) -> dict:
-        return {name: {f"downrange_m_per_{unit}": float(self.jacobian[0, j]),
-                       f"crossrange_m_per_{unit}": float(self.jacobian[1, j])}
+        """``{parameter: {"downrange": ∂/∂, "crossrange": ∂/∂, "unit": "m/<SI unit>"}}``."""
+        return {name: {"downrange": float(self.jacobian[0, j]),
+                       "crossrange": float(self.jacobian[1, j]), "unit": f"m/({unit})"}
                 for j, (name, unit) in enumerate(zip(self.parameters, self.units))}
 
 

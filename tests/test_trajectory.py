@@ -198,8 +198,9 @@ def test_sensitivities_match_central_differences(paper_case):
         assert np.max(np.abs(fd - ad)) < 1e-5 * np.max(np.abs(ad)), name
     np.testing.assert_allclose(sens.miss, trajectory.miss(case, settings=SENSITIVE).vector,
                                atol=1e-9)
-    assert set(sens.to_dict()["roll_rate"]) == {"downrange_m_per_rad/s",
-                                                "crossrange_m_per_rad/s"}
+    assert sens.to_dict()["roll_rate"] == {"downrange": sens.jacobian[0, 2],
+                                           "crossrange": sens.jacobian[1, 2],
+                                           "unit": "m/(rad/s)"}
 
 
 def test_batched_impacts_equal_single_calls(paper_case):

@@ -7,6 +7,7 @@ import math
 from ..errors import CaseError
 from ..io import save_figure
 from ..targeting import case_targeting_settings, compensate, orientation_sweep, robust_compensate
+from ..trajectory import miss_sensitivities
 from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json
 
 EXAMPLES = """\
@@ -15,6 +16,7 @@ examples:
   rvcomp compensate my_case.toml --json    # SI, the [targeting] section of the case
   rvcomp compensate --robust 16            # also robust compensation over 16 scenarios
   rvcomp compensate --plot sweep.png       # the miss as the misalignment plane turns
+  rvcomp compensate --sensitivities        # d(miss)/d(theta0, plane, p, x_st, u0, gamma)
 """
 
 _LABELS = {"flight_path_angle": "flight-path angle", "heading": "heading", "speed": "speed"}
@@ -43,6 +45,11 @@ def register(subparsers) -> None:
     parser.add_argument("--plot", metavar="FILE.png",
                         help="draw the miss on the ground as the misalignment plane turns "
                              "through 360 deg, beside the closed form")
+    parser.add_argument("--sensitivities", action="store_true",
+                        help="also the linear correction coefficients: the Jacobian of the miss "
+                             "with respect to theta0, its plane, the roll rate, the static "
+                             "margin, the entry speed and flight-path angle (CVODES forward "
+                             "sensitivities)")
     parser.add_argument("--sweep-points", metavar="N", type=int, default=36,
                         help="misalignment planes in the --plot sweep")
     parser.add_argument("--out", metavar="FILE.json", help="write the JSON results to a file")
@@ -68,7 +75,11 @@ def _correction_text(correction: dict) -> str:
     return ", ".join(parts)
 
 
-def summary_text(result, robust=None, plot: str | None = None) -> str:
+_SENSITIVITY_UNITS = {"rad": ("m/deg", math.pi / 180), "rad/s": ("m/(rev/s)", 2 * math.pi),
+                      "m": ("m/cm", 0.01), "m/s": ("m/(m/s)", 1.0)}
+
+
+def summary_text(result, robust=None, plot: str | None = None, sensitivities=None) -> str:
     """The readable summary (SI lengths, angles in µrad and deg)."""
     s, cf = result.settings, result.closed_form
     lines = [
@@ -110,6 +121,13 @@ def summary_text(result, robust=None, plot: str | None = None) -> str:
         for name, stats in robust.statistics.items():
             lines.append(f"    {name:<16}{stats.rms_miss:>10.4g} m{stats.mean_miss:>10.4g} m"
                          f"{stats.max_miss:>10.4g} m")
+    if sensitivities is not None:
+        lines += ["", "  sensitivities of the miss (forward sensitivities through CVODES):",
+                  f"    {'parameter':<26}{'downrange':>12}{'crossrange':>12}  unit"]
+        for j, (name, unit) in enumerate(zip(sensitivities.parameters, sensitivities.units)):
+            shown, factor = _SENSITIVITY_UNITS.get(unit, (f"m/({unit})", 1.0))
+            d, c = sensitivities.jacobian[:, j] * factor
+            lines.append(f"    {name:<26}{d:>12.4g}{c:>12.4g}  {shown}")
     if plot:
         lines += ["", f"  orientation sweep written to {plot}"]
     return "\n".join(lines)
@@ -127,6 +145,11 @@ def run(args) -> int:
     if args.robust is not None:
         robust = robust_compensate(case, settings, samples=args.robust, deterministic=result)
     data = result.to_dict()
+    sensitivities = None
+    if args.sensitivities:
+        sensitivities = miss_sensitivities(case, settings.earth, settings.integrator,
+                                           impact_altitude=settings.impact_altitude)
+        data["miss_sensitivities"] = sensitivities.to_dict()
     if robust is not None:
         data["robust"] = robust.to_dict()
     if args.plot:
@@ -145,7 +168,7 @@ def run(args) -> int:
     if args.json:
         emit_json(data)
     else:
-        print(summary_text(result, robust, args.plot))
+        print(summary_text(result, robust, args.plot, sensitivities))
         if args.out:
             print(f"  JSON written to {args.out}")
     return 0

@@ -15,10 +15,11 @@ def _case_with(tmp_path, section: str):
 
 
 def test_compensate_prints_a_summary(capsys):
-    assert main(["compensate"]) == 0
+    assert main(["compensate", "--sensitivities"]) == 0
     out = capsys.readouterr().out
     for text in ("uncompensated miss", "closed form", "entry correction", "aim-point offset",
-                 "residual miss", "Solve_Succeeded"):
+                 "residual miss", "Solve_Succeeded", "sensitivities of the miss",
+                 "misalignment_orientation", "m/deg"):
         assert text in out
 
 
