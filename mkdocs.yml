@@ -25,6 +25,8 @@ nav:
       - Theory: api/theory.md
       - Derivations: api/derivations.md
       - The paper reproduced: api/paper.md
+      - Trajectory to impact: api/trajectory.md
+      - Targeting compensation: api/targeting.md
       - Errors, units and files: api/support.md
 plugins:
   - search
