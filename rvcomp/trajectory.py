@@ -86,6 +86,7 @@ from __future__ import annotations
 import functools
 import math
 import time
+import warnings
 from dataclasses import dataclass, field
 
 import casadi as ca
@@ -200,12 +201,20 @@ class IntegratorSettings:
         Tolerances on the scaled states (:data:`STATES`).
     max_steps : int
         Step budget from entry to impact.
+    jit : bool
+        Compile the right-hand side and its derivatives to machine code with
+        the system C compiler (CasADi's ``jit`` with the ``shell`` compiler,
+        ``-O3``) when the integrator is built: about a third of a second once
+        per structure and process, then each integration runs up to twice as
+        fast. Where no compiler is available rvcomp warns and integrates the
+        CasADi graph as usual.
     """
 
     method: str = "adams"
     rtol: float = 1e-10
     atol: float = 1e-10
     max_steps: int = 2_000_000
+    jit: bool = False
 
     def __post_init__(self):
         if self.method not in ("adams", "bdf"):
@@ -415,7 +424,14 @@ def _cvodes_options(settings: IntegratorSettings) -> dict:
                "show_eval_warnings": False}
     if settings.method == "adams":
         options.update(linear_multistep_method="adams", nonlinear_solver_iteration="functional")
+    if settings.jit:
+        options.update(JIT_OPTIONS)
     return options
+
+
+#: CasADi options that compile an integrator's functions with the system C compiler.
+JIT_OPTIONS = {"jit": True, "compiler": "shell",
+               "jit_options": {"flags": ["-O3"], "verbose": False}, "jit_cleanup": True}
 
 
 @functools.lru_cache(maxsize=64)
@@ -435,8 +451,17 @@ def trajectory_integrator(earth: str, atmosphere: str, settings: IntegratorSetti
     sigma = ca.SX.sym("sigma")
     dae = {"x": x, "p": p, "t": sigma, "ode": model.rhs(x, p, sigma)}
     grid = np.linspace(0.0, 1.0, output_points)[1:]
-    return ca.integrator(f"trajectory_{earth}_{atmosphere}_{settings.method}", "cvodes", dae,
-                         0.0, grid.tolist(), _cvodes_options(settings))
+    name = f"trajectory_{earth}_{atmosphere}_{settings.method}"
+    options = _cvodes_options(settings)
+    try:
+        return ca.integrator(name, "cvodes", dae, 0.0, grid.tolist(), options)
+    except RuntimeError as exc:
+        if not settings.jit:
+            raise
+        warnings.warn(f"rvcomp: JIT compilation of the trajectory model failed ({exc}); "
+                      "integrating without it", RuntimeWarning, stacklevel=2)
+        options = {k: v for k, v in options.items() if k not in JIT_OPTIONS}
+        return ca.integrator(name, "cvodes", dae, 0.0, grid.tolist(), options)
 
 
 #: Outputs of :func:`impact_function`, in order.
