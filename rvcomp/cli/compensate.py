@@ -56,12 +56,17 @@ def register(subparsers) -> None:
     parser.set_defaults(func=run)
 
 
-def _m(value: float) -> str:
-    return f"{value:+.4g} m"
+def _length_unit(case) -> str:
+    """Lengths are shown in feet for a case written in feet, else in metres."""
+    return "ft" if "ft" in case.units.get("entry.altitude", "") else "m"
 
 
-def _pair(vector) -> str:
-    return f"downrange {_m(vector[0])}, crossrange {_m(vector[1])}"
+def _m(value: float, unit: str = "m") -> str:
+    return f"{value / (0.3048 if unit == 'ft' else 1.0):+.4g} {unit}"
+
+
+def _pair(vector, unit: str = "m") -> str:
+    return f"downrange {_m(vector[0], unit)}, crossrange {_m(vector[1], unit)}"
 
 
 def _correction_text(correction: dict) -> str:
@@ -80,25 +85,27 @@ _SENSITIVITY_UNITS = {"rad": ("m/deg", math.pi / 180), "rad/s": ("m/(rev/s)", 2 
 
 
 def summary_text(result, robust=None, plot: str | None = None, sensitivities=None) -> str:
-    """The readable summary (SI lengths, angles in µrad and deg)."""
+    """The readable summary: lengths in the case's unit (ft or m), angles in µrad and deg."""
     s, cf = result.settings, result.closed_form
+    unit = _length_unit(result.case)
+    altitude = (f"{cf.deflection_altitude / 304.8:.4g} kft" if unit == "ft"
+                else f"{cf.deflection_altitude / 1e3:.4g} km") if cf is not None else ""
     lines = [
         f"rvcomp compensate: {result.case.name} ({s.earth.model} Earth; may change "
         f"{', '.join(_LABELS[v] for v in s.variables)})",
-        f"  target                {_pair(result.target)}",
-        f"  uncompensated miss    {_pair(result.miss.vector)}   (|miss| "
-        f"{result.miss.magnitude:.4g} m)",
+        f"  target                {_pair(result.target, unit)}",
+        f"  uncompensated miss    {_pair(result.miss.vector, unit)}   (|miss| "
+        f"{_m(result.miss.magnitude, unit).lstrip('+')})",
     ]
     if cf is not None:
         lines.append(
-            f"  closed form           {_pair(cf.vector)}   (Eq. 27 with h1 = "
-            f"{cf.deflection_altitude / 1e3:.4g} km of Eq. 30; the deflection leads the plane "
-            "by 90 deg)")
+            f"  closed form           {_pair(cf.vector, unit)}   (Eq. 27 with h1 = "
+            f"{altitude} of Eq. 30; the deflection leads the plane by 90 deg)")
     else:
         lines.append("  closed form           (only for zero-coning entries)")
     lines += [
         f"  entry correction      {_correction_text(result.correction)}",
-        f"  aim-point offset      {_pair(result.aim_offset)}",
+        f"  aim-point offset      {_pair(result.aim_offset, unit)}",
         f"  residual miss         {result.residual_miss:.3g} m   (independent re-simulation, "
         f"{s.reference_integrator.method.upper()} rtol {s.reference_integrator.rtol:g})",
         f"  IPOPT                 {result.solver.status} in {result.solver.iterations} "
