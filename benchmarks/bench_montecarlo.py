@@ -2,7 +2,7 @@
 
 The paper case with the default uncertainty of ``rvcomp montecarlo`` (θ_0
 Rayleigh with the case's θ_0 as mean, plane uniform), 1000 samples, the
-Monte Carlo integrator (Adams, rtol = atol = 1e-7, JIT-compiled). Each sample
+Monte Carlo integrator (Adams, rtol = atol = 1e-7). Each sample
 integrates four trajectories to impact: the uncompensated impact and two
 chord-Newton steps of the deterministic compensation (one mapped call each,
 the first step's impact being the uncompensated one), and the fixed

@@ -207,7 +207,10 @@ class IntegratorSettings:
         ``-O3``) when the integrator is built: about a third of a second once
         per structure and process, then each integration runs up to twice as
         fast. Where no compiler is available rvcomp warns and integrates the
-        CasADi graph as usual.
+        CasADi graph as usual. CasADi writes the generated C and the compiled
+        objects to the working folder and removes them at exit; derivative
+        functions (sensitivities) are compiled when first used, which for the
+        compensation NLP takes several seconds, so the default is off.
     """
 
     method: str = "adams"
