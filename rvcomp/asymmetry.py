@@ -696,7 +696,7 @@ def roll_rate_trade(case, theta0: float, trim_angle: float, *, bounds=None,
     theta0, trim_angle : float
         θ_0 and θ_T [rad].
     bounds : (float, float), optional
-        [p_min, p_max] [rad/s]; default [p/8, 2p] of the case's roll rate.
+        (p_min, p_max) [rad/s]; default (p/8, 2p) of the case's roll rate.
     trim_orientation : float
         [rad].
     window : TradeWindow
