@@ -15,8 +15,14 @@ nav:
   - How-to:
       - Write a case file: howto/case-files.md
       - Simulate: howto/simulate.md
+      - Compensate a misalignment: howto/compensate.md
+      - Run a Monte Carlo (and on Dask): howto/montecarlo.md
+      - Sweep parameters, trade the roll rate: howto/studies.md
       - Reproduce the paper: howto/paper.md
       - Verify the derivations: howto/verify.md
+  - Examples: examples.md
+  - The verification report: verification.md
+  - Benchmarks: benchmarks.md
   - API reference:
       - Cases and vehicles: api/case.md
       - Atmosphere: api/atmosphere.md
@@ -27,6 +33,9 @@ nav:
       - The paper reproduced: api/paper.md
       - Trajectory to impact: api/trajectory.md
       - Targeting compensation: api/targeting.md
+      - Studies and statistics: api/studies.md
+      - Trim asymmetry and the roll-rate trade: api/asymmetry.md
+      - Plotting: api/plotting.md
       - Errors, units and files: api/support.md
 plugins:
   - search
@@ -49,3 +58,5 @@ markdown_extensions:
   - pymdownx.snippets:
       base_path: ["."]
       check_paths: true
+validation:
+  anchors: warn
