@@ -178,3 +178,33 @@ def test_monte_carlo_compensation(tmp_path):
     assert 0.01 < ratio < 0.15
     assert "share their theta0 and plane samples (seeded per field): True" in out
     assert "table identical to the local run: True" in out
+
+
+DOCS = EXAMPLES.parent / "docs"
+
+
+def pasted_block(page: str, first_line: str) -> list[str]:
+    """The lines of the ```text block of a docs page that starts with ``first_line``."""
+    text = (DOCS / page).read_text(encoding="utf-8")
+    for block in re.findall(r"```text\n(.*?)```", text, flags=re.S):
+        if block.startswith(first_line):
+            return block.rstrip("\n").splitlines()
+    raise AssertionError(f"{page} has no text block starting with {first_line!r}")
+
+
+@pytest.mark.parametrize("command, skip", [
+    (["simulate"], ("integrated to",)),                        # the timing line
+    (["compensate"], ("IPOPT", "residual miss")),              # timing; integrator-noise residual
+])
+def test_getting_started_shows_the_current_output(tmp_path, command, skip):
+    """The output pasted in docs/getting-started.md is what the command prints today."""
+    done = subprocess.run([sys.executable, "-m", "rvcomp.cli", *command], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    printed = done.stdout.rstrip("\n").splitlines()
+    pasted = pasted_block("getting-started.md", f"rvcomp {command[0]}: paper_case")
+    keep = [i for i, line in enumerate(pasted) if not line.strip().startswith(skip)]
+    assert len(printed) == len(pasted)
+    assert [printed[i] for i in keep] == [pasted[i] for i in keep], (
+        "docs/getting-started.md shows an outdated output of 'rvcomp "
+        f"{' '.join(command)}': paste the new one")
