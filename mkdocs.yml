@@ -2,6 +2,11 @@ site_name: rvcomp
 site_description: Re-entry vehicle dispersion from entry angular misalignment — simulation, theory, verification and targeting compensation
 repo_url: ""
 strict: true
+hooks:
+  - docs/_hooks/sphinx_roles.py
+exclude_docs: |
+  _hooks/
+  snippets/
 theme:
   name: material
   features:
