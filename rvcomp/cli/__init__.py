@@ -61,14 +61,19 @@ def main(argv=None) -> int:
     except RvcompError as exc:
         print(f"rvcomp: error: {exc}", file=sys.stderr)
         return 1
-    except KeyboardInterrupt:
-        print("rvcomp: interrupted", file=sys.stderr)
-        return 130
     except BrokenPipeError:
         # The reader went away (``rvcomp ... | head``): stop quietly, as Unix tools do.
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 141
+    except OSError as exc:
+        # A path the user gave cannot be read or written (a missing folder, no permission).
+        where = f" {exc.filename!r}" if getattr(exc, "filename", None) else ""
+        print(f"rvcomp: error: cannot access{where}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("rvcomp: interrupted", file=sys.stderr)
+        return 130
     return int(status or 0)
 
 

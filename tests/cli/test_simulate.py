@@ -37,3 +37,9 @@ def test_unknown_option_exits_2(capsys):
     with pytest.raises(SystemExit) as info:
         main(["simulate", "--nope"])
     assert info.value.code == 2
+
+
+def test_unwritable_output_exits_2_naming_the_file(capsys):
+    assert main(["simulate", "--plot", "/proc/rvcomp-cannot-write-here/fig.png"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("rvcomp: error: cannot access '/proc/rvcomp-cannot-write-here/fig.png'")
