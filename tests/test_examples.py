@@ -208,3 +208,31 @@ def test_getting_started_shows_the_current_output(tmp_path, command, skip):
     assert [printed[i] for i in keep] == [pasted[i] for i in keep], (
         "docs/getting-started.md shows an outdated output of 'rvcomp "
         f"{' '.join(command)}': paste the new one")
+
+
+def test_verification_report_shows_the_current_output(tmp_path):
+    """docs/verification.md quotes rvcomp paper's table and rvcomp verify's output as they are."""
+    run = [sys.executable, "-m", "rvcomp.cli"]
+    paper = subprocess.run([*run, "paper", "--out", str(tmp_path / "paper")], cwd=tmp_path,
+                           capture_output=True, text=True, timeout=300)
+    assert paper.returncode == 0, paper.stderr
+    report = (tmp_path / "paper" / "report.md").read_text(encoding="utf-8")
+    page = (DOCS / "verification.md").read_text(encoding="utf-8")
+    table_rows = [line for line in page.split("## `rvcomp paper`")[1].split("## `rvcomp verify`")[0]
+                  .splitlines() if line.startswith("| ") and not line.startswith("| quantity")
+                  and not line.startswith("|---")]
+    assert len(table_rows) >= 20
+    stale = [line for line in table_rows if line not in report]
+    assert not stale, "docs/verification.md quotes rows rvcomp paper no longer prints:\n" + \
+        "\n".join(stale)
+
+    verify = subprocess.run([*run, "verify"], cwd=tmp_path, capture_output=True, text=True,
+                            timeout=300)
+    assert verify.returncode == 0, verify.stdout[-2000:]
+    printed = verify.stdout.rstrip("\n").splitlines()
+    snippet = (DOCS / "snippets" / "verify-output.txt").read_text(encoding="utf-8")
+    pasted = snippet.rstrip("\n").splitlines()
+    strip_time = re.compile(r", " + NUMBER + r" s$")
+    assert [strip_time.sub("", line) for line in printed] == \
+        [strip_time.sub("", line) for line in pasted], \
+        "docs/snippets/verify-output.txt is not what rvcomp verify prints: paste the new output"
