@@ -70,6 +70,21 @@ def main(repeats: int = 5):
         print(f"| {name} | {best.solver.wall_time:.3f} | {best.solver.iterations} | "
               f"{best.solver.status} | {best.residual_miss:.2e} |")
 
+    cold = min((targeting.compensate(paper) for _ in range(repeats)),
+               key=lambda r: r.solver.wall_time)
+    shifted = paper.with_entry(misalignment_orientation=math.radians(5))
+    warm = min((targeting.compensate(shifted, warm_start=cold) for _ in range(repeats)),
+               key=lambda r: r.solver.wall_time)
+    cold_shifted = min((targeting.compensate(shifted) for _ in range(repeats)),
+                       key=lambda r: r.solver.wall_time)
+    print("\n## cold and warm starts once built, best of 5\n")
+    print("| solve | IPOPT wall [s] | iterations | residual miss [m] |")
+    print("|---|---|---|---|")
+    print(f"| plane 5 deg, cold (from zero correction) | {cold_shifted.solver.wall_time:.3f} | "
+          f"{cold_shifted.solver.iterations} | {cold_shifted.residual_miss:.2e} |")
+    print(f"| plane 5 deg, warm (from the plane-0 solution and multipliers) | "
+          f"{warm.solver.wall_time:.3f} | {warm.solver.iterations} | {warm.residual_miss:.2e} |")
+
     deterministic = targeting.compensate(paper)
     settings = targeting.TargetingSettings(robust=targeting.RobustSettings(samples=16,
                                                                            validation_samples=64))

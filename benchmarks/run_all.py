@@ -62,7 +62,7 @@ def main() -> None:
                         f"\n\n{body}\n")
         print(f"{script}: done", file=sys.stderr)
     text = "# Benchmark results\n\n" + machine() + "\n\n" + "\n".join(sections)
-    (HERE / "RESULTS.raw.md").write_text(text)
+    (HERE / "RESULTS.raw.md").write_text(text)  # merged by hand into RESULTS.md with the analysis
     print(text)
 
 
