@@ -236,3 +236,25 @@ def test_bad_inputs_name_the_field(paper_case):
         trajectory.trajectory_parameters(paper_case, impact_altitude=200e3)
     with pytest.raises(ValueError, match="unknown trajectory parameter"):
         trajectory.miss_sensitivities(paper_case, wrt=("mass_flow",))
+
+
+def test_impact_agrees_with_scipy_dop853_on_an_independent_numpy_model(paper_case):
+    # A second integrator (scipy's DOP853, time as the independent variable, impact as a
+    # terminal event) on the same equations written by hand in numpy
+    # (benchmarks/trajectory_numpy.py): a check of both the model and the fixed-end
+    # altitude formulation.
+    import pathlib
+    import sys
+
+    solve_ivp = pytest.importorskip("scipy.integrate").solve_ivp
+    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "benchmarks"))
+    from trajectory_numpy import make_problem
+
+    rhs, y0, impact = make_problem(paper_case)
+    sol = solve_ivp(rhs, (0.0, 1e3), y0, method="DOP853", rtol=1e-9, atol=1e-9, events=impact)
+    ground = sol.y_events[0][0][:2]
+    impact_of = trajectory.impact_function("flat", "us76", trajectory.REFERENCE_INTEGRATOR)
+    out = impact_of(trajectory.trajectory_parameters(paper_case))
+    np.testing.assert_allclose(ground, np.asarray(out[0]).ravel(), atol=1e-4)
+    # 0.1 mm at the impact descent rate (about 3.5 km/s) is 3e-8 s.
+    assert sol.t_events[0][0] == pytest.approx(float(out[1]), abs=5e-8)
