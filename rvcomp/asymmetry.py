@@ -164,10 +164,9 @@ def trim_model(atmosphere: str = "us76") -> TrimModel:
     time_rhs = ca.Function("trim_dxdt", [xp, p, h], [_trim_time_derivatives(atmosphere, xp, p, h)],
                            ["x", "p", "h"], ["xdot"])
     P = dict(zip(TRIM_PARAMETERS, ca.vertsplit(p)))
-    altitude = P["entry_altitude"] - sigma * P["altitude_drop"]
-    x_phys = scale * xs
-    descent_rate = x_phys[1] * ca.sin(P["flight_path_angle"])
-    dxdsigma = time_rhs(x_phys, p, altitude) * P["altitude_drop"] / descent_rate / scale
+    dxdsigma = dynamics.straight_path_sigma_derivatives(
+        time_rhs, xs, p, sigma, scale, P["entry_altitude"], P["altitude_drop"],
+        P["flight_path_angle"])
     rhs = ca.Function("trim_rhs", [xs, p, sigma], [dxdsigma], ["x", "p", "sigma"], ["dxdsigma"])
     return TrimModel(atmosphere, rhs, time_rhs)
 

@@ -261,6 +261,30 @@ def _straight_path_time_derivatives(formulation, atmosphere, x, p, altitude):
     return ca.vertcat(1, speed_dot, *angular, v_dot, w_dot)
 
 
+def straight_path_sigma_derivatives(time_rhs, x_scaled, p, sigma, scale, entry_altitude,
+                                    altitude_drop, flight_path_angle):
+    """dx/dσ of a straight-path model, in scaled states, from its time derivatives.
+
+    With h = h_0 − σ Δh and dh/dt = −u sin γ (state 1 is the speed u),
+    d/dσ = (dt/dσ) d/dt = Δh / (u sin γ) d/dt.
+
+    Parameters
+    ----------
+    time_rhs : casadi.Function
+        ``(x, p, h) -> dx/dt`` in physical states.
+    x_scaled, p, sigma
+        Symbols of the scaled state, the parameters and σ.
+    scale : casadi.DM
+        Physical state = scale × scaled state.
+    entry_altitude, altitude_drop, flight_path_angle
+        h_0 [m], Δh = h_0 − h_stop [m], γ [rad] (expressions of ``p``).
+    """
+    x_phys = scale * x_scaled
+    descent_rate = x_phys[1] * ca.sin(flight_path_angle)
+    altitude = entry_altitude - sigma * altitude_drop
+    return time_rhs(x_phys, p, altitude) * altitude_drop / descent_rate / scale
+
+
 @functools.lru_cache(maxsize=None)
 def straight_path_model(formulation: str = "complex", atmosphere: str = "us76") -> StraightPathModel:
     """The CasADi straight-path model of a given structure, built once and cached.
@@ -286,11 +310,9 @@ def straight_path_model(formulation: str = "complex", atmosphere: str = "us76") 
         [_straight_path_time_derivatives(formulation, atmosphere, xp, p, h)],
         ["x", "p", "h"], ["xdot"])
     P = dict(zip(PARAMETERS, ca.vertsplit(p)))
-    altitude = P["entry_altitude"] - sigma * P["altitude_drop"]
-    x_phys = scale * xs
-    descent_rate = x_phys[1] * ca.sin(P["flight_path_angle"])
-    # d/dσ = (dt/dσ) d/dt with dh/dt = −u sin γ and dh/dσ = −Δh.
-    dxdsigma = time_rhs(x_phys, p, altitude) * P["altitude_drop"] / descent_rate / scale
+    dxdsigma = straight_path_sigma_derivatives(time_rhs, xs, p, sigma, scale,
+                                               P["entry_altitude"], P["altitude_drop"],
+                                               P["flight_path_angle"])
     rhs = ca.Function("straight_path_rhs", [xs, p, sigma], [dxdsigma], ["x", "p", "sigma"],
                       ["dxdsigma"])
     return StraightPathModel(formulation, atmosphere, rhs, time_rhs)

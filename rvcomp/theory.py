@@ -74,9 +74,7 @@ def quarter_cycle_x(k):
     """x_1 where the lift vector has precessed through its first quarter cycle (Eq. 29).
 
     Solves ``ln[(x_1 + 1)/2] − x_1 = −π/(2K) − 1``, i.e. Δψ−(x_1) = −π/2 with
-    Eq. 19, for x_1 > 1 by Newton's method (the function is convex and
-    increasing, so iterates started to the right of the root converge
-    monotonically).
+    Eq. 19, for x_1 > 1 (:func:`x_of_precession_angle` with angle π/2).
 
     Parameters
     ----------
@@ -91,15 +89,7 @@ def quarter_cycle_x(k):
     k = np.asarray(k, dtype=float)
     if np.any(~(k > 0)):
         raise ValueError("K must be positive")
-    c = np.pi / (2.0 * k)
-    x = 3.0 + 2.0 * c
-    for _ in range(100):
-        g = x - 1.0 - np.log((1.0 + x) / 2.0) - c
-        step = g / (1.0 - 1.0 / (1.0 + x))
-        x = x - step
-        if np.all(np.abs(step) <= 1e-14 * x):
-            break
-    return x
+    return x_of_precession_angle(np.pi / 2, k, "negative")
 
 
 def deflection_density(reduced_roll_rate_, transverse_inertia, x1, normal_force_slope, speed,
