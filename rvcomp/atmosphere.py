@@ -162,6 +162,18 @@ class US76Atmosphere(Atmosphere):
     top_altitude: float = 200_000.0
 
     def casadi_density(self, altitude):
+        """Density [kg/m³] as a CasADi expression of ``altitude`` [m] (log-density B-spline).
+
+        Parameters
+        ----------
+        altitude : casadi.SX or casadi.MX
+            h [m].
+
+        Returns
+        -------
+        casadi.SX or casadi.MX
+            ρ(h) times ``density_scale`` [kg/m³].
+        """
         return self.density_scale * ca.exp(_us76_log_density_spline()(altitude))
 
     def _density_function(self):
@@ -207,15 +219,53 @@ class ExponentialAtmosphere(Atmosphere):
                             "must be a positive, finite length")
 
     def casadi_density(self, altitude):
+        """ρ_0 exp(−(h − h_ref)/H) [kg/m³] as a CasADi expression of ``altitude`` [m] (Eq. 12).
+
+        Parameters
+        ----------
+        altitude : casadi.SX or casadi.MX
+            h [m].
+
+        Returns
+        -------
+        casadi.SX or casadi.MX
+            ρ(h) [kg/m³].
+        """
         return self.reference_density * ca.exp(-(altitude - self.reference_altitude)
                                                / self.scale_height_m)
 
     def density(self, altitude):
+        """ρ = ρ_0 exp(−(h − h_ref)/H) [kg/m³] (Eq. 12).
+
+        Parameters
+        ----------
+        altitude : array_like
+            h [m].
+
+        Returns
+        -------
+        ndarray
+            ρ(h) [kg/m³].
+        """
         altitude = np.asarray(altitude, dtype=float)
         return self.reference_density * np.exp(-(altitude - self.reference_altitude)
                                                / self.scale_height_m)
 
     def scale_height(self, altitude_low: float, altitude_high: float, points: int = 201) -> float:
+        """Scale height H [m]: the model's own, whatever the band (the fit is exact).
+
+        Parameters
+        ----------
+        altitude_low, altitude_high : float
+            The band [m]; unused.
+        points : int
+            Number of sample altitudes; unused.
+
+        Returns
+        -------
+        float
+            H [m].
+        """
         return self.scale_height_m
 
     def altitude_at_density(self, density):

@@ -73,7 +73,21 @@ class Entry:
     precession_rate: float = 0.0
 
     def validate(self, prefix: str = "entry", source: str | None = None) -> None:
-        """Check every field; raise :class:`~rvcomp.errors.CaseError` naming the first bad one."""
+        """Check every field; raise :class:`~rvcomp.errors.CaseError` naming the first bad one.
+
+        Parameters
+        ----------
+        prefix : str
+            Section name the errors put before the field (``entry.speed``).
+        source : str, optional
+            The case file named in the error.
+
+        Raises
+        ------
+        CaseError
+            A field is not finite or out of its range (altitude and speed > 0,
+            0 < γ ≤ 90 deg, 0 ≤ θ_0 < 90 deg, a known ``motion``).
+        """
         for f in dataclasses.fields(self):
             value = getattr(self, f.name)
             if f.name != "motion" and not math.isfinite(value):
@@ -129,6 +143,22 @@ class SimulationOptions:
     max_steps: int = 100_000
 
     def validate(self, prefix: str = "simulation", source: str | None = None) -> None:
+        """Check every option; raise :class:`~rvcomp.errors.CaseError` naming the first bad one.
+
+        Parameters
+        ----------
+        prefix : str
+            Section name the errors put before the field (``simulation.rtol``).
+        source : str, optional
+            The case file named in the error.
+
+        Raises
+        ------
+        CaseError
+            A stop altitude below 0 m or not finite, a tolerance outside the
+            open interval (0, 1), fewer than 2 output points, or an unknown
+            formulation.
+        """
         if not (self.stop_altitude >= 0 and math.isfinite(self.stop_altitude)):
             raise CaseError(f"{prefix}.stop_altitude", self.stop_altitude,
                             "must be a finite altitude >= 0", source)
@@ -433,7 +463,28 @@ def load_case(path) -> Case:
 
 
 def loads_case(text: str, source: str | None = "<string>", name: str = "case") -> Case:
-    """Parse and validate a case from TOML text."""
+    """Parse and validate a case from TOML text.
+
+    Parameters
+    ----------
+    text : str
+        The case file's TOML text, quantities with units.
+    source : str, optional
+        Where the text came from, named in errors.
+    name : str
+        The case's name (a file's stem for :func:`load_case`).
+
+    Returns
+    -------
+    Case
+        The case, in SI.
+
+    Raises
+    ------
+    CaseError
+        Invalid TOML, or a field that is missing, has the wrong unit or is out
+        of range.
+    """
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

@@ -91,12 +91,31 @@ def dumps_json(obj) -> str:
 
 
 def write_json(obj, path) -> None:
-    """Write ``obj`` as JSON to ``path`` atomically."""
+    """Write ``obj`` as JSON to ``path`` atomically.
+
+    Parameters
+    ----------
+    obj : object
+        Dicts, lists, tuples, numbers, strings and numpy scalars and arrays
+        (:func:`to_jsonable`); a non-finite float is written as ``null``.
+    path : str or os.PathLike
+        The file written (replaced whole, never half-written).
+    """
     with atomic_write(path) as file:
         file.write(dumps_json(obj) + "\n")
 
 
 def save_figure(figure, path, dpi: int = 120) -> None:
-    """Save a matplotlib figure as PNG atomically."""
+    """Save a matplotlib figure as PNG atomically.
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure
+        The figure.
+    path : str or os.PathLike
+        The PNG file written.
+    dpi : int
+        Resolution [dots per inch].
+    """
     with atomic_write(path, "wb") as file:
         figure.savefig(file, format="png", dpi=dpi, bbox_inches="tight")

@@ -18,19 +18,68 @@ from .atmosphere import Atmosphere
 
 
 def reduced_roll_rate(roll_rate, roll_inertia, transverse_inertia):
-    """p_r = μ p / 2 with μ = I_x / I [rad/s] (nomenclature)."""
+    """Reduced roll rate p_r = μ p / 2 with μ = I_x / I [rad/s] (nomenclature).
+
+    Parameters
+    ----------
+    roll_rate : array_like
+        p [rad/s].
+    roll_inertia : array_like
+        I_x [kg m²].
+    transverse_inertia : array_like
+        I, the pitch (= yaw) moment of inertia [kg m²].
+
+    Returns
+    -------
+    ndarray
+        p_r [rad/s].
+    """
     return 0.5 * np.asarray(roll_inertia) / np.asarray(transverse_inertia) * np.asarray(roll_rate)
 
 
 def pitch_frequency_squared(density, speed, normal_force_slope, reference_area, static_margin,
                             transverse_inertia):
-    """ω² = C_Nα q S x_st / I with q = ρu²/2 [rad²/s²] (Eq. 5)."""
+    """Undamped pitch frequency squared ω² = C_Nα q S x_st / I, q = ρu²/2 (Eq. 5).
+
+    Parameters
+    ----------
+    density : array_like
+        ρ [kg/m³].
+    speed : array_like
+        u [m/s].
+    normal_force_slope : float
+        C_Nα [1/rad].
+    reference_area : float
+        S [m²].
+    static_margin : float
+        x_st [m].
+    transverse_inertia : float
+        I [kg m²].
+
+    Returns
+    -------
+    ndarray
+        ω² [rad²/s²].
+    """
     return (np.asarray(normal_force_slope) * 0.5 * np.asarray(density) * np.asarray(speed)**2
             * reference_area * static_margin / transverse_inertia)
 
 
 def xi_parameter(omega_squared, reduced_roll_rate_):
-    """ξ = ω² / p_r² [-] (nomenclature)."""
+    """ξ = ω² / p_r² [-] (nomenclature).
+
+    Parameters
+    ----------
+    omega_squared : array_like
+        ω² [rad²/s²] (Eq. 5, :func:`pitch_frequency_squared`).
+    reduced_roll_rate_ : array_like
+        p_r [rad/s], non-zero.
+
+    Returns
+    -------
+    ndarray
+        ξ [-].
+    """
     return np.asarray(omega_squared) / np.asarray(reduced_roll_rate_)**2
 
 
@@ -40,12 +89,44 @@ def x_variable(xi):
 
 
 def characteristic_length(transverse_inertia, mass, static_margin):
-    """l = I / (m x_st) [m] (Eq. 14)."""
+    """Characteristic length l = I / (m x_st) [m] (Eq. 14).
+
+    Parameters
+    ----------
+    transverse_inertia : array_like
+        I [kg m²].
+    mass : array_like
+        m [kg].
+    static_margin : array_like
+        x_st [m].
+
+    Returns
+    -------
+    ndarray
+        l [m].
+    """
     return np.asarray(transverse_inertia) / (np.asarray(mass) * np.asarray(static_margin))
 
 
 def k_parameter(scale_height, reduced_roll_rate_, speed, flight_path_angle):
-    """K = 2 H p_r / (u sin γ) [-] (Eq. 21)."""
+    """K = 2 H p_r / (u sin γ) [-] (Eq. 21).
+
+    Parameters
+    ----------
+    scale_height : array_like
+        H [m].
+    reduced_roll_rate_ : array_like
+        p_r [rad/s].
+    speed : array_like
+        u [m/s].
+    flight_path_angle : array_like
+        γ, below the horizontal [rad].
+
+    Returns
+    -------
+    ndarray
+        K [-].
+    """
     return (2.0 * np.asarray(scale_height) * np.asarray(reduced_roll_rate_)
             / (np.asarray(speed) * np.sin(flight_path_angle)))
 
@@ -54,14 +135,49 @@ def k_parameter(scale_height, reduced_roll_rate_, speed, flight_path_angle):
 
 
 def dispersion_velocity_eq23(roll_inertia, roll_rate, angle_of_attack, mass, static_margin):
-    """V̄− = −I_x p θ_0 / (m x_st) [m/s] (Eq. 23), negative precession."""
+    """Net dispersion velocity V̄− = −I_x p θ_0 / (m x_st) (Eq. 23), negative precession.
+
+    Parameters
+    ----------
+    roll_inertia : array_like
+        I_x [kg m²].
+    roll_rate : array_like
+        p [rad/s].
+    angle_of_attack : array_like
+        Entry angle of attack θ_0 [rad].
+    mass : array_like
+        m [kg].
+    static_margin : array_like
+        x_st [m].
+
+    Returns
+    -------
+    ndarray
+        V̄− [m/s].
+    """
     return (-np.asarray(roll_inertia) * np.asarray(roll_rate) * np.asarray(angle_of_attack)
             / (np.asarray(mass) * np.asarray(static_margin)))
 
 
 def dispersion_velocity_eq26(roll_inertia, roll_rate, angle_of_attack, mass, static_margin,
                              axial_force_coefficient, normal_force_slope):
-    """V̄− = −(I_x p θ_0 / m x_st)(1 − C_A / C_Nα) [m/s] (Eq. 26)."""
+    """V̄− = −(I_x p θ_0 / m x_st)(1 − C_A / C_Nα) (Eq. 26): Eq. 23 with the lift of Eq. 24.
+
+    Parameters
+    ----------
+    roll_inertia, roll_rate, angle_of_attack, mass, static_margin : array_like
+        I_x [kg m²], p [rad/s], θ_0 [rad], m [kg], x_st [m], as in
+        :func:`dispersion_velocity_eq23`.
+    axial_force_coefficient : array_like
+        C_A [-].
+    normal_force_slope : array_like
+        C_Nα [1/rad].
+
+    Returns
+    -------
+    ndarray
+        V̄− [m/s].
+    """
     return dispersion_velocity_eq23(roll_inertia, roll_rate, angle_of_attack, mass,
                                     static_margin) * (
         1.0 - np.asarray(axial_force_coefficient) / np.asarray(normal_force_slope))
@@ -99,6 +215,28 @@ def deflection_density(reduced_roll_rate_, transverse_inertia, x1, normal_force_
     From ξ = ω²/p_r² = x² − 1 and ω² = C_Nα (ρu²/2) S x_st / I. The printed
     Eq. 28 lacks the factor 2 that q = ρu²/2 brings (see
     :mod:`rvcomp.derivations`).
+
+    Parameters
+    ----------
+    reduced_roll_rate_ : array_like
+        p_r [rad/s].
+    transverse_inertia : float
+        I [kg m²].
+    x1 : array_like
+        x_1 at the deflection [-] (Eq. 29, :func:`quarter_cycle_x`).
+    normal_force_slope : float
+        C_Nα [1/rad].
+    speed : array_like
+        u [m/s].
+    reference_area : float
+        S [m²].
+    static_margin : float
+        x_st [m].
+
+    Returns
+    -------
+    ndarray
+        ρ_1 [kg/m³].
     """
     return (2.0 * np.asarray(reduced_roll_rate_)**2 * transverse_inertia
             * (np.asarray(x1)**2 - 1.0)
@@ -110,8 +248,23 @@ def altitude_of_density(atmosphere: Atmosphere, density, low: float | None = Non
     """The altitude [m] where ``atmosphere`` has ``density`` [kg/m³].
 
     Inverts ρ(h) with :meth:`~rvcomp.atmosphere.Atmosphere.altitude_at_density`
-    and clips the result to ``[low, high]`` (default: the model's range,
-    capped at 200 km), over which the density must decrease with altitude.
+    and clips the result to the interval (low, high) (default: the model's
+    range, capped at 200 km), over which the density must decrease with
+    altitude.
+
+    Parameters
+    ----------
+    atmosphere : Atmosphere
+        The atmosphere model.
+    density : array_like
+        ρ [kg/m³].
+    low, high : float, optional
+        Bounds of the altitude returned [m].
+
+    Returns
+    -------
+    ndarray
+        h [m], at least one-dimensional.
     """
     density = np.atleast_1d(np.asarray(density, dtype=float))
     low = atmosphere.bottom_altitude if low is None else low
@@ -135,11 +288,20 @@ def case_deflection_band(case, iterations: int = 20) -> dict:
     itself depends on K and so on H, the two are iterated to a fixed point
     (a few iterations suffice).
 
+    Parameters
+    ----------
+    case : Case
+        The vehicle, entry and atmosphere.
+    iterations : int
+        Largest number of fixed-point iterations; they stop earlier once h_1
+        moves by less than 0.1 m.
+
     Returns
     -------
     dict
-        ``scale_height_m`` (H), ``K`` (Eq. 21), ``x1`` (Eq. 29),
-        ``deflection_altitude_m`` (h_1) and ``band_m`` ([h_1, h_0]).
+        ``scale_height_m`` (H [m]), ``K`` (Eq. 21 [-]), ``x1`` (Eq. 29 [-]),
+        ``deflection_altitude_m`` (h_1 [m]) and ``band_m`` (the list
+        h_1, h_0 [m]).
     """
     v, e, atm = case.vehicle, case.entry, case.atmosphere
     pr = abs(case_reduced_roll_rate(case))
@@ -194,12 +356,39 @@ def fitted_scale_height(atmosphere: Atmosphere, altitude_low: float, altitude_hi
     from ``altitude_low`` to ``altitude_high`` [m]; H is minus the reciprocal
     of its slope. The paper represents the standard atmosphere between 220
     and 300 kft, where the trajectory deflection occurs, by H ≈ 20 kft.
+
+    Parameters
+    ----------
+    atmosphere : Atmosphere
+        The atmosphere model.
+    altitude_low, altitude_high : float
+        The band fitted [m].
+    points : int
+        Number of altitudes sampled in the band.
+
+    Returns
+    -------
+    float
+        H [m].
     """
     return float(atmosphere.scale_height(altitude_low, altitude_high, points))
 
 
 def case_k_parameter(case, scale_height: float | None = None) -> float:
-    """K of a case (Eq. 21) [-], with H fitted over the deflection band unless given [m]."""
+    """K of a case (Eq. 21) [-], with H fitted over the deflection band unless given.
+
+    Parameters
+    ----------
+    case : Case
+        The vehicle, entry and atmosphere.
+    scale_height : float, optional
+        H [m]; default: :func:`case_deflection_band`'s fit.
+
+    Returns
+    -------
+    float
+        K [-], with the magnitude of p_r.
+    """
     if scale_height is None:
         return case_deflection_band(case)["K"]
     e = case.entry
@@ -247,6 +436,20 @@ def precession_rate_small_angle(xi, reduced_roll_rate_, mode: str = "negative"):
     """Quasi-steady precession rate, small-angle form (Eq. 11) [rad/s].
 
     ψ̇± = p_r (1 ± sqrt(1 + ξ)).
+
+    Parameters
+    ----------
+    xi : array_like
+        ξ = ω²/p_r² [-], ξ ≥ 0.
+    reduced_roll_rate_ : array_like
+        p_r = μp/2 [rad/s].
+    mode : {"negative", "positive"}
+        Precession mode (upper sign: positive).
+
+    Returns
+    -------
+    ndarray
+        ψ̇± [rad/s].
     """
     sign = _mode_sign(mode)
     return np.asarray(reduced_roll_rate_) * (1.0 + sign * np.sqrt(1.0 + np.asarray(xi,
@@ -304,6 +507,18 @@ def angle_of_attack_small_angle(xi, theta0):
     """Quasi-steady angle-of-attack convergence, small-angle form (Eq. 10) [rad].
 
     θ = θ_0 (1 + ξ)^(-1/4), the same for both precession modes.
+
+    Parameters
+    ----------
+    xi : array_like
+        ξ = ω²/p_r² [-], ξ ≥ 0.
+    theta0 : array_like
+        Entry angle of attack θ_0 [rad].
+
+    Returns
+    -------
+    ndarray
+        θ [rad].
     """
     return np.asarray(theta0, dtype=float) * (1.0 + np.asarray(xi, dtype=float))**-0.25
 
@@ -344,6 +559,24 @@ def angle_of_attack_damped(x, theta0, damping_b, mode: str = "negative", form: s
 
     θ = θ_0 x^(-1/2) exp(E) with E from :func:`damping_exponent`; the
     printed B3 has (1 + ξ)^(−1/2) where x^(-1/2) = (1 + ξ)^(−1/4) is right.
+
+    Parameters
+    ----------
+    x : array_like
+        x = sqrt(1 + ξ) [-].
+    theta0 : array_like
+        Entry angle of attack θ_0 [rad].
+    damping_b : float
+        b of Eq. B4 [-].
+    mode : {"negative", "positive"}
+        Precession mode (the derived exponent differs between them).
+    form : {"derived", "printed"}
+        Exponent of :func:`damping_exponent`.
+
+    Returns
+    -------
+    ndarray
+        θ [rad].
     """
     x = np.asarray(x, dtype=float)
     return np.asarray(theta0) * x**-0.5 * np.exp(damping_exponent(x, damping_b, mode, form))
@@ -375,6 +608,20 @@ def precession_angle_derivative(x, k, mode: str = "negative"):
 
     The positive mode is singular at x = 1: the exoatmospheric coning lasts an
     infinite time before ξ grows from 0.
+
+    Parameters
+    ----------
+    x : array_like
+        x = sqrt(1 + ξ) [-]; x ≠ 1 for the positive mode.
+    k : array_like
+        K (Eq. 21) [-].
+    mode : {"negative", "positive"}
+        Precession mode (upper sign: positive).
+
+    Returns
+    -------
+    ndarray
+        dψ±/dx [rad] per unit x.
     """
     sign = _mode_sign(mode)
     x = np.asarray(x, dtype=float)
@@ -468,6 +715,20 @@ def lift_curve_factor(x, theta0=None, axial_over_normal=None):
     cos(θ_0/sqrt(x)) − C_A/C_Nα, with θ = θ_0/sqrt(x) from Eqs. 10 and 16.
     With ``theta0=None`` the cosine is 1 (Eq. 26: 1 − C_A/C_Nα); with both
     None the factor is 1 (Eq. 22 as printed).
+
+    Parameters
+    ----------
+    x : array_like
+        x = sqrt(1 + ξ) [-].
+    theta0 : float, optional
+        Entry angle of attack θ_0 [rad].
+    axial_over_normal : float, optional
+        C_A / C_Nα [-] (C_Nα per radian); None means 0.
+
+    Returns
+    -------
+    ndarray
+        The factor [-], shaped like ``x``.
     """
     x = np.asarray(x)
     a = 0.0 if axial_over_normal is None else float(axial_over_normal)
@@ -486,7 +747,24 @@ def _lift_curve_factor_log_derivative(x, theta0, axial_over_normal):
 
 
 def damping_factor(x, damping_b=0.0, mode: str = "negative", form: str = "derived"):
-    """exp(E) [-], the damping factor of the integrand (Eqs. B3, B5); E from :func:`damping_exponent`."""
+    """exp(E) [-], the damping factor of the integrand (Eqs. B3, B5); E from :func:`damping_exponent`.
+
+    Parameters
+    ----------
+    x : array_like
+        x = sqrt(1 + ξ) [-].
+    damping_b : float
+        b of Eq. B4 [-]; 0 gives a factor of 1.
+    mode : {"negative", "positive"}
+        Precession mode.
+    form : {"derived", "printed"}
+        Exponent of :func:`damping_exponent`.
+
+    Returns
+    -------
+    ndarray
+        exp(E) [-].
+    """
     return np.exp(damping_exponent(x, damping_b, mode, form))
 
 
@@ -775,6 +1053,18 @@ def dispersion_integral_cycle_means(k, mode: str = "negative", cycles: int = 10,
     ∫ G dψ = [G Δψ] − ∫ Δψ G'(x) dx, with the quadrature of
     :func:`dispersion_integral`.
 
+    Parameters
+    ----------
+    k : float
+        K (Eq. 21) [-].
+    mode : {"negative", "positive"}
+        Precession mode.
+    cycles : int
+        Number of precession cycles, ≥ 1.
+    theta0, axial_over_normal, damping_b, epsilon
+        θ_0 [rad], C_A/C_Nα [-], b of Eq. B4 [-] and ε of Eq. 20 [-], as in
+        :func:`dispersion_integral`.
+
     Returns
     -------
     edges : ndarray
@@ -897,7 +1187,32 @@ def dispersion_velocity_from_integral(g, roll_inertia, roll_rate, angle_of_attac
 
 def damping_rate(density, speed, reference_area, mass, normal_force_slope, reference_diameter,
                  transverse_inertia, pitch_damping_sum):
-    """ν ≈ (ρ u S / 2m) (C_Nα − (m d² / 2I)(C_mq + C_mα̇)) [1/s] (Eqs. B1-B2)."""
+    """Pitch damping rate ν ≈ (ρ u S / 2m) (C_Nα − (m d² / 2I)(C_mq + C_mα̇)) (Eqs. B1-B2).
+
+    Parameters
+    ----------
+    density : array_like
+        ρ [kg/m³].
+    speed : array_like
+        u [m/s].
+    reference_area : float
+        S [m²].
+    mass : float
+        m [kg].
+    normal_force_slope : float
+        C_Nα [1/rad].
+    reference_diameter : float
+        d [m].
+    transverse_inertia : float
+        I [kg m²].
+    pitch_damping_sum : array_like
+        C_mq + C_mα̇ [1/rad] (negative for a damped vehicle).
+
+    Returns
+    -------
+    ndarray
+        ν = −M_θ̇/I [1/s].
+    """
     return (np.asarray(density) * np.asarray(speed) * reference_area / (2.0 * mass)
             * (normal_force_slope - mass * reference_diameter**2 / (2.0 * transverse_inertia)
                * np.asarray(pitch_damping_sum)))
@@ -963,6 +1278,24 @@ def deflection_density_k(k, scale_height, flight_path_angle, transverse_inertia,
     ρ_1 = c K² (x_1² − 1) I sin²γ / (4 H² C_Nα S x_st), where c = 2 for the
     corrected form (ξ = ω²/p_r² with ω² = C_Nα (ρu²/2) S x_st / I) and c = 1
     as printed.
+
+    Parameters
+    ----------
+    k : array_like
+        K > 0 [-].
+    scale_height : array_like
+        H [m].
+    flight_path_angle : float
+        γ [rad].
+    transverse_inertia, normal_force_slope, reference_area, static_margin : float
+        I [kg m²], C_Nα [1/rad], S [m²], x_st [m].
+    eq28 : {"corrected", "printed"}
+        Form of Eq. 28.
+
+    Returns
+    -------
+    ndarray
+        ρ_1 [kg/m³].
     """
     k = _check_k(k)
     x1 = quarter_cycle_x(k)
@@ -1014,6 +1347,28 @@ def reference_density_from_deflection_altitude(k, deflection_altitude_, entry_al
 
     ρ_0 = ρ_1 exp[−(h_0 − h_1)/H]; used to find the reference density behind
     the paper's Table 1.
+
+    Parameters
+    ----------
+    k : array_like
+        K > 0 [-].
+    deflection_altitude_ : array_like
+        h_1 [m].
+    entry_altitude : float
+        h_0 [m].
+    scale_height : float
+        H [m].
+    flight_path_angle : float
+        γ [rad].
+    transverse_inertia, normal_force_slope, reference_area, static_margin : float
+        I [kg m²], C_Nα [1/rad], S [m²], x_st [m].
+    eq28 : {"corrected", "printed"}
+        Form of Eq. 28.
+
+    Returns
+    -------
+    ndarray
+        ρ_0 at h_0 [kg/m³].
     """
     rho1 = deflection_density_k(k, scale_height, flight_path_angle, transverse_inertia,
                                 normal_force_slope, reference_area, static_margin, eq28)
@@ -1027,6 +1382,22 @@ def cross_range(dispersion_velocity, deflection_altitude_, speed, flight_path_an
     The deflection angle V̄/u times the straight-line path h_1/sin γ from the
     deflection to impact. The sign (and, for complex V̄, the direction in the
     cross plane) is that of V̄.
+
+    Parameters
+    ----------
+    dispersion_velocity : array_like
+        V̄ [m/s], real or complex (v + i w).
+    deflection_altitude_ : array_like
+        h_1 above the impact [m].
+    speed : array_like
+        u [m/s].
+    flight_path_angle : array_like
+        γ [rad].
+
+    Returns
+    -------
+    ndarray
+        CR [m], complex when V̄ is.
     """
     return (np.asarray(dispersion_velocity) * np.asarray(deflection_altitude_)
             / (np.asarray(speed) * np.sin(flight_path_angle)))
@@ -1034,7 +1405,28 @@ def cross_range(dispersion_velocity, deflection_altitude_, speed, flight_path_an
 
 def cross_range_per_unit_angle(k, deflection_altitude_, scale_height, transverse_inertia, mass,
                                static_margin):
-    """|CR|/θ_0 = I K h_1 / (m H x_st) [m/rad] (Eq. 31, i.e. Eq. 27 with Eqs. 21 and 23)."""
+    """|CR|/θ_0 = I K h_1 / (m H x_st) [m/rad] (Eq. 31, i.e. Eq. 27 with Eqs. 21 and 23).
+
+    Parameters
+    ----------
+    k : array_like
+        K [-].
+    deflection_altitude_ : array_like
+        h_1 [m] (Eq. 30, :func:`deflection_altitude`).
+    scale_height : array_like
+        H [m].
+    transverse_inertia : float
+        I [kg m²].
+    mass : float
+        m [kg].
+    static_margin : float
+        x_st [m].
+
+    Returns
+    -------
+    ndarray
+        |CR|/θ_0 [m/rad].
+    """
     return (np.asarray(k) * transverse_inertia * np.asarray(deflection_altitude_)
             / (mass * np.asarray(scale_height) * static_margin))
 
@@ -1098,7 +1490,22 @@ def case_entry_x(case) -> float:
 
 def case_damping_exponent_b(case, pitch_damping_sum: float | None = None,
                             scale_height: float | None = None) -> float:
-    """b of Eq. B4 for a case [-] (C_mq + C_mα̇ and H from the case unless given)."""
+    """b of Eq. B4 for a case [-] (C_mq + C_mα̇ and H from the case unless given).
+
+    Parameters
+    ----------
+    case : Case
+        The vehicle, entry and atmosphere; p_r enters by its magnitude.
+    pitch_damping_sum : float, optional
+        C_mq + C_mα̇ [1/rad]; default: the vehicle's.
+    scale_height : float, optional
+        H [m]; default: :func:`case_deflection_band`'s fit.
+
+    Returns
+    -------
+    float
+        b [-].
+    """
     v, e = case.vehicle, case.entry
     H = case_deflection_band(case)["scale_height_m"] if scale_height is None else scale_height
     damping = v.pitch_damping_sum if pitch_damping_sum is None else pitch_damping_sum
@@ -1113,7 +1520,23 @@ def case_dispersion_integral_average(case, method: str = "limit", lift_curve: bo
     and C_A/C_Nα (``lift_curve=False``: Eq. 22 as printed), and the Eq. B5 factor when the
     vehicle has pitch damping.
 
-    ``kwargs`` go to :func:`dispersion_integral_average` (e.g. ``count``).
+    Parameters
+    ----------
+    case : Case
+        The vehicle, entry and atmosphere.
+    method : {"limit", "inflection", "cycle"}
+        Estimate of the average, as in :func:`dispersion_integral_average`.
+    lift_curve : bool
+        Include the Eq. 25 factor cos(θ_0/sqrt x) − C_A/C_Nα.
+    scale_height : float, optional
+        H [m] for K and b; default: :func:`case_deflection_band`'s fit.
+    **kwargs
+        Passed to :func:`dispersion_integral_average` (e.g. ``count``).
+
+    Returns
+    -------
+    complex
+        Ḡ = v̄ + i w̄ [-], for a positive roll rate (not mirrored).
     """
     v, e = case.vehicle, case.entry
     k = case_k_parameter(case, scale_height)
@@ -1132,6 +1555,21 @@ def case_dispersion_velocity_corrected(case, method: str = "limit", **kwargs) ->
     The result is turned by the misalignment orientation ψ(0), and mirrored
     (complex conjugate) for a negative roll rate, which reverses the
     precession (Eqs. 19 and 21 with p_r < 0).
+
+    Parameters
+    ----------
+    case : Case
+        The vehicle, entry and atmosphere.
+    method : {"limit", "inflection", "cycle"}
+        Estimate of Ḡ, as in :func:`dispersion_integral_average`.
+    **kwargs
+        Passed to :func:`case_dispersion_integral_average` (``lift_curve``,
+        ``scale_height``, ``count``, ...).
+
+    Returns
+    -------
+    complex
+        V̄ = v̄ + i w̄ [m/s].
     """
     v, e = case.vehicle, case.entry
     g = case_dispersion_integral_average(case, method, **kwargs)
@@ -1146,7 +1584,24 @@ def case_deflection_altitude(case, reference_density: float | None = None,
                              scale_height: float | None = None,
                              eq28: str = "corrected") -> float:
     """h_1 of Eq. 30 for a case [m]: ρ_0 is the case atmosphere's density at h_0 and H the
-    scale height fitted over the deflection band, unless given."""
+    scale height fitted over the deflection band, unless given.
+
+    Parameters
+    ----------
+    case : Case
+        The vehicle, entry and atmosphere.
+    reference_density : float, optional
+        ρ_0 at the entry altitude h_0 [kg/m³].
+    scale_height : float, optional
+        H [m].
+    eq28 : {"corrected", "printed"}
+        Form of Eq. 28.
+
+    Returns
+    -------
+    float
+        h_1 [m].
+    """
     v, e = case.vehicle, case.entry
     H = case_deflection_band(case)["scale_height_m"] if scale_height is None else scale_height
     rho0 = float(case.atmosphere.density(e.altitude)) if reference_density is None \
@@ -1163,6 +1618,24 @@ def case_table1(case, k_values=(0.5, 1.0, 2.0, 4.0, 8.0), reference_density: flo
 
     ρ_0 defaults to the case atmosphere's density at h_0 and H to the scale
     height fitted over the deflection band.
+
+    Parameters
+    ----------
+    case : Case
+        The vehicle, entry and atmosphere.
+    k_values : array_like
+        K values [-] (default: the paper's).
+    reference_density : float, optional
+        ρ_0 at the entry altitude h_0 [kg/m³].
+    scale_height : float, optional
+        H [m].
+    eq28 : {"corrected", "printed"}
+        Form of Eq. 28.
+
+    Returns
+    -------
+    list of dict
+        The rows of :func:`table1`, in SI.
     """
     v, e = case.vehicle, case.entry
     H = case_deflection_band(case)["scale_height_m"] if scale_height is None else scale_height

@@ -60,7 +60,20 @@ class Vehicle:
         return self.pitch_damping_sum != 0.0
 
     def validate(self, prefix: str = "vehicle", source: str | None = None) -> None:
-        """Check every field; raise :class:`~rvcomp.errors.CaseError` naming the first bad one."""
+        """Check every field; raise :class:`~rvcomp.errors.CaseError` naming the first bad one.
+
+        Parameters
+        ----------
+        prefix : str
+            Section name the errors put before the field (``vehicle.mass``).
+        source : str, optional
+            The case file named in the error.
+
+        Raises
+        ------
+        CaseError
+            A field is not finite, not positive where it must be, or I_x ≥ 2 I.
+        """
         for f in fields(self):
             value = getattr(self, f.name)
             if not math.isfinite(value):

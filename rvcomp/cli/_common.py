@@ -22,7 +22,15 @@ def case_from_args(args) -> Case:
 
 
 def emit_json(obj, out: str | None = None) -> None:
-    """Print ``obj`` as JSON, or write it atomically to ``out``."""
+    """Print ``obj`` as JSON, or write it atomically to ``out``.
+
+    Parameters
+    ----------
+    obj : object
+        What :func:`rvcomp.io.to_jsonable` converts; quantities in SI.
+    out : str, optional
+        File to write; None or empty prints to standard output.
+    """
     if out:
         write_json(obj, out)
     else:
