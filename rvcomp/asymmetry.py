@@ -79,6 +79,20 @@ def aerodynamic_axis(axis, body_direction, trim_angle):
 
     ``body_direction`` is re-projected normal to n and normalised, so the
     round-off of its integration never tilts the trim.
+
+    Parameters
+    ----------
+    axis : casadi 3-vector
+        The geometric axis n, a unit vector [-].
+    body_direction : casadi 3-vector
+        The body-fixed direction e of the trim plane [-], nearly normal to n.
+    trim_angle : casadi.SX or float
+        θ_T [rad].
+
+    Returns
+    -------
+    casadi 3-vector
+        a, a unit vector [-].
     """
     normal = body_direction - ca.dot(body_direction, axis) * axis
     normal = normal / ca.norm_2(normal)
@@ -90,12 +104,44 @@ def trim_moment_direction(axis, aerodynamic_axis_, velocity_direction):
 
     For a unit n, n × ((a × û) × n) = a × û − n (n · (a × û)): the static
     moment ω² a × û without its axial (rolling) component.
+
+    Parameters
+    ----------
+    axis : casadi 3-vector
+        n, a unit vector [-].
+    aerodynamic_axis_ : casadi 3-vector
+        a of :func:`aerodynamic_axis` [-].
+    velocity_direction : casadi 3-vector
+        û, a unit vector [-].
+
+    Returns
+    -------
+    casadi 3-vector
+        û_eff [-], which replaces û in the static moment of
+        :func:`rvcomp.dynamics.axis_acceleration`.
     """
     return ca.cross(ca.cross(aerodynamic_axis_, velocity_direction), axis)
 
 
 def body_direction_rate(axis, axis_rate, body_direction, roll_rate):
-    """ė = p n × e − (ṅ · e) n: a body-fixed direction normal to n (Eq. 4, vector form)."""
+    """ė = p n × e − (ṅ · e) n: a body-fixed direction normal to n (Eq. 4, vector form).
+
+    Parameters
+    ----------
+    axis : casadi 3-vector
+        n [-].
+    axis_rate : casadi 3-vector
+        ṅ [1/s].
+    body_direction : casadi 3-vector
+        e [-], normal to n.
+    roll_rate : casadi.SX or float
+        p [rad/s].
+
+    Returns
+    -------
+    casadi 3-vector
+        ė [1/s].
+    """
     return roll_rate * ca.cross(axis, body_direction) - ca.dot(axis_rate, body_direction) * axis
 
 
@@ -178,6 +224,24 @@ def trim_integrator(atmosphere: str, grid: tuple, rtol: float, atol: float,
 
     ``grid`` holds the output values of σ = (h_0 − h)/(h_0 − h_stop), increasing
     in (0, 1] or starting at 0.
+
+    Parameters
+    ----------
+    atmosphere : {"us76", "exponential"}
+        Atmosphere structure.
+    grid : tuple of float
+        Output values of σ [-] (a tuple, so that it can be a cache key).
+    rtol, atol : float
+        CVODES relative and absolute tolerances on the scaled states
+        (:data:`TRIM_STATES`).
+    max_steps : int
+        CVODES step budget between two outputs.
+
+    Returns
+    -------
+    casadi.Function
+        ``integrator(x0=x0_scaled, p=parameters)`` whose ``xf`` has one column
+        per value of ``grid``.
     """
     model = trim_model(atmosphere)
     x = ca.SX.sym("x", len(TRIM_STATES))
@@ -195,12 +259,33 @@ def trim_integrator(atmosphere: str, grid: tuple, rtol: float, atol: float,
 
 
 def trim_parameters(case, trim_angle: float) -> np.ndarray:
-    """The parameter vector (:data:`TRIM_PARAMETERS`) of a case with trim angle θ_T [rad]."""
+    """The parameter vector (:data:`TRIM_PARAMETERS`) of a case with trim angle θ_T [rad].
+
+    Parameters
+    ----------
+    case : Case
+        The vehicle, entry and atmosphere.
+    trim_angle : float
+        θ_T [rad].
+
+    Returns
+    -------
+    ndarray
+        :func:`rvcomp.dynamics.case_parameters` followed by θ_T, SI.
+    """
     return np.concatenate([dynamics.case_parameters(case), [float(trim_angle)]])
 
 
 def check_trim(trim_angle: float, trim_orientation: float = 0.0) -> None:
-    """Raise :class:`CaseError` for a trim angle outside [0, 30) deg or a non-finite plane."""
+    """Raise :class:`CaseError` for a trim angle outside [0, 30) deg or a non-finite plane.
+
+    Parameters
+    ----------
+    trim_angle : float
+        θ_T [rad].
+    trim_orientation : float
+        Initial roll angle φ_T of the trim plane [rad].
+    """
     if not (math.isfinite(trim_angle) and 0 <= trim_angle < math.radians(30)):
         raise CaseError("trim_angle", f"{math.degrees(trim_angle):g} deg",
                         "must be in [0, 30) deg (a body-fixed trim of a few degrees at most)")
@@ -214,6 +299,18 @@ def trim_initial_state(case, trim_orientation: float = 0.0) -> np.ndarray:
     e(0) is the unit vector normal to n(0) nearest to cos φ_T ê_2 + sin φ_T ê_3,
     the cross-plane direction at the angle φ_T from the real axis of ζ (the
     reference direction of ψ).
+
+    Parameters
+    ----------
+    case : Case
+        The entry and vehicle (:func:`rvcomp.simulation.initial_state`).
+    trim_orientation : float
+        φ_T [rad].
+
+    Returns
+    -------
+    ndarray
+        The physical state of :data:`TRIM_STATES`, SI.
     """
     x0 = simulation.initial_state(case, "complex")
     theta = case.entry.angle_of_attack
@@ -259,6 +356,7 @@ class TrimResult:
 
     @property
     def transverse_velocity(self) -> np.ndarray:
+        """V = v + i w [m/s] (Eq. 1)."""
         return self.v + 1j * self.w
 
     @property
@@ -343,7 +441,30 @@ def roll_resonance_density(roll_rate, inertia_ratio, speed, normal_force_slope, 
 
     The forced response of the axis to a trim turning with the body at p is
     θ/θ_T ≈ ω² / (ω² − (1 − μ) p²) (undamped, quasi-steady), which is
-    singular there.
+    singular there. With ω² of Eq. 5 (q = ρu²/2),
+    ρ = 2 (1 − μ) p² I / (C_Nα u² S x_st).
+
+    Parameters
+    ----------
+    roll_rate : array_like
+        p [rad/s].
+    inertia_ratio : array_like
+        μ = I_x / I [-].
+    speed : array_like
+        u [m/s].
+    normal_force_slope : float
+        C_Nα [1/rad].
+    reference_area : float
+        S [m²].
+    static_margin : float
+        x_st [m].
+    transverse_inertia : array_like
+        I [kg m²].
+
+    Returns
+    -------
+    ndarray
+        ρ [kg/m³].
     """
     return (2 * (1 - np.asarray(inertia_ratio)) * np.asarray(roll_rate)**2
             * np.asarray(transverse_inertia)
@@ -352,7 +473,22 @@ def roll_resonance_density(roll_rate, inertia_ratio, speed, normal_force_slope, 
 
 
 def trim_amplification(omega_squared, roll_rate, inertia_ratio):
-    """θ/θ_T ≈ ω² / (ω² − (1 − μ) p²) [-]: the quasi-steady trim response of a rolling body."""
+    """θ/θ_T ≈ ω² / (ω² − (1 − μ) p²) [-]: the quasi-steady trim response of a rolling body.
+
+    Parameters
+    ----------
+    omega_squared : array_like
+        ω² of Eq. 5 [rad²/s²].
+    roll_rate : array_like
+        p [rad/s].
+    inertia_ratio : array_like
+        μ = I_x / I [-].
+
+    Returns
+    -------
+    ndarray
+        θ/θ_T [-]; negative above the resonance (:func:`roll_resonance_density`).
+    """
     omega_squared = np.asarray(omega_squared, dtype=float)
     return omega_squared / (omega_squared - (1 - np.asarray(inertia_ratio))
                             * np.asarray(roll_rate)**2)
@@ -365,6 +501,29 @@ def lift_nonaveraging_velocity(trim_angle, dynamic_pressure, roll_rate, mass, re
     A lift of constant magnitude turning at p in the cross plane drives the
     transverse velocity round a circle of radius A/|p|: the velocity error a
     trimmed vehicle carries at a random roll phase, which falls as 1/p.
+    C_L(θ_T) = (C_Nα cos θ_T − C_A) sin θ_T (Eq. 24).
+
+    Parameters
+    ----------
+    trim_angle : float
+        θ_T [rad].
+    dynamic_pressure : array_like
+        q = ρu²/2 [Pa].
+    roll_rate : array_like
+        p [rad/s], non-zero; 1 rad/s gives A itself, in m/s².
+    mass : float
+        m [kg].
+    reference_area : float
+        S [m²].
+    normal_force_slope : float
+        C_Nα [1/rad].
+    axial_force_coefficient : float
+        C_A [-].
+
+    Returns
+    -------
+    ndarray
+        A/|p| [m/s].
     """
     lift_coefficient = (normal_force_slope * np.cos(trim_angle)
                         - axial_force_coefficient) * np.sin(trim_angle)
@@ -396,6 +555,19 @@ class TradeWindow:
     points: int = 1501
 
     def validate(self, case) -> None:
+        """Check the window against a case; raise :class:`CaseError` naming the option.
+
+        Parameters
+        ----------
+        case : Case
+            The window must lie between 0 m and the case's entry altitude,
+            inside its atmosphere model.
+
+        Raises
+        ------
+        CaseError
+            Naming ``--window`` (bounds) or ``--window-points`` (fewer than 11).
+        """
         if not (math.isfinite(self.low) and math.isfinite(self.high)
                 and 0 <= self.low < self.high < case.entry.altitude):
             raise CaseError("--window", f"{self.low:g}:{self.high:g} m",
@@ -412,9 +584,22 @@ class TradeWindow:
         return np.linspace((h0 - self.high) / (h0 - self.low), 1.0, self.points)
 
     def altitudes(self, case) -> np.ndarray:
+        """The output altitudes [m], from ``high`` down to ``low``.
+
+        Parameters
+        ----------
+        case : Case
+            For the entry altitude h_0 that σ is measured from.
+
+        Returns
+        -------
+        ndarray
+            h [m], ``points`` values.
+        """
         return case.entry.altitude - self.sigma(case) * (case.entry.altitude - self.low)
 
     def weights(self) -> np.ndarray:
+        """The Hann taper over the outputs, normalised to sum to 1 [-]."""
         w = np.sin(np.pi * np.linspace(0.0, 1.0, self.points))**2
         return w / w.sum()
 
@@ -440,6 +625,26 @@ def dispersion_velocity_function(atmosphere: str, sigma: tuple, weights: tuple, 
 
     Both are smooth functions of the parameters, differentiated exactly
     through CVODES (forward sensitivities).
+
+    Parameters
+    ----------
+    atmosphere : {"us76", "exponential"}
+        Atmosphere structure.
+    sigma : tuple of float
+        The window's outputs in σ [-] (:meth:`TradeWindow.sigma`).
+    weights : tuple of float
+        w_j [-], summing to 1 (:meth:`TradeWindow.weights`).
+    rtol, atol : float
+        CVODES tolerances (:func:`trim_integrator`).
+    max_steps : int
+        CVODES step budget between two outputs.
+
+    Returns
+    -------
+    casadi.Function
+        Inputs ``x0`` (physical :data:`TRIM_STATES`, SI) and ``p``
+        (:data:`TRIM_PARAMETERS`, SI); outputs ``mean_velocity`` and
+        ``nonaveraging_velocity`` [m/s].
     """
     integrator = trim_integrator(atmosphere, sigma, rtol, atol, max_steps)
     x0 = ca.MX.sym("x0", len(TRIM_STATES))
@@ -487,7 +692,24 @@ def _with_roll_rate(case, x0_columns, p_columns, roll_rates):
 
 
 def window_lift_per_mass(case, trim_angle: float, speed: np.ndarray, window: TradeWindow):
-    """RMS over the window of A = C_L(θ_T) q S / m [m/s²], with the simulated speed."""
+    """RMS over the window of A = C_L(θ_T) q S / m [m/s²], with the simulated speed.
+
+    Parameters
+    ----------
+    case : Case
+        The vehicle and atmosphere.
+    trim_angle : float
+        θ_T [rad].
+    speed : ndarray
+        u [m/s] at the window's altitudes (:meth:`TradeWindow.altitudes`).
+    window : TradeWindow
+        The band and its weights.
+
+    Returns
+    -------
+    float
+        The weighted RMS of A [m/s²]: the b of the analytic trade model.
+    """
     v = case.vehicle
     q = 0.5 * case.atmosphere.density(window.altitudes(case)) * np.asarray(speed)**2
     a = lift_nonaveraging_velocity(trim_angle, q, 1.0, v.mass, v.reference_area,
@@ -573,7 +795,22 @@ def dispersion_sweep(case, theta0: float, trim_angle: float, roll_rates, *,
 
 
 def dynamics_eq26(case, theta0: float, roll_rate: float) -> float:
-    """Eq. 26 for the case at θ_0 and p [m/s]."""
+    """Eq. 26 for the case at θ_0 and p [m/s].
+
+    Parameters
+    ----------
+    case : Case
+        The vehicle.
+    theta0 : float
+        θ_0 [rad].
+    roll_rate : float
+        p [rad/s].
+
+    Returns
+    -------
+    float
+        V̄− of Eq. 26 [m/s].
+    """
     from . import theory
 
     v = case.vehicle
@@ -663,7 +900,24 @@ class TradeResult:
 
 
 def fit_inverse_and_linear(roll_rates, misalignment, trim) -> tuple[float, float]:
-    """Least-squares a in D_mis ≈ a p and b in D_trim ≈ b / p."""
+    """Least-squares a in D_mis ≈ a p and b in D_trim ≈ b / p.
+
+    Parameters
+    ----------
+    roll_rates : array_like
+        p [rad/s], non-zero.
+    misalignment : array_like
+        D_mis [m/s] at each roll rate.
+    trim : array_like
+        D_trim [m/s] at each roll rate.
+
+    Returns
+    -------
+    a : float
+        [m] (m/s per rad/s).
+    b : float
+        [m/s²].
+    """
     p = np.asarray(roll_rates, dtype=float)
     a = float(np.sum(np.asarray(misalignment) * p) / np.sum(p**2))
     b = float(np.sum(np.asarray(trim) / p) / np.sum(1.0 / p**2))

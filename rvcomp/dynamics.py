@@ -43,13 +43,47 @@ from .atmosphere import STANDARD_GRAVITY, Atmosphere, ExponentialAtmosphere, US7
 
 
 def dynamic_pressure(density, speed):
-    """q = ρ u² / 2 [Pa]."""
+    """Dynamic pressure q = ρ u² / 2 [Pa].
+
+    Parameters
+    ----------
+    density : casadi.SX or float
+        ρ [kg/m³].
+    speed : casadi.SX or float
+        u [m/s].
+
+    Returns
+    -------
+    casadi.SX or float
+        q [Pa].
+    """
     return 0.5 * density * speed**2
 
 
 def pitch_frequency_squared(density, speed, normal_force_slope, reference_area,
                             static_margin, transverse_inertia):
-    """ω² = C_Nα q S x_st / I [rad²/s²], the undamped pitch frequency of Eq. 5."""
+    """ω² = C_Nα q S x_st / I [rad²/s²], the undamped pitch frequency of Eq. 5.
+
+    Parameters
+    ----------
+    density : casadi.SX or float
+        ρ [kg/m³].
+    speed : casadi.SX or float
+        u [m/s].
+    normal_force_slope : casadi.SX or float
+        C_Nα [1/rad].
+    reference_area : casadi.SX or float
+        S [m²].
+    static_margin : casadi.SX or float
+        x_st [m].
+    transverse_inertia : casadi.SX or float
+        I [kg m²].
+
+    Returns
+    -------
+    casadi.SX or float
+        ω² [rad²/s²].
+    """
     return (normal_force_slope * dynamic_pressure(density, speed) * reference_area
             * static_margin / transverse_inertia)
 
@@ -58,7 +92,32 @@ def damping_rate(density, speed, mass, reference_area, reference_diameter,
                  transverse_inertia, normal_force_slope, pitch_damping_sum):
     """ν [1/s] of Eq. B2: M_θ̇/I ≈ M_ψ̇/I = −ν (Eq. B1).
 
-    ν ≈ (ρ u S / 2m) [C_Nα − (m d² / 2I)(C_mq + C_mα̇)].
+    ν ≈ (ρ u S / 2m) (C_Nα − (m d² / 2I)(C_mq + C_mα̇)). The argument order
+    differs from :func:`rvcomp.theory.damping_rate`.
+
+    Parameters
+    ----------
+    density : casadi.SX or float
+        ρ [kg/m³].
+    speed : casadi.SX or float
+        u [m/s].
+    mass : casadi.SX or float
+        m [kg].
+    reference_area : casadi.SX or float
+        S [m²].
+    reference_diameter : casadi.SX or float
+        d [m].
+    transverse_inertia : casadi.SX or float
+        I [kg m²].
+    normal_force_slope : casadi.SX or float
+        C_Nα [1/rad].
+    pitch_damping_sum : casadi.SX or float
+        C_mq + C_mα̇ [1/rad].
+
+    Returns
+    -------
+    casadi.SX or float
+        ν [1/s].
     """
     return (density * speed * reference_area / (2 * mass)) * (
         normal_force_slope
@@ -66,12 +125,44 @@ def damping_rate(density, speed, mass, reference_area, reference_diameter,
 
 
 def lift_coefficient_per_sin(cos_theta, normal_force_slope, axial_force_coefficient):
-    """C_L / sin θ = C_Nα cos θ − C_A [-] (Eq. 24 with C_N = C_Nα sin θ)."""
+    """C_L / sin θ = C_Nα cos θ − C_A [-] (Eq. 24 with C_N = C_Nα sin θ).
+
+    Regular at θ = 0, where sin θ vanishes with the lift.
+
+    Parameters
+    ----------
+    cos_theta : casadi.SX or float
+        cos θ [-].
+    normal_force_slope : casadi.SX or float
+        C_Nα [1/rad].
+    axial_force_coefficient : casadi.SX or float
+        C_A [-].
+
+    Returns
+    -------
+    casadi.SX or float
+        C_L / sin θ [-].
+    """
     return normal_force_slope * cos_theta - axial_force_coefficient
 
 
 def drag_coefficient(cos_theta, sin_theta, normal_force_slope, axial_force_coefficient):
-    """C_D = C_A cos θ + C_N sin θ [-], the force along the velocity."""
+    """C_D = C_A cos θ + C_N sin θ = C_A cos θ + C_Nα sin²θ [-], the force along the velocity.
+
+    Parameters
+    ----------
+    cos_theta, sin_theta : casadi.SX or float
+        cos θ and sin θ [-].
+    normal_force_slope : casadi.SX or float
+        C_Nα [1/rad].
+    axial_force_coefficient : casadi.SX or float
+        C_A [-].
+
+    Returns
+    -------
+    casadi.SX or float
+        C_D [-].
+    """
     return axial_force_coefficient * cos_theta + normal_force_slope * sin_theta**2
 
 
@@ -156,7 +247,24 @@ def atmosphere_parameters(atmosphere: Atmosphere) -> list[float]:
 
 
 def symbolic_density(kind: str, altitude, atm):
-    """Density [kg/m³] at ``altitude`` for an atmosphere of ``kind`` with parameters ``atm``."""
+    """Density [kg/m³] at ``altitude`` for an atmosphere of ``kind`` with parameters ``atm``.
+
+    Parameters
+    ----------
+    kind : {"us76", "exponential"}
+        Atmosphere structure.
+    altitude : casadi.SX
+        h [m].
+    atm : sequence of casadi.SX
+        The three numbers of :func:`atmosphere_parameters`: the density scale
+        [-] (US76; the other two unused), or ρ_0 [kg/m³], H [m] and h_ref [m]
+        (exponential, Eq. 12).
+
+    Returns
+    -------
+    casadi.SX
+        ρ(h) [kg/m³].
+    """
     if kind == "us76":
         return atm[0] * US76Atmosphere().casadi_density(altitude)
     return atm[0] * ca.exp(-(altitude - atm[2]) / atm[1])
@@ -208,10 +316,12 @@ class StraightPathModel:
 
     @property
     def state_names(self) -> tuple[str, ...]:
+        """Names of the states in order (``"time"``, ``"speed"``, ..., ``"v"``, ``"w"``)."""
         return tuple(name for name, _ in STATES[self.formulation])
 
     @property
     def state_scale(self) -> np.ndarray:
+        """Physical state = scale × scaled state, each in its SI unit (s, m/s, rad, 1/s, ...)."""
         return np.array([scale for _, scale in STATES[self.formulation]])
 
 
@@ -322,6 +432,19 @@ def straight_path_model(formulation: str = "complex", atmosphere: str = "us76") 
 def straight_path_integrator(formulation: str, atmosphere: str, output_points: int, rtol: float,
                              atol: float, max_steps: int) -> ca.Function:
     """A CVODES integrator over σ ∈ [0, 1] with ``output_points`` uniform outputs, cached.
+
+    Parameters
+    ----------
+    formulation : {"complex", "euler"}
+        State formulation (:data:`STATES`).
+    atmosphere : {"us76", "exponential"}
+        Atmosphere structure.
+    output_points : int
+        Number of uniformly spaced outputs in σ, both ends included.
+    rtol, atol : float
+        CVODES relative and absolute tolerances [-] on the scaled states.
+    max_steps : int
+        CVODES step budget between two outputs.
 
     Returns
     -------

@@ -123,7 +123,25 @@ class SimulationResult:
         return self.v + 1j * self.w
 
     def mean_over_cycles(self, first: int = 0, count: int | None = None) -> complex:
-        """Mean of V over ``count`` complete cycles starting at cycle ``first`` [m/s]."""
+        """Mean of V over ``count`` complete cycles starting at cycle ``first`` [m/s].
+
+        Parameters
+        ----------
+        first : int
+            Index of the first cycle (0: the first complete cycle after entry).
+        count : int, optional
+            Number of cycles averaged; default: all from ``first`` on.
+
+        Returns
+        -------
+        complex
+            The mean of the per-cycle means (1/Δψ)∮V dψ, v̄ + i w̄ [m/s].
+
+        Raises
+        ------
+        ValueError
+            No complete cycle is selected.
+        """
         chosen = self.cycles[first:None if count is None else first + count]
         if not chosen:
             raise ValueError(f"the simulation has only {len(self.cycles)} complete cycles")
@@ -163,6 +181,18 @@ def initial_rates(entry, vehicle) -> tuple[float, float]:
     precession). ``"symmetric-coning"``: coning about the velocity at the
     exoatmospheric rate ψ̇ = μ p / cos θ_0, constant μ p / cos θ_0 (positive
     precession). ``"rates"``: the given pitch and precession rates.
+
+    Parameters
+    ----------
+    entry : Entry
+        The entry state; its ``motion`` chooses the rates.
+    vehicle : Vehicle
+        For μ = I_x / I.
+
+    Returns
+    -------
+    tuple of float
+        θ̇(0) and ψ̇(0) [rad/s].
     """
     if entry.motion == "zero-coning":
         return 0.0, 0.0
@@ -172,7 +202,27 @@ def initial_rates(entry, vehicle) -> tuple[float, float]:
 
 
 def initial_state(case, formulation: str) -> np.ndarray:
-    """The physical initial state vector of a straight-path model."""
+    """The physical initial state vector of a straight-path model.
+
+    Parameters
+    ----------
+    case : Case
+        The entry (θ_0, ψ(0), rates of :func:`initial_rates`) and vehicle.
+    formulation : {"complex", "euler"}
+        State layout of :data:`rvcomp.dynamics.STATES`.
+
+    Returns
+    -------
+    ndarray
+        Time 0 s, speed u_0 [m/s], the angular states (θ [rad], θ̇ [rad/s],
+        ψ [rad], ψ̇ [rad/s], or ζ [-] and ζ̇ [1/s] as real and imaginary
+        parts), v = w = 0 [m/s].
+
+    Raises
+    ------
+    CaseError
+        The Euler formulation with θ_0 = 0, where Eq. 3 is singular.
+    """
     e = case.entry
     theta_rate, psi_rate = initial_rates(e, case.vehicle)
     theta, psi = e.angle_of_attack, e.misalignment_orientation
@@ -230,6 +280,13 @@ def estimated_oscillations(case, stop_altitude: float | None = None) -> float:
 def check_tractable(case, stop_altitude: float | None = None) -> None:
     """Refuse a case whose motion has too many oscillations to integrate in reasonable time.
 
+    Parameters
+    ----------
+    case : Case
+        The vehicle, entry and atmosphere.
+    stop_altitude : float, optional
+        Final altitude [m], default the case's.
+
     Raises
     ------
     CaseError
@@ -255,6 +312,19 @@ def warn_on_approximations(case, band: dict | None = None) -> None:
     * A roll rate within 20 % of the pitch frequency where the deflection is
       made: pitch-roll resonance there would amplify any body-fixed trim
       asymmetry, which Eqs. 1-5 and Eq. 23 leave out.
+
+    Parameters
+    ----------
+    case : Case
+        The vehicle, entry and atmosphere.
+    band : dict, optional
+        :func:`rvcomp.theory.case_deflection_band` of the case, if already
+        computed (its ``deflection_altitude_m`` is used).
+
+    Warns
+    -----
+    PhysicsWarning
+        One per approximation left.
     """
     e, v = case.entry, case.vehicle
     if e.angle_of_attack > math.radians(60):
@@ -320,6 +390,23 @@ def precession_cycles(time_, altitude, psi, v, w) -> list[Cycle]:
     reaches the next multiple of 2π in the direction of the net precession.
     The mean of V over a cycle is (1/Δψ)∫V dψ by the trapezoidal rule on the
     output grid, with the cycle ends interpolated linearly between samples.
+
+    Parameters
+    ----------
+    time_ : ndarray
+        t [s] at the output points.
+    altitude : ndarray
+        h [m].
+    psi : ndarray
+        ψ unwrapped [rad] (:func:`unwrapped_precession`).
+    v, w : ndarray
+        The transverse velocity components [m/s].
+
+    Returns
+    -------
+    list of Cycle
+        The complete cycles in order, each with its mean v and w [m/s]; empty
+        if ψ does not turn.
     """
     turned = psi - psi[0]
     direction = np.sign(turned[-1])

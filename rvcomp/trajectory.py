@@ -70,7 +70,8 @@ entry to impact, true of ballistic re-entry; a climbing or skipping path is
 reported as a :class:`~rvcomp.errors.SolverError`. One CVODES integrator per
 structure (Earth model, atmosphere kind, integrator settings) is built, cached
 and reused for every case, so CasADi supplies exact forward sensitivities of
-the impact point through it (:func:`impact_function`, :func:`miss_jacobian`).
+the impact point through it (:func:`impact_function`,
+:func:`miss_jacobian_function`).
 
 Batched impact points (for Monte Carlo studies)
 -----------------------------------------------
@@ -274,6 +275,18 @@ def entry_frame(flight_path_angle, heading):
     """û, e_2 (up in the vertical plane), e_3 (right) at entry, in the ground frame G.
 
     Works for CasADi symbols and floats alike; regular for a vertical entry.
+
+    Parameters
+    ----------
+    flight_path_angle : casadi.SX, casadi.MX or float
+        γ below the horizontal [rad].
+    heading : casadi.SX, casadi.MX or float
+        χ to the right of downrange [rad].
+
+    Returns
+    -------
+    tuple of casadi 3-vectors
+        û (along the entry velocity), e_2 and e_3, unit vectors [-] in G.
     """
     sg, cg = ca.sin(flight_path_angle), ca.cos(flight_path_angle)
     sc, cc = ca.sin(heading), ca.cos(heading)
@@ -390,7 +403,22 @@ class TrajectoryModel:
 
 @functools.lru_cache(maxsize=None)
 def trajectory_model(earth: str = "flat", atmosphere: str = "us76") -> TrajectoryModel:
-    """The 3-D entry-to-impact model of a structure, built once and cached."""
+    """The 3-D entry-to-impact model of a structure, built once and cached.
+
+    Parameters
+    ----------
+    earth : {"flat", "spherical"}
+        Earth model (:class:`Earth`).
+    atmosphere : {"us76", "exponential"}
+        Atmosphere structure.
+
+    Returns
+    -------
+    TrajectoryModel
+        The right-hand sides in σ and in time, the entry state, the ground
+        point and the descent rate, as CasADi Functions of the SI parameter
+        vector (:data:`TRAJECTORY_PARAMETERS`).
+    """
     if earth not in EARTH_MODELS:
         raise ValueError(f"earth must be 'flat' or 'spherical', got {earth!r}")
     nx, npar = len(STATES), len(TRAJECTORY_PARAMETERS)
@@ -445,6 +473,23 @@ def trajectory_integrator(earth: str, atmosphere: str, settings: IntegratorSetti
     ``output_points = 2`` gives entry and impact only (what :func:`impact_function`
     uses). The returned ``xf`` holds the scaled states, one column per output
     after the first (σ > 0).
+
+    Parameters
+    ----------
+    earth : {"flat", "spherical"}
+        Earth model.
+    atmosphere : {"us76", "exponential"}
+        Atmosphere structure.
+    settings : IntegratorSettings
+        CVODES method, tolerances, step budget and JIT.
+    output_points : int
+        Number of uniformly spaced points in σ, entry included, ≥ 2.
+
+    Returns
+    -------
+    casadi.Function
+        ``integrator(x0=x0_scaled, p=parameters)``; physical states are
+        :data:`STATE_SCALE` times the scaled ones (SI).
     """
     if output_points < 2:
         raise ValueError("output_points must be >= 2")
@@ -531,6 +576,22 @@ def miss_function(earth: str = "flat", atmosphere: str = "us76",
     (and so no lift but the small trim that follows the gravity turn).
     ``ascent`` is the sum of both paths' ascent measures (zero for valid
     paths, see :func:`check_descent`).
+
+    Parameters
+    ----------
+    earth : {"flat", "spherical"}
+        Earth model.
+    atmosphere : {"us76", "exponential"}
+        Atmosphere structure.
+    settings : IntegratorSettings
+        The integrator of both impacts.
+
+    Returns
+    -------
+    casadi.Function
+        Input ``p`` (:data:`TRAJECTORY_PARAMETERS`, SI); outputs ``miss``,
+        ``impact`` and ``nominal_impact`` as (downrange, crossrange) [m] and
+        ``ascent`` [m/s].
     """
     impact = impact_function(earth, atmosphere, settings)
     p = ca.MX.sym("p", len(TRAJECTORY_PARAMETERS))
@@ -545,7 +606,26 @@ def miss_function(earth: str = "flat", atmosphere: str = "us76",
 @functools.lru_cache(maxsize=64)
 def miss_jacobian_function(earth: str, atmosphere: str, settings: IntegratorSettings,
                            wrt: tuple) -> ca.Function:
-    """``p -> (miss, d miss / d p[wrt])``, the Jacobian by forward sensitivities, cached."""
+    """``p -> (miss, d miss / d p[wrt])``, the Jacobian by forward sensitivities, cached.
+
+    Parameters
+    ----------
+    earth : {"flat", "spherical"}
+        Earth model.
+    atmosphere : {"us76", "exponential"}
+        Atmosphere structure.
+    settings : IntegratorSettings
+        The integrator (it also controls the sensitivities' error).
+    wrt : tuple of str
+        Names from :data:`TRAJECTORY_PARAMETERS` differentiated with respect to.
+
+    Returns
+    -------
+    casadi.Function
+        Inputs ``p`` (SI) and ``offset`` (added to ``p[wrt]``, SI; zero for the
+        Jacobian at ``p``); outputs ``miss`` (downrange, crossrange) [m] and
+        ``jacobian``, shape (2, len(wrt)) [m per SI unit of each parameter].
+    """
     miss = miss_function(earth, atmosphere, settings)
     p = ca.MX.sym("p", len(TRAJECTORY_PARAMETERS))
     z = ca.MX.sym("z", len(wrt))
@@ -597,7 +677,21 @@ def check_descent(out, what: str) -> None:
 
 
 def refuse_ascent(ascent, what: str) -> None:
-    """Raise a SolverError if any ascent measure (see :data:`STATES`) is not zero."""
+    """Raise a SolverError if any ascent measure (see :data:`STATES`) is not zero.
+
+    Parameters
+    ----------
+    ascent : array_like
+        Ascent measures [m/s], one per path.
+    what : str
+        What was being computed, for the message.
+
+    Raises
+    ------
+    SolverError
+        A measure is positive (the descent rate fell below
+        :data:`MINIMUM_DESCENT_RATE`) or not finite.
+    """
     ascent = np.atleast_1d(np.asarray(ascent, dtype=float)).ravel()
     if not np.all(np.isfinite(ascent)):
         raise SolverError("cvodes", what, "non-finite state at impact")
@@ -635,12 +729,32 @@ class ImpactPoint:
 
     @property
     def vector(self) -> np.ndarray:
+        """(downrange, crossrange) [m]."""
         return np.array([self.downrange, self.crossrange])
 
 
 def impact_point(case, earth: Earth = Earth(), settings: IntegratorSettings = DEFAULT_INTEGRATOR,
                  *, heading: float = 0.0, impact_altitude: float = 0.0) -> ImpactPoint:
     """Integrate a case from entry to impact and return where it lands.
+
+    Parameters
+    ----------
+    case : Case
+        The vehicle, entry and atmosphere.
+    earth : Earth
+        Earth model.
+    settings : IntegratorSettings
+        CVODES settings.
+    heading : float
+        Entry heading χ [rad] to the right of the downrange axis.
+    impact_altitude : float
+        Altitude of the ground at impact [m], below the entry altitude.
+
+    Returns
+    -------
+    ImpactPoint
+        Ground coordinates [m], time of flight [s], impact speed [m/s] and
+        flight-path angle [rad].
 
     Raises
     ------
@@ -689,14 +803,48 @@ def impact_points(parameters, earth: str = "flat", atmosphere: str = "us76",
 @functools.lru_cache(maxsize=32)
 def mapped_impact_function(earth: str, atmosphere: str, settings: IntegratorSettings, count: int,
                            workers: int = 2) -> ca.Function:
-    """``impact_function(...).map(count, "thread", workers)``, cached."""
+    """``impact_function(...).map(count, "thread", workers)``, cached.
+
+    Parameters
+    ----------
+    earth, atmosphere : str
+        Model structure (see :func:`impact_function`).
+    settings : IntegratorSettings
+        CVODES settings.
+    count : int
+        Number of parameter columns evaluated per call.
+    workers : int
+        Threads.
+
+    Returns
+    -------
+    casadi.Function
+        :func:`impact_function` on a (len(TRAJECTORY_PARAMETERS), count) matrix.
+    """
     return impact_function(earth, atmosphere, settings).map(count, "thread", workers)
 
 
 @functools.lru_cache(maxsize=32)
 def mapped_miss_function(earth: str, atmosphere: str, settings: IntegratorSettings, count: int,
                          workers: int = 2) -> ca.Function:
-    """``miss_function(...).map(count, "thread", workers)``, cached."""
+    """``miss_function(...).map(count, "thread", workers)``, cached.
+
+    Parameters
+    ----------
+    earth, atmosphere : str
+        Model structure (see :func:`miss_function`).
+    settings : IntegratorSettings
+        CVODES settings.
+    count : int
+        Number of parameter columns evaluated per call.
+    workers : int
+        Threads.
+
+    Returns
+    -------
+    casadi.Function
+        :func:`miss_function` on a (len(TRAJECTORY_PARAMETERS), count) matrix.
+    """
     return miss_function(earth, atmosphere, settings).map(count, "thread", workers)
 
 
@@ -720,16 +868,42 @@ class Miss:
 
     @property
     def vector(self) -> np.ndarray:
+        """(downrange, crossrange) miss [m]."""
         return np.array([self.downrange, self.crossrange])
 
     @property
     def magnitude(self) -> float:
+        """Distance between the two impact points [m]."""
         return float(math.hypot(self.downrange, self.crossrange))
 
 
 def miss(case, earth: Earth = Earth(), settings: IntegratorSettings = DEFAULT_INTEGRATOR,
          *, heading: float = 0.0, impact_altitude: float = 0.0) -> Miss:
-    """The ground miss of a case's misalignment: its impact minus that with θ_0 = 0."""
+    """The ground miss of a case's misalignment: its impact minus that with θ_0 = 0.
+
+    Parameters
+    ----------
+    case : Case
+        The vehicle, entry and atmosphere.
+    earth : Earth
+        Earth model.
+    settings : IntegratorSettings
+        CVODES settings of both impacts.
+    heading : float
+        Entry heading χ [rad] to the right of the downrange axis.
+    impact_altitude : float
+        Altitude of the ground at impact [m], below the entry altitude.
+
+    Returns
+    -------
+    Miss
+        The miss and both impact points [m].
+
+    Raises
+    ------
+    SolverError
+        If CVODES fails or a path does not descend to impact.
+    """
     p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
     function = miss_function(earth.model, dynamics.atmosphere_kind(case.atmosphere), settings)
     m, actual, nominal, ascent = (np.asarray(v, dtype=float).ravel()
@@ -851,6 +1025,26 @@ def simulate_trajectory(case, earth: Earth = Earth(),
                         impact_altitude: float = 0.0) -> Trajectory:
     """Integrate a case from entry to impact and return the states on an altitude grid.
 
+    Parameters
+    ----------
+    case : Case
+        The vehicle, entry and atmosphere.
+    earth : Earth
+        Earth model.
+    settings : IntegratorSettings
+        CVODES settings.
+    output_points : int
+        Number of altitudes, uniformly spaced from h_0 to the impact altitude.
+    heading : float
+        Entry heading χ [rad] to the right of the downrange axis.
+    impact_altitude : float
+        Altitude of the ground at impact [m], below the entry altitude.
+
+    Returns
+    -------
+    Trajectory
+        The states on the grid, SI.
+
     Raises
     ------
     SolverError
@@ -918,6 +1112,7 @@ class ClosedFormMiss:
 
     @property
     def vector(self) -> np.ndarray:
+        """(downrange, crossrange) ground miss [m]."""
         return np.array([self.downrange, self.crossrange])
 
 
