@@ -96,6 +96,7 @@ class Check:
     detail: str = ""
 
     def to_dict(self) -> dict:
+        """The check for JSON: ``text``, ``passed``, ``kind``, ``detail``."""
         return {"text": self.text, "passed": bool(self.passed), "kind": self.kind,
                 "detail": self.detail}
 
@@ -127,6 +128,7 @@ class Discrepancy:
     reason: str
 
     def to_dict(self) -> dict:
+        """The discrepancy for JSON, the printed and derived forms as text."""
         return {"equation": self.equation, "summary": self.summary,
                 "printed": _as_text(self.printed), "derived": _as_text(self.derived),
                 "correct": self.correct, "reason": self.reason}
@@ -170,6 +172,7 @@ class DerivationResult:
 
     @property
     def failed_checks(self) -> tuple:
+        """The checks that did not pass (empty when the derivation is verified)."""
         return tuple(c for c in self.checks if not c.passed)
 
     @property

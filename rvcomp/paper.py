@@ -90,12 +90,25 @@ class PaperNumber:
         return self.difference / abs(self.paper) if self.paper else math.nan
 
     def display(self, value: float) -> float:
+        """``value`` [SI ``unit``] converted to the paper's ``display_unit``.
+
+        Parameters
+        ----------
+        value : float
+            A value in the SI ``unit`` (the paper's, rvcomp's or their difference).
+
+        Returns
+        -------
+        float
+            The same value in ``display_unit``.
+        """
         if self.unit == self.display_unit:
             return value
         return ureg.Quantity(value, self.unit or "dimensionless").to(
             self.display_unit).magnitude
 
     def to_dict(self) -> dict:
+        """The number for JSON: both values, their difference and relative difference (SI)."""
         return {"name": self.name, "paper": self.paper, "rvcomp": self.rvcomp,
                 "unit": self.unit, "difference": self.difference,
                 "relative_difference": self.relative_difference, "note": self.note}
@@ -186,6 +199,15 @@ def implied_reference_density(case, scale_height: float = PAPER_SCALE_HEIGHT,
     five h_1 in altitude; the spread of the rows is what the rounding of h_1
     to 1 kft allows (±0.5 kft is ±2.5% in ρ_0 at H = 20 kft).
 
+    Parameters
+    ----------
+    case : Case
+        The paper's vehicle and entry (h_0, γ, I, C_Nα, S, x_st).
+    scale_height : float
+        H [m] (default the paper's 20 kft).
+    eq28 : {"corrected", "printed"}
+        Form of Eq. 28.
+
     Returns
     -------
     dict
@@ -232,7 +254,22 @@ def _table_us76_atmosphere(case, scale_height=PAPER_SCALE_HEIGHT):
 
 
 def simulated_turn_altitude(result, angle: float = math.pi / 2) -> float:
-    """Altitude [m] where the simulated lift vector has first turned through ``angle`` [rad]."""
+    """Altitude [m] where the simulated lift vector has first turned through ``angle`` [rad].
+
+    Parameters
+    ----------
+    result : SimulationResult
+        An exact solution (:func:`rvcomp.simulate`).
+    angle : float
+        Precession angle turned since entry [rad]; π/2 is the exact
+        counterpart of the h_1 of Eqs. 29-30.
+
+    Returns
+    -------
+    float
+        The altitude [m], interpolated linearly between output points; NaN
+        if ψ never turns that far.
+    """
     turned = np.abs(result.psi - result.psi[0])
     j = int(np.argmax(turned >= angle))
     if turned[j] < angle:
@@ -247,6 +284,19 @@ def figure4_agreement(theta0: float = FIGURE4_THETA0, xi_max: float = 1e3) -> di
     Returns the largest |θ_small − θ_exact|/θ_0 and the largest relative
     difference of ψ̇ over 0 < ξ ≤ ``xi_max``, for both modes, with the ξ where
     they occur.
+
+    Parameters
+    ----------
+    theta0 : float
+        θ_0 [rad] (default Fig. 4's 60 deg).
+    xi_max : float
+        Largest ξ compared [-].
+
+    Returns
+    -------
+    dict
+        ``theta0_rad``, ``xi_max`` and, per mode, the two largest
+        differences [-] and the ξ [-] where they occur.
     """
     xi = np.logspace(-4, math.log10(xi_max), 4001)
     out = {"theta0_rad": theta0, "xi_max": xi_max}
@@ -527,6 +577,19 @@ def figure_5_6(mode: str, k_values=FIGURE56_K, cycles: float = 3.0):
     (:func:`rvcomp.theory.dispersion_integral_average`) are drawn dashed;
     for the negative mode the values of v and w at their inflection points
     (Appendix A) are drawn as dots.
+
+    Parameters
+    ----------
+    mode : {"positive", "negative"}
+        Precession mode: Fig. 5 or Fig. 6.
+    k_values : sequence of float
+        K of each row [-].
+    cycles : float
+        Precession cycles shown per row.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     from .plotting import plt
     start = 1.0 if mode == "negative" else 1.0 + theory.DEFAULT_EPSILON
@@ -573,7 +636,23 @@ def figure_5_6(mode: str, k_values=FIGURE56_K, cycles: float = 3.0):
 
 def figure_a1(k: float = PAPER_K, theta0: float | None = None, axial_over_normal=None,
               x_max: float = 14.0):
-    """Fig. A1: v = Re G against y = x − 1, with its inflection points and the mean level."""
+    """Fig. A1: v = Re G against y = x − 1, with its inflection points and the mean level.
+
+    Parameters
+    ----------
+    k : float
+        K [-] (default the paper's 1.68).
+    theta0 : float, optional
+        θ_0 [rad] for the Eq. 25 factor; None plots Eq. A3.
+    axial_over_normal : float, optional
+        C_A / C_Nα [-] for the Eq. 25 factor.
+    x_max : float
+        Largest x = 1 + y shown [-].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     from .plotting import plt
     x = np.linspace(1.0, x_max, 2500)
     kw = dict(theta0=theta0, axial_over_normal=axial_over_normal)
@@ -836,7 +915,19 @@ FIGURES = ("fig4.png", "fig5.png", "fig6.png", "fig7_fig8.png", "figA1.png")
 def write_paper(out_dir, rep: PaperReproduction | None = None) -> PaperReproduction:
     """Write the figures (PNG), ``report.md`` and ``paper.json`` to ``out_dir``.
 
-    Returns the reproduction with ``files`` filled in.
+    Every file is written atomically (:mod:`rvcomp.io`).
+
+    Parameters
+    ----------
+    out_dir : str or os.PathLike
+        Folder, created if missing.
+    rep : PaperReproduction, optional
+        A reproduction already computed; default :func:`reproduce_paper`.
+
+    Returns
+    -------
+    PaperReproduction
+        With ``files`` filled in.
     """
     from .plotting import plt
     rep = reproduce_paper() if rep is None else rep

@@ -60,6 +60,20 @@ STUDY_FIELDS = {
 def resolve_field(name: str, where: str, source: str | None = None) -> str:
     """The dotted study field for ``name``, which may omit its section (``roll_rate``).
 
+    Parameters
+    ----------
+    name : str
+        ``entry.roll_rate`` or, when unambiguous, ``roll_rate``.
+    where : str
+        The option or case key the name came from, named in errors.
+    source : str, optional
+        The case file, named in errors.
+
+    Returns
+    -------
+    str
+        A key of :data:`STUDY_FIELDS`.
+
     Raises
     ------
     CaseError
@@ -79,6 +93,18 @@ def nominal_value(case: Case, name: str) -> float:
 
     ``atmosphere.density_scale`` is the US 1976 density scale, or 1 for an
     exponential atmosphere (where it multiplies the reference density).
+
+    Parameters
+    ----------
+    case : Case
+        The case.
+    name : str
+        A key of :data:`STUDY_FIELDS`.
+
+    Returns
+    -------
+    float
+        The value in the field's SI unit.
     """
     section, key = name.split(".", 1)
     if section == "atmosphere":
@@ -88,6 +114,18 @@ def nominal_value(case: Case, name: str) -> float:
 
 def apply_values(case: Case, values: dict) -> Case:
     """A copy of ``case`` with study fields set to ``values`` (SI), validated.
+
+    Parameters
+    ----------
+    case : Case
+        The nominal case.
+    values : dict
+        Keys of :data:`STUDY_FIELDS` -> values in their SI units.
+
+    Returns
+    -------
+    Case
+        The case with those fields replaced.
 
     Raises
     ------
@@ -151,7 +189,22 @@ class Distribution:
     parameters: dict
 
     def sample(self, rng: np.random.Generator, count: int, nominal: float) -> np.ndarray:
-        """``count`` draws [SI]; ``nominal`` fills an omitted mean or median."""
+        """``count`` draws [SI]; ``nominal`` fills an omitted mean or median.
+
+        Parameters
+        ----------
+        rng : numpy.random.Generator
+            The stream drawn from (:func:`field_stream`).
+        count : int
+            Number of draws.
+        nominal : float
+            The case's value of the field [SI].
+
+        Returns
+        -------
+        ndarray
+            The draws in the field's SI unit.
+        """
         p = self.parameters
         if self.kind == "normal":
             return rng.normal(p.get("mean", nominal), p["std"], count)
@@ -173,6 +226,7 @@ class Uncertainty:
 
     @property
     def fields(self) -> tuple[str, ...]:
+        """The dotted study fields that have a distribution, in order."""
         return tuple(d.field for d in self.distributions)
 
 
@@ -184,6 +238,22 @@ def _distribution_parameter(value, name: str, kind: str, where: str, source) -> 
 def parse_distribution(field_name: str, spec, source: str | None = None,
                        where: str | None = None) -> Distribution:
     """Parse one distribution, e.g. ``{dist = "rayleigh", scale = "3 deg"}``.
+
+    Parameters
+    ----------
+    field_name : str
+        The case field (section optional, see :func:`resolve_field`).
+    spec : dict
+        The inline table: ``dist`` and its parameters with units.
+    source : str, optional
+        The case file, named in errors.
+    where : str, optional
+        The key named in errors; default ``uncertainty.<field_name>``.
+
+    Returns
+    -------
+    Distribution
+        With its parameters in the field's SI unit.
 
     Raises
     ------
@@ -276,7 +346,22 @@ def parse_uncertainty_section(mapping, source: str | None = None) -> Uncertainty
 
 
 def field_stream(seed: int, name: str) -> np.random.Generator:
-    """The random stream of one field: seeded by (seed, a stable hash of the field name)."""
+    """The random stream of one field: seeded by (seed, a stable hash of the field name).
+
+    Each field has its own stream, so adding or removing a distribution does
+    not change the draws of the others.
+
+    Parameters
+    ----------
+    seed : int
+        The study's seed, ≥ 0.
+    name : str
+        The dotted study field.
+
+    Returns
+    -------
+    numpy.random.Generator
+    """
     return np.random.default_rng(np.random.SeedSequence([int(seed), zlib.crc32(name.encode())]))
 
 
@@ -330,7 +415,17 @@ def draw_samples(case: Case, uncertainty: Uncertainty | None = None, samples: in
 
 
 def check_rows(case: Case, table, where: str) -> None:
-    """Raise a :class:`CaseError` for the first row of ``table`` the case rejects."""
+    """Raise a :class:`CaseError` for the first row of ``table`` the case rejects.
+
+    Parameters
+    ----------
+    case : Case
+        The nominal case.
+    table : pandas.DataFrame
+        One row per sample or grid point, columns the study fields [SI].
+    where : str
+        Prefix of the field named in the error (``uncertainty``, ``--param``).
+    """
     # Checking every row builds a Case each, which is cheap next to integrating it.
     for index, row in zip(table.index, table.to_dict("records")):
         try:
@@ -348,6 +443,13 @@ def parse_sweep_parameter(text: str, source: str = "--param") -> tuple[str, np.n
     """Parse ``NAME=START:STOP:N``, e.g. ``roll_rate=0.5 rev/s:4 rev/s:8``.
 
     The unit may be written once, on STOP (``roll_rate=0.5:4 rev/s:8``).
+
+    Parameters
+    ----------
+    text : str
+        The specification.
+    source : str
+        The option named in errors.
 
     Returns
     -------
@@ -392,6 +494,15 @@ def parse_sweep_parameter(text: str, source: str = "--param") -> tuple[str, np.n
 
 def parse_quantity_range(text: str, kind: str, field: str) -> tuple[float, float]:
     """Parse ``LOW:HIGH`` with units, the unit possibly only on HIGH (``0.25:4 rev/s``).
+
+    Parameters
+    ----------
+    text : str
+        The range.
+    kind : str
+        Unit kind of both ends (:data:`rvcomp.units.KINDS`).
+    field : str
+        The option named in errors.
 
     Returns
     -------
@@ -441,6 +552,18 @@ def quarter_cycle_altitude(altitude: np.ndarray, psi: np.ndarray) -> float:
 
     The exact counterpart of h_1 (Eqs. 29-30): |ψ − ψ(0)| first reaches π/2,
     interpolated linearly between output points; NaN if it never does.
+
+    Parameters
+    ----------
+    altitude : ndarray
+        h [m] at the output points, from entry down.
+    psi : ndarray
+        ψ unwrapped [rad] at the same points.
+
+    Returns
+    -------
+    float
+        The altitude [m], or NaN.
     """
     turned = np.abs(psi - psi[0])
     above = np.nonzero(turned >= np.pi / 2)[0]
@@ -542,9 +665,15 @@ class StraightPathStudy:
 
     @property
     def label(self) -> str:
+        """Short name of the study kind, ``"straight-path"``."""
         return "straight-path"
 
     def fingerprint(self) -> str:
+        """Text that identifies what the study computes (the case and ``miss``).
+
+        Part of :func:`study_fingerprint`, so that resumed chunks come from
+        the same study.
+        """
         return f"straight-path:{self.case!r}:miss={self.miss}"
 
     def __call__(self, inputs, threads: int = 1):
@@ -578,7 +707,30 @@ class StraightPathStudy:
 
 
 def ground_misses(cases, threads: int, labels):
-    """The trajectory miss of each case beside the closed form (one mapped call), a table."""
+    """The trajectory miss of each case beside the closed form (one mapped call), a table.
+
+    Parameters
+    ----------
+    cases : list of Case
+        Cases of one structure (the first one's ``[targeting]`` section gives
+        the Earth model, integrator and impact altitude).
+    threads : int
+        CasADi threads of the mapped call.
+    labels : sequence
+        Row labels of the table returned.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``miss_downrange_m``, ``miss_crossrange_m``, ``miss_m`` [m] and, when
+        every case is a ``"zero-coning"`` entry, the ``closed_form_miss_*``
+        columns of Eq. 27 with the h_1 of Eq. 30 [m].
+
+    Raises
+    ------
+    SolverError
+        If an integration fails or an impact point is not finite.
+    """
     import pandas as pd
 
     from . import trajectory
@@ -614,6 +766,26 @@ def integrate_batch(integrator, x0: np.ndarray, params: np.ndarray, threads: int
                     where: str) -> np.ndarray:
     """Integrate a batch with one mapped call; states as (n_states, n_samples, n_outputs).
 
+    Parameters
+    ----------
+    integrator : casadi.Function
+        A CVODES integrator (e.g. :func:`rvcomp.dynamics.straight_path_integrator`).
+    x0 : ndarray, shape (n_states, n_samples)
+        Scaled initial states.
+    params : ndarray, shape (n_parameters, n_samples)
+        Parameter vectors, SI.
+    threads : int
+        CasADi threads of the mapped call (1: serial).
+    labels : sequence
+        Row labels of the samples, named in errors.
+    where : str
+        What is integrated, named in errors.
+
+    Returns
+    -------
+    ndarray
+        The scaled states, shape (n_states, n_samples, n_outputs).
+
     Raises
     ------
     SolverError
@@ -648,12 +820,40 @@ def _evaluate_chunk(evaluate, index: int, chunk, threads: int):
 
 
 def default_chunk_size(rows: int, workers: int) -> int:
-    """Rows per chunk: a few chunks per worker (progress, resumption), at most 64 rows."""
+    """Rows per chunk: a few chunks per worker (progress, resumption), at most 64 rows.
+
+    Parameters
+    ----------
+    rows : int
+        Rows of the study.
+    workers : int
+        Processes or Dask workers.
+
+    Returns
+    -------
+    int
+        ceil(rows / (4 workers)), between 1 and 64.
+    """
     return max(1, min(64, math.ceil(rows / max(1, 4 * workers))))
 
 
 def study_fingerprint(evaluate, inputs, chunk_size: int) -> str:
-    """A hash of everything that determines a study's table."""
+    """A hash of everything that determines a study's table.
+
+    Parameters
+    ----------
+    evaluate : StraightPathStudy or MonteCarloStudy
+        The study's evaluator (its ``fingerprint()``).
+    inputs : pandas.DataFrame
+        The rows of study fields [SI].
+    chunk_size : int
+        Rows per chunk.
+
+    Returns
+    -------
+    str
+        SHA-256 hex digest, with the rvcomp version.
+    """
     from . import __version__
     import pandas as pd
 
@@ -691,6 +891,7 @@ class ChunkStore:
             write_json({"fingerprint": fingerprint, "chunks": chunks}, manifest)
 
     def path(self, index: int) -> pathlib.Path:
+        """The file of chunk ``index``: ``<out>.parts/chunk-NNNNN.npz``."""
         return self.folder / f"chunk-{index:05d}.npz"
 
     def done(self) -> set:
@@ -698,6 +899,15 @@ class ChunkStore:
         return {int(p.stem.split("-")[1]) for p in self.folder.glob("chunk-*.npz")}
 
     def write(self, index: int, table) -> None:
+        """Store chunk ``index`` atomically, its columns exactly (binary).
+
+        Parameters
+        ----------
+        index : int
+            Chunk number.
+        table : pandas.DataFrame
+            The chunk's rows, numeric columns in SI.
+        """
         arrays = {f"column_{j}": table[c].to_numpy() for j, c in enumerate(table.columns)}
         with atomic_write(self.path(index), "wb") as file:
             np.savez(file, __columns__=np.array([str(c) for c in table.columns]),
@@ -705,6 +915,17 @@ class ChunkStore:
                      __index_name__=np.array([table.index.name or ""]), **arrays)
 
     def read(self, index: int):
+        """The stored chunk ``index`` as a DataFrame, as it was written.
+
+        Parameters
+        ----------
+        index : int
+            Chunk number.
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
         import pandas as pd
 
         with np.load(self.path(index), allow_pickle=False) as data:
@@ -715,6 +936,7 @@ class ChunkStore:
         return frame
 
     def remove(self) -> None:
+        """Delete every stored chunk, the manifest and the ``.parts`` folder."""
         for p in self.folder.glob("*"):
             p.unlink()
         self.folder.rmdir()
@@ -722,6 +944,13 @@ class ChunkStore:
 
 def write_table(table, path) -> None:
     """Write a study table as CSV (``.csv``) or Parquet (``.parquet``), atomically.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The table; CSV keeps 17 significant digits, so floats round-trip.
+    path : str or os.PathLike
+        The file; its extension chooses the format (``.pq`` is Parquet too).
 
     Raises
     ------
@@ -930,6 +1159,18 @@ def circular_error_probable(downrange, crossrange, center=(0.0, 0.0)) -> float:
     """CEP [m]: the radius about ``center`` (the target) holding half of the impacts.
 
     The sample median of the radial miss ``hypot(x − x_c, y − y_c)``.
+
+    Parameters
+    ----------
+    downrange, crossrange : array_like
+        Impact points [m].
+    center : tuple of float
+        (x_c, y_c), the point the radius is measured from [m].
+
+    Returns
+    -------
+    float
+        CEP [m].
     """
     x = np.asarray(downrange, dtype=float) - center[0]
     y = np.asarray(crossrange, dtype=float) - center[1]
@@ -978,7 +1219,22 @@ def covariance_ellipse(downrange, crossrange, probability: float = 0.5) -> dict:
 
 
 def impact_statistics(downrange, crossrange, probability: float = 0.5) -> dict:
-    """CEP about the target and about the mean point of impact, mean miss, covariance ellipse."""
+    """CEP about the target and about the mean point of impact, mean miss, covariance ellipse.
+
+    Parameters
+    ----------
+    downrange, crossrange : array_like
+        Impact points relative to the target [m].
+    probability : float
+        Fraction held by the ellipse (:func:`covariance_ellipse`).
+
+    Returns
+    -------
+    dict
+        ``cep_m`` and ``cep_about_mean_m`` [m], ``mean_miss_m`` (downrange,
+        crossrange) [m], ``covariance_m2`` [m²] and ``ellipse``
+        (:func:`covariance_ellipse`).
+    """
     ellipse = covariance_ellipse(downrange, crossrange, probability)
     return {
         "cep_m": circular_error_probable(downrange, crossrange),
@@ -1063,9 +1319,15 @@ class MonteCarloStudy:
 
     @property
     def label(self) -> str:
+        """Short name of the study kind, ``"monte-carlo"``."""
         return "monte-carlo"
 
     def fingerprint(self) -> str:
+        """Text that identifies what the study computes (case, Earth, integrator, target, ...).
+
+        Part of :func:`study_fingerprint`, so that resumed chunks come from
+        the same study.
+        """
         return (f"monte-carlo:{self.case!r}:{self.earth!r}:{self.settings!r}:"
                 f"{self.iterations}:{self.target!r}:{self.impact_altitude!r}")
 
@@ -1097,7 +1359,25 @@ class MonteCarloStudy:
         return impact - np.asarray(self.target)[:, None]
 
     def compensate(self, params: np.ndarray, threads: int, labels):
-        """Chord-Newton entry corrections (2, N) and the misses (2, N) of each step."""
+        """Chord-Newton entry corrections (2, N) and the misses (2, N) of each step.
+
+        Parameters
+        ----------
+        params : ndarray, shape (len(TRAJECTORY_PARAMETERS), N)
+            The entries to correct, SI (:func:`rvcomp.trajectory.trajectory_parameters`).
+        threads : int
+            CasADi threads of each mapped integration.
+        labels : sequence
+            Sample labels, named in errors.
+
+        Returns
+        -------
+        delta : ndarray, shape (2, N)
+            The corrections Δγ, Δχ [rad].
+        misses : list of ndarray
+            The impacts relative to the target (2, N) [m] before the first
+            step and after each of the ``iterations`` steps.
+        """
         rows = _correction_rows()
         inverse = np.asarray(self.aim_inverse)
         delta = np.zeros((2, params.shape[1]))
@@ -1290,7 +1570,21 @@ class MonteCarloResult:
     wall_time: float = 0.0
 
     def statistics(self, which: str = "uncompensated", probability: float = 0.5) -> dict:
-        """:func:`impact_statistics` of ``"uncompensated"``, ``"compensated"`` or ``"fixed"``."""
+        """:func:`impact_statistics` of ``"uncompensated"``, ``"compensated"`` or ``"fixed"``.
+
+        Parameters
+        ----------
+        which : {"uncompensated", "compensated", "fixed"}
+            The impacts: as aimed, compensated for each sample's known
+            misalignment, or with the nominal case's fixed compensation.
+        probability : float
+            Fraction held by the covariance ellipse.
+
+        Returns
+        -------
+        dict
+            As :func:`impact_statistics` [m, m²].
+        """
         return impact_statistics(self.table[f"{which}_downrange_m"],
                                  self.table[f"{which}_crossrange_m"], probability)
 

@@ -109,6 +109,21 @@ class RobustSettings:
     seed: int = 1
 
     def validate(self, prefix: str = "targeting.robust", source: str | None = None) -> None:
+        """Check every setting; raise :class:`~rvcomp.errors.CaseError` naming the first bad one.
+
+        Parameters
+        ----------
+        prefix : str
+            Section name the errors put before the key (``targeting.robust.samples``).
+        source : str, optional
+            The case file named in the error.
+
+        Raises
+        ------
+        CaseError
+            An unknown distribution, a negative or non-finite spread, sample
+            counts outside 2 to 4096, or a negative seed.
+        """
         if self.distribution not in DISTRIBUTIONS:
             raise CaseError(f"{prefix}.distribution", self.distribution,
                             "must be 'uniform' or 'normal'", source)
@@ -164,6 +179,22 @@ class TargetingSettings:
     reference_integrator: IntegratorSettings = REFERENCE_INTEGRATOR
 
     def validate(self, prefix: str = "targeting", source: str | None = None) -> None:
+        """Check every setting; raise :class:`~rvcomp.errors.CaseError` naming the first bad one.
+
+        Parameters
+        ----------
+        prefix : str
+            Section name the errors put before the key (``targeting.vary``).
+        source : str, optional
+            The case file named in the error.
+
+        Raises
+        ------
+        CaseError
+            No or unknown correction variables, bounds that exclude a zero
+            correction, a non-finite target, a negative impact altitude, a
+            residual tolerance ≤ 0, or bad robust settings.
+        """
         if not self.variables:
             raise CaseError(f"{prefix}.vary", list(self.variables),
                             f"must name at least one of {', '.join(CORRECTION_VARIABLES)}",
@@ -249,6 +280,18 @@ def parse_targeting_section(mapping, source: str | None = None) -> TargetingSett
         samples = 16
         validation_samples = 64
         seed = 1
+
+    Parameters
+    ----------
+    mapping : dict
+        The section as read from TOML (quantities as strings with units).
+    source : str, optional
+        The case file, named in errors.
+
+    Returns
+    -------
+    TargetingSettings
+        In SI.
 
     Raises
     ------
@@ -394,6 +437,24 @@ def compensation_solver(earth: str, atmosphere: str, settings: IntegratorSetting
     followed by the target (downrange, crossrange) [m]. Objective: the
     weighted squared correction (:func:`_correction_weights`). Constraints:
     the misaligned impact minus the target [m], equal to zero.
+
+    Parameters
+    ----------
+    earth : {"flat", "spherical"}
+        Earth model.
+    atmosphere : {"us76", "exponential"}
+        Atmosphere structure.
+    settings : IntegratorSettings
+        The integrator inside the NLP.
+    variables : tuple of str
+        Corrected entry variables, from :data:`CORRECTION_VARIABLES`.
+    warm_start : bool
+        IPOPT options for a start near the solution.
+
+    Returns
+    -------
+    casadi.Function
+        A ``casadi.nlpsol`` (IPOPT) solver.
     """
     impact = impact_function(earth, atmosphere, settings)
     p = ca.MX.sym("p", len(TRAJECTORY_PARAMETERS))
@@ -418,6 +479,26 @@ def robust_compensation_solver(earth: str, atmosphere: str, settings: Integrator
     (flattened) followed by the target. Constraints: each lifted miss equals
     the simulated impact minus the target, all scenarios in one call of
     ``impact_function(...).map(samples, "thread", workers)``.
+
+    Parameters
+    ----------
+    earth : {"flat", "spherical"}
+        Earth model.
+    atmosphere : {"us76", "exponential"}
+        Atmosphere structure.
+    settings : IntegratorSettings
+        The integrator inside the NLP.
+    variables : tuple of str
+        Corrected entry variables, from :data:`CORRECTION_VARIABLES`.
+    samples : int
+        Number of scenarios.
+    workers : int
+        Threads of the mapped impact function.
+
+    Returns
+    -------
+    casadi.Function
+        A ``casadi.nlpsol`` (IPOPT) solver.
     """
     mapped = mapped_impact_function(earth, atmosphere, settings, samples, workers)
     npar, k = len(TRAJECTORY_PARAMETERS), len(variables)
@@ -443,6 +524,24 @@ def correction_bounds(case, settings: TargetingSettings) -> tuple[np.ndarray, np
 
     User bounds on Δγ must keep the corrected γ in (0, 90] deg; the default
     bounds are clipped to it.
+
+    Parameters
+    ----------
+    case : Case
+        The entry (γ and u_0).
+    settings : TargetingSettings
+        The corrected variables and any user bounds [rad or m/s].
+
+    Returns
+    -------
+    lows, highs : ndarray
+        Bounds in units of :data:`CORRECTION_UNIT` (mrad, or 1e-3 u_0 for
+        the speed), one per variable.
+
+    Raises
+    ------
+    CaseError
+        User bounds on Δγ that leave (0, 90] deg.
     """
     e = case.entry
     lows, highs = [], []
@@ -478,7 +577,20 @@ def _physical_correction(case, variables, y) -> dict:
 
 
 def corrected_parameters(p: np.ndarray, correction: dict) -> np.ndarray:
-    """The parameter vector with the physical entry corrections added."""
+    """The parameter vector with the physical entry corrections added.
+
+    Parameters
+    ----------
+    p : ndarray
+        Trajectory parameters (:data:`rvcomp.trajectory.TRAJECTORY_PARAMETERS`), SI.
+    correction : dict
+        Parameter name -> correction [rad or m/s].
+
+    Returns
+    -------
+    ndarray
+        A corrected copy of ``p``.
+    """
     q = np.array(p, dtype=float, copy=True)
     for name, value in correction.items():
         q[parameter_index(name)] += value
@@ -495,6 +607,7 @@ class SolverReport:
     success: bool
 
     def to_dict(self) -> dict:
+        """``name``, ``status``, ``iterations``, ``wall_s`` [s] and ``success``, for JSON."""
         return {"name": "ipopt", "status": self.status, "iterations": self.iterations,
                 "wall_s": self.wall_time, "success": self.success}
 
@@ -687,6 +800,21 @@ def sample_scenarios(case, robust: RobustSettings, count: int, seed: int,
 
     Latin-hypercube stratified, so that a small sample already averages well.
 
+    Parameters
+    ----------
+    case : Case
+        The nominal case; its θ_0, ψ_0 and p are the centres.
+    robust : RobustSettings
+        Distribution and spreads [rad, rad/s].
+    count : int
+        Number of scenarios.
+    seed : int
+        Seed of the draw.
+    earth : Earth
+        Earth model of the parameter vectors.
+    impact_altitude : float
+        Ground altitude at the target [m].
+
     Returns
     -------
     dict
@@ -726,6 +854,7 @@ class StrategyStatistics:
     mean_miss_vector: np.ndarray
 
     def to_dict(self) -> dict:
+        """The statistics for JSON, keys suffixed with their unit (``rms_miss_m``)."""
         return {"rms_miss_m": self.rms_miss, "mean_miss_m": self.mean_miss,
                 "max_miss_m": self.max_miss, "mean_miss_vector_m": _vector_dict(
                     self.mean_miss_vector)}
@@ -759,6 +888,7 @@ class RobustCompensationResult:
     solver: SolverReport
 
     def to_dict(self) -> dict:
+        """What ``rvcomp compensate --robust --json`` reports of the robust solve (SI)."""
         r = self.deterministic.settings.robust
         names = {"flight_path_angle": "flight_path_angle_rad", "heading": "heading_rad",
                  "speed": "speed_m_s"}
@@ -793,6 +923,24 @@ def robust_compensate(case, settings: TargetingSettings | None = None, *,
     workers)``), started from the deterministic compensation; then none,
     deterministic and robust compensation are compared on
     ``validation_samples`` scenarios drawn independently (seed + 1).
+
+    Parameters
+    ----------
+    case : Case
+        The nominal case.
+    settings : TargetingSettings, optional
+        Default: the case's ``[targeting]`` section.
+    samples : int, optional
+        Scenarios in the NLP; default ``settings.robust.samples``.
+    deterministic : CompensationResult, optional
+        The deterministic compensation, if already solved.
+    workers : int
+        Threads of the mapped trajectories.
+
+    Returns
+    -------
+    RobustCompensationResult
+        Corrections [rad, m/s] and out-of-sample miss statistics [m].
 
     Raises
     ------
@@ -906,6 +1054,23 @@ def orientation_sweep(case, settings: TargetingSettings | None = None, points: i
     """The miss for ``points`` misalignment planes evenly spread over 360 deg.
 
     The trajectories run as one ``Function.map(points, "thread", workers)`` call.
+
+    Parameters
+    ----------
+    case : Case
+        The case; its misalignment orientation is replaced.
+    settings : TargetingSettings, optional
+        Earth model, integrator and impact altitude; default the case's.
+    points : int
+        Number of planes, ≥ 4.
+    workers : int
+        Threads.
+
+    Returns
+    -------
+    OrientationSweep
+        The misses [m] per plane [rad], with the closed form for a
+        ``"zero-coning"`` entry.
     """
     settings = settings or case_targeting_settings(case)
     if points < 4:
