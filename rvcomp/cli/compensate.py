@@ -17,12 +17,45 @@ examples:
   rvcomp compensate --robust 16            # also robust compensation over 16 scenarios
   rvcomp compensate --plot sweep.png       # the miss as the misalignment plane turns
   rvcomp compensate --sensitivities        # d(miss)/d(theta0, plane, p, x_st, u0, gamma)
+
+the case file's [targeting] section (every key optional; quantities with units):
+  [targeting]
+  earth = "flat"                     # or "spherical"; both non-rotating
+  earth_radius = "6371.0088 km"
+  surface_gravity = "9.80665 m/s**2"
+  target_downrange = "150 km"        # both or neither; default: where the
+  target_crossrange = "0 km"         #   uncorrected entry lands with theta0 = 0
+  impact_altitude = "0 m"            # ground altitude at the target
+  vary = ["flight_path_angle", "heading"]          # and/or "speed"
+  flight_path_angle_bounds = ["-5 deg", "5 deg"]   # default +-5 deg
+  heading_bounds = ["-5 deg", "5 deg"]             # default +-5 deg
+  speed_bounds = ["-100 m/s", "100 m/s"]           # default +-5 % of u0
+  residual_tolerance = "1 cm"        # largest re-simulated residual accepted
+
+  [targeting.robust]                 # for --robust
+  distribution = "uniform"           # or "normal"
+  orientation_spread = "30 deg"      # half-width (uniform) or sigma (normal)
+  angle_of_attack_spread = "0 deg"
+  roll_rate_spread = "0 rev/s"
+  samples = 16                       # NLP scenarios (--robust N sets it)
+  validation_samples = 64            # independent scenarios for the comparison
+  seed = 1
+
+Lengths in the summary are in the unit of the case file's entry altitude (ft or m);
+--json is always in SI.
 """
 
 _LABELS = {"flight_path_angle": "flight-path angle", "heading": "heading", "speed": "speed"}
 
 
 def register(subparsers) -> None:
+    """Add the ``compensate`` sub-command to the ``rvcomp`` parser.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        What ``ArgumentParser.add_subparsers`` returned.
+    """
     parser = subparsers.add_parser(
         "compensate",
         help="predict the ground miss of a misalignment and find the entry correction that "
@@ -61,8 +94,17 @@ def _length_unit(case) -> str:
     return "ft" if "ft" in case.units.get("entry.altitude", "") else "m"
 
 
+#: Metres per foot.
+_FOOT = 0.3048
+
+
+def _length_scale(unit: str) -> float:
+    """Metres in one ``unit`` (``"ft"`` or ``"m"``)."""
+    return _FOOT if unit == "ft" else 1.0
+
+
 def _m(value: float, unit: str = "m") -> str:
-    return f"{value / (0.3048 if unit == 'ft' else 1.0):+.4g} {unit}"
+    return f"{value / _length_scale(unit):+.4g} {unit}"
 
 
 def _pair(vector, unit: str = "m") -> str:
@@ -80,14 +122,46 @@ def _correction_text(correction: dict) -> str:
     return ", ".join(parts)
 
 
-_SENSITIVITY_UNITS = {"rad": ("m/deg", math.pi / 180), "rad/s": ("m/(rev/s)", 2 * math.pi),
-                      "m": ("m/cm", 0.01), "m/s": ("m/(m/s)", 1.0)}
+#: The unit each sensitivity is shown per, for the summary's length unit:
+#: SI unit of the parameter -> (shown unit, its value in SI).
+_SENSITIVITY_DENOMINATORS = {
+    "m": {"rad": ("deg", math.pi / 180), "rad/s": ("rev/s", 2 * math.pi), "m": ("cm", 0.01),
+          "m/s": ("m/s", 1.0)},
+    "ft": {"rad": ("deg", math.pi / 180), "rad/s": ("rev/s", 2 * math.pi), "m": ("in", 0.0254),
+           "m/s": ("ft/s", _FOOT)},
+}
+
+
+def _sensitivity_unit(si_unit: str, length_unit: str) -> tuple[str, float]:
+    """The shown unit of d(miss)/d(parameter) and the factor from its SI value."""
+    per, value = _SENSITIVITY_DENOMINATORS[length_unit].get(si_unit, (si_unit, 1.0))
+    shown = f"{length_unit}/({per})" if "/" in per or " " in per else f"{length_unit}/{per}"
+    return shown, value / _length_scale(length_unit)
 
 
 def summary_text(result, robust=None, plot: str | None = None, sensitivities=None) -> str:
-    """The readable summary: lengths in the case's unit (ft or m), angles in µrad and deg."""
+    """The readable summary: lengths in the case's unit (ft or m), angles in µrad and deg.
+
+    Parameters
+    ----------
+    result : CompensationResult
+        The deterministic compensation (:func:`rvcomp.targeting.compensate`).
+    robust : RobustCompensationResult, optional
+        The robust compensation, for its section of the summary.
+    plot : str, optional
+        The orientation-sweep figure written, named at the end.
+    sensitivities : MissSensitivities, optional
+        The Jacobian of the miss, tabulated per degree, rev/s, cm (in) and
+        m/s (ft/s).
+
+    Returns
+    -------
+    str
+        The lines printed by ``rvcomp compensate``.
+    """
     s, cf = result.settings, result.closed_form
     unit = _length_unit(result.case)
+    scale = _length_scale(unit)
     altitude = (f"{cf.deflection_altitude / 304.8:.4g} kft" if unit == "ft"
                 else f"{cf.deflection_altitude / 1e3:.4g} km") if cf is not None else ""
     lines = [
@@ -106,7 +180,8 @@ def summary_text(result, robust=None, plot: str | None = None, sensitivities=Non
     lines += [
         f"  entry correction      {_correction_text(result.correction)}",
         f"  aim-point offset      {_pair(result.aim_offset, unit)}",
-        f"  residual miss         {result.residual_miss:.3g} m   (independent re-simulation, "
+        f"  residual miss         {result.residual_miss / scale:.3g} {unit}   (independent "
+        "re-simulation, "
         f"{s.reference_integrator.method.upper()} rtol {s.reference_integrator.rtol:g})",
         f"  IPOPT                 {result.solver.status} in {result.solver.iterations} "
         f"iterations, {result.solver.wall_time:.3f} s",
@@ -125,14 +200,17 @@ def summary_text(result, robust=None, plot: str | None = None, sensitivities=Non
             f"    out of sample ({robust.validation_samples} independent scenarios):",
             f"    {'strategy':<16}{'RMS miss':>12}{'mean miss':>12}{'max miss':>12}",
         ]
+        width = 11 - len(unit)
         for name, stats in robust.statistics.items():
-            lines.append(f"    {name:<16}{stats.rms_miss:>10.4g} m{stats.mean_miss:>10.4g} m"
-                         f"{stats.max_miss:>10.4g} m")
+            lines.append(f"    {name:<16}" + "".join(
+                f"{value / scale:>{width}.4g} {unit}"
+                for value in (stats.rms_miss, stats.mean_miss, stats.max_miss)))
     if sensitivities is not None:
         lines += ["", "  sensitivities of the miss (forward sensitivities through CVODES):",
                   f"    {'parameter':<26}{'downrange':>12}{'crossrange':>12}  unit"]
-        for j, (name, unit) in enumerate(zip(sensitivities.parameters, sensitivities.units)):
-            shown, factor = _SENSITIVITY_UNITS.get(unit, (f"m/({unit})", 1.0))
+        for j, (name, si_unit) in enumerate(zip(sensitivities.parameters,
+                                                 sensitivities.units)):
+            shown, factor = _sensitivity_unit(si_unit, unit)
             d, c = sensitivities.jacobian[:, j] * factor
             lines.append(f"    {name:<26}{d:>12.4g}{c:>12.4g}  {shown}")
     if plot:
@@ -141,6 +219,19 @@ def summary_text(result, robust=None, plot: str | None = None, sensitivities=Non
 
 
 def run(args) -> int:
+    """Run ``rvcomp compensate``: solve, print the summary or JSON (SI), write the files.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        Exit status 0 (errors raise :class:`~rvcomp.errors.CaseError`, exit 2,
+        or :class:`~rvcomp.errors.SolverError`, exit 1).
+    """
     if args.robust is not None and not 2 <= args.robust <= 4096:
         raise CaseError("--robust", args.robust, "must be a number of scenarios from 2 to 4096")
     if not 4 <= args.sweep_points <= 3600:

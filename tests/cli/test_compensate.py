@@ -19,8 +19,50 @@ def test_compensate_prints_a_summary(capsys):
     out = capsys.readouterr().out
     for text in ("uncompensated miss", "closed form", "entry correction", "aim-point offset",
                  "residual miss", "Solve_Succeeded", "sensitivities of the miss",
-                 "misalignment_orientation", "m/deg"):
+                 "misalignment_orientation", "ft/deg", "ft/(rev/s)", "ft/in"):
         assert text in out
+
+
+def test_compensate_summary_lengths_follow_the_case_unit(capsys, tmp_path):
+    """The paper's case is in feet: the residual and the sensitivities too; SI cases in metres."""
+    assert main(["compensate", "--sensitivities"]) == 0
+    feet = capsys.readouterr().out
+    residual = next(line for line in feet.splitlines() if "residual miss" in line)
+    assert residual.split()[3] == "ft"
+    assert " m/" not in feet and " m " not in feet.split("sensitivities")[1]
+    assert main(["compensate", "--json", "--sensitivities"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    shown = {line.split()[0]: [float(v) for v in line.split()[1:3]]
+             for line in feet.split("unit\n")[1].splitlines() if line.strip()}
+    jac = data["miss_sensitivities"]
+    # Per degree, rev/s, inch and ft/s, in feet: the SI Jacobian converted by hand.
+    per = {"angle_of_attack": 3.141592653589793 / 180, "roll_rate": 2 * 3.141592653589793,
+           "static_margin": 0.0254, "speed": 0.3048}
+    for name, factor in per.items():
+        assert shown[name][0] == pytest.approx(jac[name]["downrange"] * factor / 0.3048,
+                                               rel=1e-3)
+        assert shown[name][1] == pytest.approx(jac[name]["crossrange"] * factor / 0.3048,
+                                               rel=1e-3)
+    text = paper_case_path().read_text().replace('"300 kft"', '"91.44 km"')
+    assert '"91.44 km"' in text
+    metric = tmp_path / "metric.toml"
+    metric.write_text(text)
+    assert main(["compensate", str(metric), "--sensitivities"]) == 0
+    out = capsys.readouterr().out
+    residual = next(line for line in out.splitlines() if "residual miss" in line)
+    assert residual.split()[3] == "m"
+    assert "m/deg" in out and "m/(rev/s)" in out and "m/cm" in out and "ft" not in out
+
+
+def test_compensate_help_lists_every_targeting_key(capsys):
+    from rvcomp.targeting import _ROBUST_KEYS, _TARGETING_KEYS
+
+    with pytest.raises(SystemExit):
+        main(["compensate", "--help"])
+    help_text = capsys.readouterr().out
+    for key in _TARGETING_KEYS + _ROBUST_KEYS:
+        assert f"  {key} = " in help_text or key == "robust", key
+    assert "[targeting.robust]" in help_text
 
 
 def test_compensate_json_in_si(capsys):
@@ -44,6 +86,7 @@ def test_compensate_robust_and_plot(capsys, tmp_path):
                  "--out", str(out_file)]) == 0
     text = capsys.readouterr().out
     assert "robust compensation over 4 scenarios" in text and "out of sample" in text
+    assert "RMS miss" in text and " m " not in text.split("out of sample")[1]   # feet
     assert plot.stat().st_size > 10_000
     data = json.loads(out_file.read_text())
     assert data["robust"]["samples"] == 4 and data["robust"]["validation_samples"] == 6
