@@ -23,6 +23,13 @@ An interrupted run with --out resumes where it stopped when run again.
 
 
 def register(subparsers) -> None:
+    """Add the ``montecarlo`` sub-command to the ``rvcomp`` parser.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        What ``ArgumentParser.add_subparsers`` returned.
+    """
     parser = subparsers.add_parser(
         "montecarlo", help="Monte Carlo of the impact points: CEP, covariance ellipse, "
                            "compensated and not",
@@ -48,7 +55,7 @@ def register(subparsers) -> None:
                         help="submit the batches to this Dask scheduler, e.g. tcp://host:8786")
     parser.add_argument("--chunk-size", type=int, metavar="N",
                         help="samples per batch (default: a few batches per worker, at most 64)")
-    parser.add_argument("--iterations", type=int, default=2, metavar="K",
+    parser.add_argument("--iterations", type=int, default=2, metavar="N",
                         help="chord-Newton steps of the deterministic compensation")
     parser.add_argument("--out", metavar="FILE", help="write the per-sample table (.csv or "
                                                       ".parquet); a rerun resumes it")
@@ -89,22 +96,76 @@ def connect(address: str):
         raise CaseError("--scheduler", address, f"cannot connect: {exc}") from None
 
 
-def _describe(distribution) -> str:
-    from ..studies import STUDY_FIELDS
+#: Units the distributions of angles and angular rates are shown in.
+_READABLE_UNITS = {"angle": "deg", "angular_rate": "rev/s"}
 
-    kind = STUDY_FIELDS[distribution.field]
-    unit = {"angle": ("deg", 180 / math.pi)}.get(kind, ("SI", 1.0))
-    params = ", ".join(f"{k} = {v * (unit[1] if k != 'sigma' else 1):.4g}"
-                       f"{'' if k == 'sigma' else ' ' + unit[0]}"
-                       for k, v in distribution.parameters.items())
+
+def display_unit_of(field: str, case=None) -> str:
+    """The unit a distribution of study field ``field`` is shown in.
+
+    Angles in deg and angular rates in rev/s; another quantity in the unit the
+    case file wrote it in (``case.units``), else its SI unit; ``""`` for a
+    dimensionless field.
+
+    Parameters
+    ----------
+    field : str
+        A key of :data:`rvcomp.studies.STUDY_FIELDS`.
+    case : Case, optional
+        The case whose file's units are preferred.
+
+    Returns
+    -------
+    str
+        A unit pint understands, or ``""``.
+    """
+    from ..studies import STUDY_FIELDS
+    from ..units import KINDS
+
+    kind = STUDY_FIELDS[field]
+    if kind in _READABLE_UNITS:
+        return _READABLE_UNITS[kind]
+    units = getattr(case, "units", None) or {}
+    return units.get(field, KINDS[kind][0])
+
+
+def _describe(distribution, case=None) -> str:
+    from ..studies import STUDY_FIELDS
+    from ..units import KINDS, ureg
+
+    si_unit = KINDS[STUDY_FIELDS[distribution.field]][0]
+    unit = display_unit_of(distribution.field, case)
+
+    def shown(name, value):
+        if name == "sigma" or not unit:   # the log-normal sigma is dimensionless
+            return f"{name} = {value:.4g}"
+        return f"{name} = {ureg.Quantity(value, si_unit).to(unit).magnitude:.4g} {unit}"
+
+    params = ", ".join(shown(k, v) for k, v in distribution.parameters.items())
     return f"{distribution.field}: {distribution.kind}({params})"
 
 
 def summary_text(result, uncertainty, wall: float) -> str:
+    """The readable summary: the distributions, then CEP, mean miss and ellipse per strategy.
+
+    Parameters
+    ----------
+    result : MonteCarloResult
+        The study (:func:`rvcomp.studies.monte_carlo`).
+    uncertainty : Uncertainty
+        The distributions sampled, shown in deg, rev/s or the case file's units.
+    wall : float
+        Wall time of the run [s].
+
+    Returns
+    -------
+    str
+        The lines printed by ``rvcomp montecarlo``; the miss statistics in m.
+    """
     d = result.to_dict()
     lines = [f"rvcomp montecarlo: {result.study.case.name}, {d['samples']} samples "
              f"(seed {d['seed']}) to impact in {wall:.2f} s",
-             *[f"  {_describe(u)}" for u in uncertainty.distributions],
+             *[f"  {_describe(u, result.study.case)}" for u in uncertainty.distributions],
              f"  target: downrange {d['target_m']['downrange']:.1f} m, crossrange "
              f"{d['target_m']['crossrange']:.3f} m ({result.study.earth.model} Earth)",
              "",
@@ -127,6 +188,18 @@ def summary_text(result, uncertainty, wall: float) -> str:
 
 
 def run(args) -> int:
+    """Run ``rvcomp montecarlo``: sample, integrate to impact, print the summary or JSON (SI).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        Exit status 0 (bad input raises :class:`~rvcomp.errors.CaseError`, exit 2).
+    """
     from .. import studies
 
     started = time.perf_counter()

@@ -73,6 +73,25 @@ def test_montecarlo_default_uncertainty_has_the_case_theta0_as_mean(capsys):
     assert "compensated (known theta0, plane)" in out
 
 
+def test_montecarlo_summary_shows_distributions_in_readable_units(tmp_path, capsys):
+    """Rates in rev/s, angles in deg, lengths in the case file's unit; sigma bare."""
+    path = tmp_path / "units.toml"
+    path.write_text(paper_case_path().read_text() + """
+[uncertainty]
+angle_of_attack = {dist = "rayleigh", scale = "0.05 rad"}
+roll_rate = {dist = "normal", std = "0.6283 rad/s"}
+"vehicle.static_margin" = {dist = "normal", std = "0.12 in"}
+density_scale = {dist = "lognormal", sigma = 0.1}
+""")
+    assert main(["montecarlo", str(path), "--samples", "2", "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert "entry.angle_of_attack: rayleigh(scale = 2.865 deg)" in out    # 0.05 rad
+    assert "entry.roll_rate: normal(std = 0.1 rev/s)" in out              # 0.6283 rad/s
+    assert "vehicle.static_margin: normal(std = 0.01 ft)" in out          # the case's unit
+    assert "atmosphere.density_scale: lognormal(sigma = 0.1)" in out
+    assert "SI" not in out
+
+
 @pytest.mark.parametrize("argv, field", [
     (["--samples", "0"], "--samples"),
     (["--seed", "-3"], "--seed"),
