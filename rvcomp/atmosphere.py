@@ -219,7 +219,7 @@ class ExponentialAtmosphere(Atmosphere):
                             "must be a positive, finite length")
 
     def casadi_density(self, altitude):
-        """ρ_0 exp(−(h − h_ref)/H) [kg/m³] as a CasADi expression of ``altitude`` [m] (Eq. 12).
+        """ρ_0 exp(−(h − h_ref)/H) [kg/m³] as a CasADi expression of the altitude (Eq. 12).
 
         Parameters
         ----------

@@ -147,7 +147,7 @@ def lift_coefficient_per_sin(cos_theta, normal_force_slope, axial_force_coeffici
 
 
 def drag_coefficient(cos_theta, sin_theta, normal_force_slope, axial_force_coefficient):
-    """C_D = C_A cos θ + C_N sin θ = C_A cos θ + C_Nα sin²θ [-], the force along the velocity.
+    """C_D = C_A cos θ + C_N sin θ = C_A cos θ + C_Nα sin²θ [-], the force along û.
 
     Parameters
     ----------

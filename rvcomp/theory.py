@@ -161,7 +161,7 @@ def dispersion_velocity_eq23(roll_inertia, roll_rate, angle_of_attack, mass, sta
 
 def dispersion_velocity_eq26(roll_inertia, roll_rate, angle_of_attack, mass, static_margin,
                              axial_force_coefficient, normal_force_slope):
-    """V̄− = −(I_x p θ_0 / m x_st)(1 − C_A / C_Nα) (Eq. 26): Eq. 23 with the lift of Eq. 24.
+    """V̄− = −(I_x p θ_0 / m x_st)(1 − C_A / C_Nα) (Eq. 26): Eq. 23 with Eq. 24's lift.
 
     Parameters
     ----------
@@ -1187,7 +1187,7 @@ def dispersion_velocity_from_integral(g, roll_inertia, roll_rate, angle_of_attac
 
 def damping_rate(density, speed, reference_area, mass, normal_force_slope, reference_diameter,
                  transverse_inertia, pitch_damping_sum):
-    """Pitch damping rate ν ≈ (ρ u S / 2m) (C_Nα − (m d² / 2I)(C_mq + C_mα̇)) (Eqs. B1-B2).
+    """Damping rate ν ≈ (ρ u S / 2m) (C_Nα − (m d² / 2I)(C_mq + C_mα̇)) (Eqs. B1-B2).
 
     Parameters
     ----------

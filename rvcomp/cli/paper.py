@@ -28,6 +28,13 @@ what it writes:
 
 
 def register(subparsers) -> None:
+    """Add the ``paper`` sub-command to the ``rvcomp`` parser.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        What ``ArgumentParser.add_subparsers`` returned.
+    """
     parser = subparsers.add_parser(
         "paper", help="regenerate the paper's figures, Table 1 and every number it states",
         description=("Reproduce D. H. Platus's paper for its worked case: Figs. 4-8 and A1 as "
@@ -44,6 +51,19 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
+    """Run ``rvcomp paper``: write the figures, report.md and paper.json; print the report.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        Exit status 0 (an unwritable folder raises :class:`~rvcomp.errors.CaseError`,
+        exit 2).
+    """
     out = pathlib.Path(args.out)
     if out.exists() and not out.is_dir():
         raise CaseError("--out", args.out, "must be a folder (it is an existing file)",

@@ -18,6 +18,13 @@ examples:
 
 
 def register(subparsers) -> None:
+    """Add the ``simulate`` sub-command to the ``rvcomp`` parser.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        What ``ArgumentParser.add_subparsers`` returned.
+    """
     parser = subparsers.add_parser(
         "simulate", help="integrate Eqs. 1-5 with CVODES and report the dispersion velocity",
         description=("Integrate the paper's equations of motion (Eqs. 1-5) for a case with "
@@ -86,6 +93,19 @@ def summary_text(result) -> str:
 
 
 def run(args) -> int:
+    """Run ``rvcomp simulate``: integrate the case; print the summary or JSON (SI).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        Exit status 0 (bad input raises :class:`~rvcomp.errors.CaseError`, exit 2;
+        a failed integration :class:`~rvcomp.errors.SolverError`, exit 1).
+    """
     case = case_from_args(args)
     result = simulate(case)
     if args.plot:

@@ -25,6 +25,13 @@ DISPLAY_UNITS = {"angle": "deg", "angular_rate": "rev/s", "length": "ft", "speed
 
 
 def register(subparsers) -> None:
+    """Add the ``sweep`` sub-command to the ``rvcomp`` parser.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        What ``ArgumentParser.add_subparsers`` returned.
+    """
     parser = subparsers.add_parser(
         "sweep", help="V-bar, ground miss and deflection altitude against one or two parameters",
         description=(
@@ -60,6 +67,22 @@ def _display(name: str, value: float) -> str:
 
 
 def summary_text(case, table, names) -> str:
+    """The readable table: the swept fields in readable units, V-bar in ft/s, h1 in kft, miss in m.
+
+    Parameters
+    ----------
+    case : Case
+        The nominal case.
+    table : pandas.DataFrame
+        :func:`rvcomp.studies.sweep`'s table (SI).
+    names : list of str
+        The swept study fields, in order.
+
+    Returns
+    -------
+    str
+        The lines printed by ``rvcomp sweep``.
+    """
     ft = 0.3048
     has_miss = "miss_m" in table.columns
     header = "".join(f"{n.split('.', 1)[1]:>22}" for n in names) + (
@@ -84,6 +107,19 @@ def summary_text(case, table, names) -> str:
 
 
 def run(args) -> int:
+    """Run ``rvcomp sweep``: evaluate the grid; print the table or JSON (SI).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        Exit status 0 (bad input raises :class:`~rvcomp.errors.CaseError`, exit 2;
+        a failed integration :class:`~rvcomp.errors.SolverError`, exit 1).
+    """
     from .. import studies
     from ..errors import CaseError
 

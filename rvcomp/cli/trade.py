@@ -22,6 +22,13 @@ beside the analytic optimum sqrt(b/a) of a*p + b/p.
 
 
 def register(subparsers) -> None:
+    """Add the ``trade`` sub-command to the ``rvcomp`` parser.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        What ``ArgumentParser.add_subparsers`` returned.
+    """
     parser = subparsers.add_parser(
         "trade", help="roll-rate design trade: misalignment (grows as p) against trim (1/p)",
         description=(
@@ -42,7 +49,7 @@ def register(subparsers) -> None:
                         help="roll-rate bounds (default: 1/8 to 2 times the case's roll rate)")
     parser.add_argument("--window", metavar="LOW:HIGH", default="15:30 km",
                         help="altitude band over which the dispersion velocities are measured")
-    parser.add_argument("--points", type=int, default=9,
+    parser.add_argument("--points", type=int, default=9, metavar="N",
                         help="roll rates of the sweep shown beside the optimum")
     parser.add_argument("--plot", metavar="FILE.png",
                         help="draw both dispersions and their RSS against the roll rate")
@@ -52,6 +59,20 @@ def register(subparsers) -> None:
 
 
 def summary_text(case, r) -> str:
+    """The readable summary: the sweep table and both optima, speeds in ft/s, p in rev/s.
+
+    Parameters
+    ----------
+    case : Case
+        The case traded.
+    r : TradeResult
+        :func:`rvcomp.asymmetry.roll_rate_trade`'s result (SI).
+
+    Returns
+    -------
+    str
+        The lines printed by ``rvcomp trade``.
+    """
     ft, rev = 0.3048, 2 * math.pi
     lines = [
         f"rvcomp trade: {case.name}, theta0 = {math.degrees(r.theta0):.4g} deg, trim = "
@@ -80,6 +101,19 @@ def summary_text(case, r) -> str:
 
 
 def run(args) -> int:
+    """Run ``rvcomp trade``: the sweep and the design NLP; print the summary or JSON (SI).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        Exit status 0 (bad input raises :class:`~rvcomp.errors.CaseError`, exit 2;
+        a failed solve :class:`~rvcomp.errors.SolverError`, exit 1).
+    """
     from .. import asymmetry, studies
 
     case = case_from_args(args)

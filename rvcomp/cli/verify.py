@@ -22,6 +22,13 @@ exit status: 0 when every derivation is verified, 1 when any check fails.
 
 
 def register(subparsers) -> None:
+    """Add the ``verify`` sub-command to the ``rvcomp`` parser.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        What ``ArgumentParser.add_subparsers`` returned.
+    """
     # sympy is imported only when the command runs, so that every other command starts fast.
     parser = subparsers.add_parser(
         "verify", help="re-derive the paper's equations with sympy and check each step",
@@ -53,7 +60,22 @@ def _equations(result) -> str:
 
 
 def summary_text(results, wall: float, verbose: bool = False) -> str:
-    """One line per derivation, then the printed-paper discrepancies in full."""
+    """One line per derivation, then the printed-paper discrepancies in full.
+
+    Parameters
+    ----------
+    results : list of DerivationResult
+        What :func:`rvcomp.derivations.verify_all` returned.
+    wall : float
+        Wall time of the derivations [s].
+    verbose : bool
+        Also every passed check and the notes.
+
+    Returns
+    -------
+    str
+        The lines printed by ``rvcomp verify``.
+    """
     width = max(len(r.name) for r in results)
     lines = ["rvcomp verify: the paper's derivations re-derived with sympy", ""]
     for result in results:
@@ -86,6 +108,19 @@ def summary_text(results, wall: float, verbose: bool = False) -> str:
 
 
 def run(args) -> int:
+    """Run ``rvcomp verify``: re-derive the paper's equations with sympy and report.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        0 if every derivation selected is verified, else 1 (an unknown name raises
+        :class:`~rvcomp.errors.CaseError`, exit 2).
+    """
     from ..derivations import DERIVATIONS, derivation_names, latex_document, verify_all
     if args.list:
         width = max(len(name) for name in DERIVATIONS)
