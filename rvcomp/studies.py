@@ -1258,7 +1258,7 @@ CORRECTION_PARAMETERS = ("flight_path_angle", "heading")
 
 @functools.lru_cache(maxsize=16)
 def _aim_jacobian_function(earth: str, atmosphere: str, settings):
-    """``(p, Δ) -> (impact, ∂impact/∂Δ)`` for an entry correction Δ = (Δγ, Δχ), cached."""
+    """``(p, Δ) -> (impact, ∂impact/∂Δ, descent rate)``, Δ = (Δγ, Δχ) the entry correction."""
     import casadi as ca
 
     from . import trajectory
@@ -1270,9 +1270,11 @@ def _aim_jacobian_function(earth: str, atmosphere: str, settings):
         selector[trajectory.parameter_index(name), j] = 1.0
     p = ca.MX.sym("p", n)
     delta = ca.MX.sym("delta", len(CORRECTION_PARAMETERS))
-    point = impact(p=p + ca.mtimes(ca.DM(selector), delta))["impact"]
-    return ca.Function("aim_jacobian", [p, delta], [point, ca.jacobian(point, delta)],
-                       ["p", "delta"], ["impact", "jacobian"])
+    out = impact(p=p + ca.mtimes(ca.DM(selector), delta))
+    point = out["impact"]
+    return ca.Function("aim_jacobian", [p, delta],
+                       [point, ca.jacobian(point, delta), out["impact_descent_rate"]],
+                       ["p", "delta"], ["impact", "jacobian", "impact_descent_rate"])
 
 
 def _correction_rows() -> list[int]:
@@ -1301,11 +1303,17 @@ class MonteCarloStudy:
     are the equality constraints of the compensation NLP of
     :mod:`rvcomp.targeting`; with two unknowns they have one solution, found
     here for a whole chunk at once by chord-Newton steps
-    Δ ← Δ − J_0⁻¹ (impact(Δ) − target), J_0 the exact Jacobian (CVODES forward
-    sensitivities) of the impact with respect to (γ, χ) at the nominal entry.
-    Each step is one mapped integration; ``iterations`` = 2 leaves a residual
-    under a millimetre up to θ_0 ≈ 45 deg (the ``*_residual_m`` column
-    reports it per sample).
+    Δ ← Δ − J_f⁻¹ (impact(Δ) − target) from the fixed correction Δ_f, J_f the
+    exact Jacobian (CVODES forward sensitivities) of the impact with respect
+    to (γ, χ) at the nominal entry corrected by Δ_f. A sample's correction
+    differs from Δ_f only by the effect of its own θ_0 and plane, however far
+    the target lies from the nominal impact (Δ_f itself is solved by full
+    Newton steps in :func:`monte_carlo_study`). Each step is one mapped
+    integration; ``iterations`` = 2 leaves a residual under a millimetre up to
+    θ_0 ≈ 45 deg (the ``aim_residual_m`` column reports it per sample). On
+    much longer paths the residual is bounded by the integrator instead: a
+    few millimetres with :func:`monte_carlo_integrator` aimed 150 km beyond
+    the paper case's nominal impact (1e-9 tolerances bring it under 1 mm).
     """
 
     case: Case
@@ -1329,7 +1337,8 @@ class MonteCarloStudy:
         the same study.
         """
         return (f"monte-carlo:{self.case!r}:{self.earth!r}:{self.settings!r}:"
-                f"{self.iterations}:{self.target!r}:{self.impact_altitude!r}")
+                f"{self.iterations}:{self.target!r}:{self.impact_altitude!r}:"
+                f"{self.fixed_correction!r}")
 
     def _impacts(self, params: np.ndarray, threads: int, labels) -> np.ndarray:
         """Impact points (2, N) of parameter columns (n_p, N) in one mapped call."""
@@ -1359,7 +1368,7 @@ class MonteCarloStudy:
         return impact - np.asarray(self.target)[:, None]
 
     def compensate(self, params: np.ndarray, threads: int, labels):
-        """Chord-Newton entry corrections (2, N) and the misses (2, N) of each step.
+        """Chord-Newton entry corrections (2, N) from the fixed one, and the misses of each step.
 
         Parameters
         ----------
@@ -1375,15 +1384,22 @@ class MonteCarloStudy:
         delta : ndarray, shape (2, N)
             The corrections Δγ, Δχ [rad].
         misses : list of ndarray
-            The impacts relative to the target (2, N) [m] before the first
-            step and after each of the ``iterations`` steps.
+            The impacts relative to the target (2, N) [m] with the fixed
+            correction (before the first step) and after each of the
+            ``iterations`` steps.
         """
         rows = _correction_rows()
         inverse = np.asarray(self.aim_inverse)
-        delta = np.zeros((2, params.shape[1]))
-        misses = [self._impacts(params, threads, labels)]
-        for _ in range(self.iterations):
-            delta = delta - inverse @ misses[-1]
+        delta = np.repeat(np.asarray(self.fixed_correction, dtype=float)[:, None],
+                          params.shape[1], axis=1)
+        misses = []
+        for step in range(self.iterations + 1):
+            if step:
+                # Element by element, not a matrix product: BLAS rounds a column differently
+                # with the chunk's width, and the same seed must give the same table bit for
+                # bit whatever the chunking.
+                miss = misses[-1]
+                delta = delta - (inverse[:, :1] * miss[:1] + inverse[:, 1:] * miss[1:])
             corrected = params.copy()
             corrected[rows] += delta
             misses.append(self._impacts(corrected, threads, labels))
@@ -1406,17 +1422,20 @@ class MonteCarloStudy:
                             for r in records])
         delta, known_misses = self.compensate(known, threads, labels)
         rows = _correction_rows()
+        # With only θ_0 and the plane uncertain the known entry is the true one: the chord
+        # steps' first impact (at the fixed correction) and last are the fixed and
+        # compensated impacts.
         same = np.array_equal(known, true)
-        uncompensated = known_misses[0] if same else self._impacts(true, threads, labels)
+        uncompensated = self._impacts(true, threads, labels)
         if same:
-            compensated = known_misses[-1]
+            compensated, fixed_misses = known_misses[-1], known_misses[0]
         else:
             corrected = true.copy()
             corrected[rows] += delta
             compensated = self._impacts(corrected, threads, labels)
-        fixed = true.copy()
-        fixed[rows] += np.asarray(self.fixed_correction)[:, None]
-        fixed_misses = self._impacts(fixed, threads, labels)
+            fixed = true.copy()
+            fixed[rows] += np.asarray(self.fixed_correction)[:, None]
+            fixed_misses = self._impacts(fixed, threads, labels)
         result = pd.DataFrame({
             "uncompensated_downrange_m": uncompensated[0],
             "uncompensated_crossrange_m": uncompensated[1],
@@ -1433,7 +1452,7 @@ class MonteCarloStudy:
 
 def monte_carlo_study(case: Case, *, earth=None, settings=None, iterations: int = 2,
                       threads: int = 1) -> MonteCarloStudy:
-    """Prepare a :class:`MonteCarloStudy`: the target, J_0 and the fixed compensation.
+    """Prepare a :class:`MonteCarloStudy`: the target, the fixed compensation and J_f.
 
     Parameters
     ----------
@@ -1447,13 +1466,25 @@ def monte_carlo_study(case: Case, *, earth=None, settings=None, iterations: int 
     settings : rvcomp.trajectory.IntegratorSettings, optional
         Default :func:`monte_carlo_integrator`.
     iterations : int
-        Chord-Newton steps of the compensation.
+        Chord-Newton steps of each sample's compensation (from the fixed one).
+
+    Notes
+    -----
+    The fixed compensation Δ_f brings the nominal vehicle (its θ_0 and plane)
+    within :data:`FIXED_AIM_TOLERANCE` of the target by Newton steps with the
+    exact Jacobian at each iterate, as many as it needs (at most
+    :data:`FIXED_AIM_MAX_STEPS`). On a spherical Earth, the paper case aimed
+    at 150 km downrange (5.9 km beyond its nominal impact) takes 3, where
+    chord steps with the Jacobian at the uncorrected entry take 5; aimed at
+    (300, 30) km (150 km away) it takes 8, and the chord steps diverge. The
+    Jacobian at the converged Δ_f is the J_f of the samples' chord steps.
 
     Raises
     ------
     SolverError
-        If the target cannot be computed or the chord steps do not bring the
-        nominal vehicle within a millimetre of it.
+        If the target cannot be computed, the impact does not depend on the
+        entry angles, or the Newton steps do not bring the nominal vehicle
+        within :data:`FIXED_AIM_TOLERANCE` of the target.
     """
     from . import trajectory
 
@@ -1467,8 +1498,8 @@ def monte_carlo_study(case: Case, *, earth=None, settings=None, iterations: int 
                                              impact_altitude=targeting.impact_altitude)
     aim = _aim_jacobian_function(earth.model, kind, settings)
     try:
-        point, jacobian = (np.asarray(v, dtype=float)
-                           for v in aim(trajectory.nominal_parameters(entry), np.zeros(2)))
+        point, jacobian, _ = (np.asarray(v, dtype=float)
+                              for v in aim(trajectory.nominal_parameters(entry), np.zeros(2)))
     except RuntimeError as exc:
         from .solvers import cvodes_error
         raise cvodes_error(aim, exc, f"Monte Carlo target of {case.name}") from None
@@ -1477,16 +1508,56 @@ def monte_carlo_study(case: Case, *, earth=None, settings=None, iterations: int 
                           "the impact does not depend on the entry angles",
                           "check the entry state")
     target = point.ravel() if targeting.target is None else np.asarray(targeting.target, float)
-    study = MonteCarloStudy(case, earth, settings, tuple(target),
-                            tuple(map(tuple, np.linalg.inv(jacobian))), (0.0, 0.0), iterations,
-                            targeting.impact_altitude)
-    delta, misses = study.compensate(entry[:, None], threads, ["nominal"])
-    residual = float(np.hypot(*misses[-1][:, 0]))
-    if not residual < 1e-3:
-        raise SolverError("chord-newton", f"fixed compensation of {case.name}",
-                          f"residual miss {residual:.3g} m after {iterations} steps",
-                          "raise --iterations, or bring the target nearer the nominal impact")
-    return replace(study, fixed_correction=tuple(delta[:, 0]))
+    delta, jacobian = _fixed_correction(aim, entry, target, case.name)
+    return MonteCarloStudy(case, earth, settings, tuple(target),
+                           tuple(map(tuple, np.linalg.inv(jacobian))), tuple(delta), iterations,
+                           targeting.impact_altitude)
+
+
+#: The fixed compensation's Newton steps stop once the nominal vehicle lands this near the
+#: target [m]: far below the spread of any Monte Carlo, and within reach of the 1e-7
+#: integrator of :func:`monte_carlo_integrator`.
+FIXED_AIM_TOLERANCE = 1e-3
+
+#: At most this many Newton steps for the fixed compensation (3 for a target kilometres
+#: from the nominal impact, 8 for one 150 km away).
+FIXED_AIM_MAX_STEPS = 12
+
+
+def _fixed_correction(aim, entry: np.ndarray, target: np.ndarray, name: str):
+    """Newton steps Δ ← Δ − J(Δ)⁻¹ (impact(Δ) − target) from Δ = 0; (Δ, J(Δ)) at the end."""
+    delta = np.zeros(len(CORRECTION_PARAMETERS))
+    where = f"fixed compensation of {name}"
+    residuals = []
+    for step in range(FIXED_AIM_MAX_STEPS + 1):
+        try:
+            point, jacobian, descent = (np.asarray(v, dtype=float) for v in aim(entry, delta))
+        except RuntimeError as exc:
+            from .solvers import cvodes_error
+            raise cvodes_error(aim, exc, f"{where}, Newton step {step}") from None
+        if not np.all(descent < 0):
+            raise SolverError("newton", where, f"Newton step {step} gives a path that does not "
+                              "descend to impact", "bring the target nearer the nominal impact")
+        miss = point.ravel() - target
+        residuals.append(float(np.hypot(*miss)))
+        if not np.all(np.isfinite(miss)):
+            break
+        if residuals[-1] < FIXED_AIM_TOLERANCE:
+            return delta, jacobian
+        if step < FIXED_AIM_MAX_STEPS:
+            try:
+                delta = delta - np.linalg.solve(jacobian, miss)
+            except np.linalg.LinAlgError:
+                break
+    stalled = min(residuals) < 1.0
+    raise SolverError("newton", where,
+                      f"the nominal vehicle still misses the target by {residuals[-1]:.4g} m "
+                      f"after {len(residuals) - 1} Newton steps (residuals "
+                      + ", ".join(f"{r:.3g}" for r in residuals) + " m)",
+                      "the steps stall at the integration noise: pass tighter integrator "
+                      "settings (rtol, atol)" if stalled else
+                      "the target may be out of reach of entry-angle corrections; bring it "
+                      "nearer the nominal impact")
 
 
 def _case_targeting(case: Case):

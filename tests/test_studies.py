@@ -414,3 +414,55 @@ def test_deterministic_compensation_is_the_targeting_nlp_solution(paper_case):
     assert row["correction_flight_path_angle_rad"] == pytest.approx(
         nlp.correction["flight_path_angle"], abs=1e-8)
     assert row["correction_heading_rad"] == pytest.approx(nlp.correction["heading"], abs=1e-8)
+
+
+FAR_TARGET = """
+[targeting]
+earth = "spherical"
+target_downrange = "300 km"
+target_crossrange = "30 km"
+"""
+
+
+def test_monte_carlo_toward_a_far_target(trajectory):
+    # The paper case lands 144 km downrange; a target 150 km from there on a spherical
+    # Earth. Chord steps with the Jacobian at the uncorrected entry diverge; Newton steps
+    # for the fixed correction, then each sample's chord steps from it, land every sample.
+    # On this 450 km path the default 1e-7 integrator is itself good to a few mm only.
+    case = loads_case(PAPER + FAR_TARGET + UNCERTAINTY, name="far")
+    settings = trajectory.IntegratorSettings(method="adams", rtol=1e-9, atol=1e-9)
+    r = studies.monte_carlo(case, 3, 7, progress=False, settings=settings)
+    study, t = r.study, r.table
+    assert study.target == (300e3, 30e3)
+    earth = case.sections["targeting"].earth
+    nominal = trajectory.impact_point(case, earth, study.settings).vector
+    assert np.hypot(*(nominal - study.target)) > 140e3
+    # The fixed correction, re-simulated by impact_point, lands the nominal vehicle
+    # (θ_0 = 20 deg) on the target; with the independent reference integrator (BDF, 1e-11)
+    # it lands as near as the two integrators agree.
+    d_gamma, d_chi = study.fixed_correction
+    corrected = case.with_entry(flight_path_angle=case.entry.flight_path_angle + d_gamma)
+    landed = trajectory.impact_point(corrected, earth, study.settings, heading=d_chi).vector
+    reference = trajectory.impact_point(corrected, earth, trajectory.REFERENCE_INTEGRATOR,
+                                        heading=d_chi).vector
+    assert np.hypot(*(landed - study.target)) < 1e-3
+    assert np.hypot(*(reference - study.target)) < np.hypot(*(reference - landed)) + 1e-3
+    # Each sample's own compensation lands it; its uncompensated miss is the far target's.
+    assert t["aim_residual_m"].max() < 1e-3
+    assert np.hypot(t["compensated_downrange_m"], t["compensated_crossrange_m"]).max() < 1e-3
+    assert np.hypot(t["uncompensated_downrange_m"], t["uncompensated_crossrange_m"]).min() > 140e3
+    row = t.iloc[1]
+    sample = case.with_entry(angle_of_attack=row["entry.angle_of_attack"],
+                             misalignment_orientation=row["entry.misalignment_orientation"])
+    hit = trajectory.impact_point(sample, earth, study.settings).vector - study.target
+    assert row["uncompensated_downrange_m"] == pytest.approx(hit[0], abs=1e-9)
+    assert row["uncompensated_crossrange_m"] == pytest.approx(hit[1], abs=1e-9)
+
+
+def test_a_fixed_compensation_that_does_not_converge_is_a_solver_error(trajectory):
+    # 3000 km downrange: the Newton steps come within a centimetre, then wander in the
+    # 1e-7 integrator's noise above the millimetre they must reach.
+    case = loads_case(PAPER + FAR_TARGET.replace("300 km", "3000 km"), name="farther")
+    with pytest.raises(rvcomp.errors.SolverError,
+                       match="after 12 Newton steps.*tighter integrator settings"):
+        studies.monte_carlo_study(case)
