@@ -855,7 +855,8 @@ class TradeResult:
     rss_at_analytic : float
         The simulated RSS at the analytic p* [m/s].
     solver : dict
-        IPOPT's ``status``, ``iterations`` and ``wall_s``.
+        IPOPT's ``status``, ``iterations`` and ``wall_s``; the
+        ``bracket_rad_s`` it searched and its ``start_rad_s``.
     sweep : pandas.DataFrame
         :func:`dispersion_sweep` over the bounds.
     window : TradeWindow
@@ -924,6 +925,54 @@ def fit_inverse_and_linear(roll_rates, misalignment, trim) -> tuple[float, float
     return a, b
 
 
+#: IPOPT options of the trade NLP. Its objective, RSS²/(2ab) in y = ln(p/p_0), is about
+#: cosh(2(y − y*)), so |∂f/∂y| < tol puts p within tol/4 (relative) of the optimum and
+#: its RSS within ~tol²/8 of the least. The objective carries CVODES's integration noise,
+#: which does not vary smoothly with p (adaptive steps): measured 2e-7 relative at
+#: rtol = atol = 1e-10, 4e-9 at 1e-12, while its exact gradient (forward sensitivities)
+#: agrees with central differences at 1e-12 to 5e-5 in ∂f/∂y (2e-6 at 1e-12). Below
+#: |∂f/∂y| ~ 1e-3 a step promises a decrease IPOPT's line search can no longer see
+#: through that noise, so a tighter ``tol`` only stalls it (1e-6 did: tens of
+#: backtracking steps per iteration, 50 iterations, 30-50 s). The bracket is already
+#: narrow and the start inside it, so the barrier starts small (mu = 1e-4, monotone: the
+#: adaptive rule ignores mu_init and left the complementarity above tol).
+TRADE_IPOPT_OPTIONS = {
+    "ipopt.hessian_approximation": "limited-memory", "ipopt.tol": 1e-3,
+    "ipopt.acceptable_tol": 1e-2, "ipopt.acceptable_iter": 4, "ipopt.max_iter": 30,
+    "ipopt.mu_strategy": "monotone", "ipopt.mu_init": 1e-4,
+    "ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False,
+}
+
+
+def trade_bracket(roll_rates, rss, analytic_roll_rate: float):
+    """The bracket of the trade NLP and its start, from a sweep of the simulated RSS.
+
+    Parameters
+    ----------
+    roll_rates : array_like
+        Increasing roll rates of the sweep [rad/s].
+    rss : array_like
+        Simulated RSS dispersion at each [m/s].
+    analytic_roll_rate : float
+        sqrt(b/a) [rad/s].
+
+    Returns
+    -------
+    bracket : (float, float)
+        The sweep's neighbours of its least RSS [rad/s]: the sweep is the
+        global search, and the NLP refines inside this bracket, which holds
+        the minimum when the RSS is unimodal between sweep points.
+    start : float
+        The analytic optimum if it lies in the bracket, else the sweep's best
+        roll rate [rad/s].
+    """
+    rates = np.asarray(roll_rates, dtype=float)
+    best = int(np.argmin(np.asarray(rss, dtype=float)))
+    bracket = (float(rates[max(best - 1, 0)]), float(rates[min(best + 1, rates.size - 1)]))
+    inside = bracket[0] < analytic_roll_rate < bracket[1]
+    return bracket, float(analytic_roll_rate if inside else rates[best])
+
+
 def roll_rate_trade(case, theta0: float, trim_angle: float, *, bounds=None,
                     trim_orientation: float = 0.0, window: TradeWindow = TradeWindow(),
                     sweep_points: int = 9, rtol: float = 1e-10,
@@ -938,10 +987,21 @@ def roll_rate_trade(case, theta0: float, trim_angle: float, *, bounds=None,
     (the misalignment θ_0 without trim, and the trim θ_T with θ_0 = 0, both
     integrated by CVODES at the roll rate p) in its objective, with exact
     first derivatives through the integrator (forward sensitivities) and a
-    limited-memory Hessian. It starts from, and is compared with, the analytic
-    optimum of the model D_mis = a p (Eq. 26), D_trim = b/p (lift
-    nonaveraging): the RSS sqrt((a p)² + (b/p)²) and the sum a p + b/p are
-    both least at p* = sqrt(b/a) (with minima sqrt(2ab) and 2 sqrt(ab)).
+    limited-memory Hessian. It is compared with the analytic optimum of the
+    model D_mis = a p (Eq. 26), D_trim = b/p (lift nonaveraging): the RSS
+    sqrt((a p)² + (b/p)²) and the sum a p + b/p are both least at
+    p* = sqrt(b/a) (with minima sqrt(2ab) and 2 sqrt(ab)).
+
+    The sweep over the bounds is the global search: the NLP refines inside
+    the bracket of its least RSS (:func:`trade_bracket`), from the analytic
+    p* when it lies there (else from the sweep's best), in the variable
+    y = ln(p/p_0), in which the model objective RSS²/(2ab) is cosh(2 ln(p/p*))
+    (unit-scaled, convex), to IPOPT's ``tol`` = 1e-3 on ∂f/∂y: p within
+    about 0.03 % of the simulated optimum, the tolerance the objective's
+    integration noise allows (see :data:`TRADE_IPOPT_OPTIONS`). Near roll
+    resonance the trim dispersion exceeds b/p and the simulated optimum lies
+    below the analytic one (for θ_T = 0.2 deg, θ_0 = 5 deg on the paper's
+    vehicle: 10.4 against 27.5 rad/s).
 
     Parameters
     ----------
@@ -997,9 +1057,11 @@ def roll_rate_trade(case, theta0: float, trim_angle: float, *, bounds=None,
                                             tuple(window.weights().tolist()), rtol, atol,
                                             trade_case.simulation.max_steps)
     x0, p = _sources(trade_case, theta0, trim_angle, trim_orientation)
-    scale = math.sqrt(b / a)
-    z = ca.MX.sym("z")
-    rate = z * scale
+    bracket, start = trade_bracket(rates, sweep_table["rss_m_s"].to_numpy(), analytic)
+    # The decision variable is y = ln(p / p_0): the model RSS² / (2ab) is cosh(2 ln(p/p*)),
+    # so y is unit-scaled, the objective near 1 and convex on the whole bracket.
+    y = ca.MX.sym("y")
+    rate = start * ca.exp(y)
     k = TRIM_PARAMETERS.index("roll_rate")
     X0, _ = _with_roll_rate(trade_case, x0, p, [1.0])
     X0_zero, _ = _with_roll_rate(trade_case, x0, p, [0.0])
@@ -1007,17 +1069,18 @@ def roll_rate_trade(case, theta0: float, trim_angle: float, *, bounds=None,
     p_of_rate = ca.vertcat(ca.DM(p[:k]), ca.repmat(rate, 1, 2), ca.DM(p[k + 1:]))
     out = function.map(2)(x0=x0_of_rate, p=p_of_rate)
     mis, trim = out["mean_velocity"][0], out["nonaveraging_velocity"][1]
-    objective_scale = 2 * a * b
-    objective = (mis**2 + trim**2) / objective_scale
-    rss_function = ca.Function("rss", [z], [ca.sqrt(mis**2 + trim**2)])
-    solver = ca.nlpsol("roll_rate_trade", "ipopt", {"x": z, "f": objective}, {
-        "ipopt.hessian_approximation": "limited-memory", "ipopt.print_level": 0,
-        "ipopt.tol": 1e-6, "ipopt.max_iter": 50, "print_time": False, "ipopt.sb": "yes",
-        "ad_weight": 0})
-    z0 = min(max(analytic, lo), hi) / scale
+    # nlpsol's ad_weight does not reach the gradient it builds, which then runs CVODES
+    # backward (adjoint, with checkpoints over the 1501 outputs): 0.37 s a call. Wrapped in
+    # a Function with ad_weight 0 the gradient is one forward sensitivity, 0.10 s.
+    objective = ca.Function("trade_objective", [y], [(mis**2 + trim**2) / (2 * a * b)],
+                            {"ad_weight": 0, "ad_weight_sp": 0})
+    rss_function = ca.Function("rss", [y], [ca.sqrt(mis**2 + trim**2)])
+    decision = ca.MX.sym("y")
+    solver = ca.nlpsol("roll_rate_trade", "ipopt", {"x": decision, "f": objective(decision)},
+                       TRADE_IPOPT_OPTIONS)
     started = time.perf_counter()
     try:
-        sol = solver(x0=z0, lbx=lo / scale, ubx=hi / scale)
+        sol = solver(x0=0.0, lbx=math.log(bracket[0] / start), ubx=math.log(bracket[1] / start))
     except RuntimeError as exc:
         raise SolverError("ipopt", "roll_rate_trade", str(exc).strip().splitlines()[-1]) from None
     wall = time.perf_counter() - started
@@ -1026,13 +1089,15 @@ def roll_rate_trade(case, theta0: float, trim_angle: float, *, bounds=None,
     if not stats.get("success", False):
         raise SolverError("ipopt", "roll_rate_trade", status,
                           "widen or narrow the roll-rate bounds, or check θ_0 and θ_T")
-    best = float(sol["x"]) * scale
+    best_y = float(sol["x"])
+    best = start * math.exp(best_y)
     return TradeResult(
         theta0=float(theta0), trim_angle=float(trim_angle), bounds=(lo, hi), roll_rate=best,
-        rss=float(rss_function(best / scale)), a=a, b=b, analytic_roll_rate=analytic,
+        rss=float(rss_function(best_y)), a=a, b=b, analytic_roll_rate=analytic,
         analytic_rss=math.sqrt(2 * a * b), fitted_a=fitted_a, fitted_b=fitted_b,
         fitted_roll_rate=math.sqrt(fitted_b / fitted_a),
-        rss_at_analytic=float(rss_function(analytic / scale)) if lo <= analytic <= hi
+        rss_at_analytic=float(rss_function(math.log(analytic / start))) if lo <= analytic <= hi
         else math.nan,
         solver={"status": status, "iterations": int(stats.get("iter_count", 0)),
-                "wall_s": wall}, sweep=sweep_table, window=window)
+                "wall_s": wall, "bracket_rad_s": list(bracket), "start_rad_s": start},
+        sweep=sweep_table, window=window)

@@ -107,3 +107,23 @@ def test_bad_trade_input_is_a_case_error(paper_case):
     with pytest.raises(CaseError, match="--window"):
         asymmetry.dispersion_sweep(paper_case, 0.1, 0.001, [6.0],
                                    window=asymmetry.TradeWindow(50e3, 40e3))
+
+
+@pytest.mark.parametrize("theta0_deg, trim_deg", [(5, 0.02), (20, 0.2)])
+def test_roll_rate_trade_converges_to_the_least_simulated_rss(paper_case, theta0_deg,
+                                                             trim_deg):
+    # Both stalled in IPOPT's line search with a 1e-6 tolerance under the objective's
+    # integration noise (50 iterations, 30-50 s). The second lies toward roll resonance,
+    # where the simulated optimum falls well below the analytic sqrt(b/a).
+    theta0, trim = math.radians(theta0_deg), math.radians(trim_deg)
+    result = asymmetry.roll_rate_trade(paper_case, theta0, trim, sweep_points=7)
+    assert result.solver["status"] == "Solve_Succeeded"
+    assert result.solver["iterations"] < 15
+    low, high = result.solver["bracket_rad_s"]
+    assert result.bounds[0] <= low < result.roll_rate < high <= result.bounds[1]
+    # A least simulated RSS within 0.2 %: both neighbours, integrated independently of the
+    # NLP, are worse (the RSS rises by ~4e-6 there, 40 times its integration noise).
+    neighbours = asymmetry.dispersion_sweep(paper_case, theta0, trim,
+                                            result.roll_rate * np.exp([-2e-3, 2e-3]))
+    assert np.all(neighbours["rss_m_s"].to_numpy() > result.rss)
+    assert result.rss <= result.sweep["rss_m_s"].min()
