@@ -119,6 +119,9 @@ def main(argv=None) -> int:
     print(f"   {trade.solver['status']} in {trade.solver['iterations']} iterations, "
           f"{trade.solver['wall_s']:.2f} s: p* = {trade.roll_rate / REV:.4f} rev/s, "
           f"RSS {trade.rss / FT:.4f} ft/s")
+    low, high = (v / REV for v in trade.solver["bracket_rad_s"])
+    print(f"   (in the bracket {low:.4f}-{high:.4f} rev/s of its own sweep's least RSS, from "
+          f"{trade.solver['start_rad_s'] / REV:.4f} rev/s)")
     print(f"   sweep minimum {best[nominal] / REV:.4f} rev/s; analytic sqrt(b/a) "
           f"{trade.analytic_roll_rate / REV:.4f} rev/s (simulated RSS there "
           f"{trade.rss_at_analytic / FT:.4f} ft/s)")
