@@ -37,6 +37,13 @@ def emit_json(obj, out: str | None = None) -> None:
         sys.stdout.write(dumps_json(obj) + "\n")
 
 
+def report_written(*outputs) -> None:
+    """Tell the user which files a command wrote: pairs of (label, path or None)."""
+    for label, path in outputs:
+        if path:
+            print(f"  {label} written to {path}")
+
+
 class HelpFormatter(argparse.HelpFormatter):
     """Wraps prose paragraphs, keeps indented lines (examples) as written, shows real defaults."""
 

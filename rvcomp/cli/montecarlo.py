@@ -7,7 +7,7 @@ import time
 
 from ..errors import CaseError
 from ..io import save_figure
-from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json
+from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json, report_written
 
 EXAMPLES = """\
 examples:
@@ -233,7 +233,5 @@ def run(args) -> int:
         emit_json(result.to_dict())
     else:
         print(summary_text(result, uncertainty, wall))
-        for label, path in (("table", args.out), ("figure", args.plot)):
-            if path:
-                print(f"  {label} written to {path}")
+        report_written(("table", args.out), ("figure", args.plot))
     return 0

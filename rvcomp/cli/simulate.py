@@ -7,7 +7,7 @@ import math
 from ..io import save_figure
 from ..simulation import simulate
 from ..units import ureg
-from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json
+from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json, report_written
 
 EXAMPLES = """\
 examples:
@@ -111,14 +111,11 @@ def run(args) -> int:
     if args.plot:
         from ..plotting import plot_transverse_velocity
         save_figure(plot_transverse_velocity(result), args.plot)
-    if args.json or args.out:
-        emit_json(result.to_dict(), args.out if not args.json else None)
-        if args.out and args.json:
-            emit_json(result.to_dict(), args.out)
-    if not args.json:
+    if args.out:
+        emit_json(result.to_dict(), args.out)
+    if args.json:
+        emit_json(result.to_dict())
+    else:
         print(summary_text(result))
-        if args.plot:
-            print(f"  figure written to {args.plot}")
-        if args.out:
-            print(f"  JSON written to {args.out}")
+        report_written(("figure", args.plot), ("JSON", args.out))
     return 0

@@ -6,7 +6,7 @@ import math
 
 from ..io import save_figure
 from ..units import KINDS, ureg
-from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json
+from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json, report_written
 
 EXAMPLES = """\
 examples:
@@ -139,7 +139,5 @@ def run(args) -> int:
                    "rows": table.reset_index().to_dict("records")})
     else:
         print(summary_text(case, table, names))
-        for label, path in (("table", args.out), ("figure", args.plot)):
-            if path:
-                print(f"  {label} written to {path}")
+        report_written(("table", args.out), ("figure", args.plot))
     return 0

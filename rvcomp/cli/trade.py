@@ -6,7 +6,7 @@ import math
 
 from ..io import save_figure
 from ..units import parse_quantity
-from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json
+from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json, report_written
 
 EXAMPLES = """\
 examples:
@@ -140,7 +140,5 @@ def run(args) -> int:
         emit_json(result.to_dict())
     else:
         print(summary_text(case, result))
-        for label, path in (("JSON", args.out), ("figure", args.plot)):
-            if path:
-                print(f"  {label} written to {path}")
+        report_written(("JSON", args.out), ("figure", args.plot))
     return 0
