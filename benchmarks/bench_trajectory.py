@@ -31,7 +31,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import rvcomp
-from rvcomp import trajectory as tr
+from rvcomp.models import trajectory as tr
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
 from trajectory_numpy import make_problem  # noqa: E402

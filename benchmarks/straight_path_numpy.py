@@ -1,6 +1,6 @@
 """An independent numpy implementation of the straight-path model, for scipy's solve_ivp.
 
-The same equations as :mod:`rvcomp.dynamics` (complex angle of attack, Eq. 1,
+The same equations as :mod:`rvcomp.models.straight_path` (complex angle of attack, Eq. 1,
 drag and gravity along a straight path), written by hand in numpy with time as
 the independent variable and altitude as a state. The US 1976 density is a
 scipy cubic spline through the same shipped table (ln ρ), which differs from
@@ -14,7 +14,7 @@ import math
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from rvcomp.atmosphere import STANDARD_GRAVITY, us76_table
+from rvcomp.case.atmosphere import STANDARD_GRAVITY, us76_table
 
 
 def make_rhs(case):

@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 import rvcomp
-from rvcomp import targeting, trajectory as tr
+from rvcomp import targeting
+from rvcomp.models import trajectory as tr
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
 

@@ -1,6 +1,6 @@
 """An independent numpy implementation of rvcomp's 3-D entry-to-impact model (flat Earth).
 
-The same equations as :mod:`rvcomp.trajectory` written by hand for scipy's
+The same equations as :mod:`rvcomp.models.trajectory` written by hand for scipy's
 ``solve_ivp``: time is the independent variable, impact is a terminal event at
 zero altitude. The US 1976 density is a scipy cubic spline through the shipped
 table (ln ρ), within 1e-6 relative of rvcomp's CasADi B-spline.
@@ -13,7 +13,7 @@ import math
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from rvcomp.atmosphere import STANDARD_GRAVITY, us76_table
+from rvcomp.case.atmosphere import STANDARD_GRAVITY, us76_table
 
 
 def make_problem(case):

@@ -36,7 +36,8 @@ import sys
 import numpy as np
 
 import rvcomp
-from rvcomp import studies, trajectory
+from rvcomp import studies
+from rvcomp.models import trajectory
 
 MISALIGNMENT = """
 [uncertainty]

@@ -4,16 +4,16 @@ Platus's conclusion: the dispersion from an entry misalignment grows with the
 roll rate p (Eq. 23: V̄ = −I_x p θ_0/(m x_st)), while that of a body-fixed
 configurational asymmetry (a trim angle θ_T fixed in the rolling body) falls
 as 1/p (lift nonaveraging). A designer picks the roll rate that minimises the
-root-sum-square of the two. This script, with :mod:`rvcomp.asymmetry`:
+root-sum-square of the two. This script, with :mod:`rvcomp.studies.trade`:
 
 1. simulates both dispersion velocities over a range of roll rates
-   (:func:`~rvcomp.asymmetry.dispersion_sweep`: the misalignment θ_0 without
+   (:func:`~rvcomp.studies.trade.dispersion_sweep`: the misalignment θ_0 without
    trim, the trim θ_T with θ_0 = 0, CVODES, all rates in one mapped call),
    beside their closed forms (Eq. 26, and A/p with A the trim lift per unit
    mass), and fits the power laws D_mis ∝ p^α, D_trim ∝ p^β;
 2. for each trim angle finds the roll rate of least simulated RSS on a dense
    sweep, beside the analytic optimum p* = sqrt(b/a) of a·p + b/p;
-3. solves the design NLP (:func:`~rvcomp.asymmetry.roll_rate_trade`, IPOPT with
+3. solves the design NLP (:func:`~rvcomp.studies.trade.roll_rate_trade`, IPOPT with
    CVODES inside and exact derivatives) for the nominal trim angle.
 
 Run::
@@ -32,7 +32,7 @@ import sys
 import numpy as np
 
 import rvcomp
-from rvcomp import asymmetry
+from rvcomp.studies import trade as asymmetry
 
 FT = 0.3048
 REV = 2.0 * math.pi

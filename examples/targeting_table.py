@@ -5,7 +5,7 @@ A targeting model that knows a vehicle's entry misalignment θ_0 and the plane
 θ_0 and plane this script:
 
 * integrates the misaligned vehicle from entry to impact in 3-D
-  (:func:`rvcomp.trajectory.miss`, CVODES) and puts the paper's closed form
+  (:func:`rvcomp.models.trajectory.miss`, CVODES) and puts the paper's closed form
   beside it (Eq. 27 with h_1 of Eq. 30, the deflection 90 deg ahead of the
   plane, the in-plane part stretched by 1/sin γ on the ground);
 * solves the compensation NLP (:func:`rvcomp.targeting.compensate`, IPOPT with
@@ -18,7 +18,7 @@ Then, per θ_0, it splits the miss over the planes into the part that does not
 depend on the plane (the misaligned vehicle's extra drag shortens the range)
 and the first harmonic in ψ_0 (the deflection of Eq. 27), and gives the
 linear correction coefficients of the miss at the case
-(:func:`rvcomp.trajectory.miss_sensitivities`, exact derivatives through CVODES).
+(:func:`rvcomp.models.trajectory.miss_sensitivities`, exact derivatives through CVODES).
 
 Run::
 
@@ -37,7 +37,8 @@ import sys
 import numpy as np
 
 import rvcomp
-from rvcomp import targeting, trajectory
+from rvcomp import targeting
+from rvcomp.models import trajectory
 from rvcomp.io import atomic_write
 
 THETA0_DEG = (1.0, 2.0, 5.0, 10.0, 20.0, 30.0, 45.0)

@@ -16,7 +16,7 @@ Quick use::
 from .case import Case, Entry, SimulationOptions, case_from_dict, load_case, loads_case, paper_case
 from .errors import CaseError, PhysicsWarning, RvcompError, SolverError
 from .simulation import SimulationResult, simulate
-from .vehicle import Vehicle
+from .case.vehicle import Vehicle
 
 __version__ = "0.1.0"
 

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from rvcomp.atmosphere import ExponentialAtmosphere, US76Atmosphere, us76_table
+from rvcomp.case.atmosphere import ExponentialAtmosphere, US76Atmosphere, us76_table
 from rvcomp.errors import CaseError
 
 ussa1976 = pytest.importorskip("ussa1976")

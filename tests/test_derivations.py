@@ -10,7 +10,8 @@ import pytest
 import sympy as sp
 
 from rvcomp import derivations as D
-from rvcomp import dynamics, theory
+from rvcomp import theory
+from rvcomp.models import straight_path as dynamics
 from rvcomp.io import dumps_json
 
 #: The printed-paper discrepancies the derivations must find, by derivation.

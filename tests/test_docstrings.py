@@ -1,7 +1,7 @@
 """Every public function, method and class of rvcomp has a numpy-style docstring.
 
 Public: a name without a leading underscore, at module level or inside a
-public class, in ``rvcomp/*.py`` and ``rvcomp/cli/*.py``. A function or method
+public class, in every module of ``rvcomp/``. A function or method
 with two or more parameters (besides ``self``/``cls``) must document them in a
 ``Parameters`` section.
 """
@@ -12,7 +12,7 @@ import pathlib
 import pytest
 
 PACKAGE = pathlib.Path(__file__).resolve().parents[1] / "rvcomp"
-MODULES = sorted([*PACKAGE.glob("*.py"), *(PACKAGE / "cli").glob("*.py")])
+MODULES = sorted(PACKAGE.rglob("*.py"))
 
 
 def _public_definitions(tree, prefix=""):

@@ -4,7 +4,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from rvcomp import dynamics
+from rvcomp.models import straight_path as dynamics
 
 
 def _euler_second_derivative_of_axis():

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import rvcomp
-from rvcomp import dynamics
+from rvcomp.models import straight_path as dynamics
 from rvcomp.errors import CaseError
 
 from .conftest import FT
@@ -177,7 +177,8 @@ def test_doubtful_but_valid_input_warns(paper_case, change, fragment):
 
 
 def test_roll_resonance_at_the_deflection_altitude_warns(paper_case):
-    from rvcomp import dynamics, theory
+    from rvcomp import theory
+    from rvcomp.models import straight_path as dynamics
     band = theory.case_deflection_band(paper_case)
     v, e = paper_case.vehicle, paper_case.entry
     rho = float(paper_case.atmosphere.density(band["deflection_altitude_m"]))

@@ -320,7 +320,7 @@ def test_covariance_ellipse_against_explicit_sums_and_coverage():
 
 @pytest.fixture(scope="module")
 def trajectory():
-    return pytest.importorskip("rvcomp.trajectory")
+    return pytest.importorskip("rvcomp.models.trajectory")
 
 
 @pytest.fixture(scope="module")

@@ -7,11 +7,12 @@ import numpy as np
 import pytest
 
 import rvcomp
-from rvcomp import targeting, trajectory
+from rvcomp import targeting
+from rvcomp.models import trajectory
 from rvcomp.case import paper_case_path
 from rvcomp.errors import CaseError, SolverError
 from rvcomp.targeting import RobustSettings, TargetingSettings
-from rvcomp.trajectory import Earth, IntegratorSettings
+from rvcomp.models.trajectory import Earth, IntegratorSettings
 
 #: A third integrator, neither the NLP's nor the result's, to check the residuals.
 CHECK = IntegratorSettings(method="bdf", rtol=1e-12, atol=1e-12)

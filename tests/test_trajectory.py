@@ -7,10 +7,12 @@ import numpy as np
 import pytest
 
 import rvcomp
-from rvcomp import dynamics, simulation, theory, trajectory
-from rvcomp.atmosphere import ExponentialAtmosphere
+from rvcomp import simulation, theory
+from rvcomp.models import straight_path as dynamics
+from rvcomp.models import trajectory
+from rvcomp.case.atmosphere import ExponentialAtmosphere
 from rvcomp.errors import CaseError, SolverError
-from rvcomp.trajectory import Earth, IntegratorSettings
+from rvcomp.models.trajectory import Earth, IntegratorSettings
 
 TIGHT = IntegratorSettings(method="bdf", rtol=1e-12, atol=1e-12)
 #: Accurate sensitivities: Adams at 1e-13 (CVODES controls the sensitivity error too).
@@ -34,7 +36,7 @@ def test_vacuum_flat_earth_is_a_parabola(paper_case):
     case = paper_case.with_atmosphere(VACUUM)
     e = case.entry
     point = trajectory.impact_point(case, settings=TIGHT)
-    g = rvcomp.atmosphere.STANDARD_GRAVITY
+    g = rvcomp.case.atmosphere.STANDARD_GRAVITY
     vz, vx = e.speed * math.sin(e.flight_path_angle), e.speed * math.cos(e.flight_path_angle)
     t = (-vz + math.sqrt(vz**2 + 2 * g * e.altitude)) / g
     assert point.time_of_flight == pytest.approx(t, rel=1e-10)
@@ -93,7 +95,7 @@ def test_entry_axis_is_in_the_documented_plane(paper_case):
 def test_transverse_velocity_matches_the_straight_path_model(paper_case):
     # Without gravity the nominal velocity keeps its direction, so the 3-D transverse velocity
     # in the entry cross plane, turned by -90 deg (V = -i ΔV_phys), is the straight-path
-    # model's V (rvcomp.dynamics, also run without gravity). What separates them is what the
+    # model's V (rvcomp.models.straight_path, also run without gravity). What separates them is what the
     # straight path leaves out: the lift turning the velocity frame, and through it damping
     # the angle of attack; both are negligible above 200 kft, past the deflection.
     case = paper_case.with_entry(misalignment_orientation=0.7)

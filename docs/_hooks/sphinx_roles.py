@@ -40,7 +40,7 @@ def _qualified(target: str, module: str | None) -> tuple[str, str | None]:
         return target, None
     if module is None:
         return f"rvcomp.{target}", None
-    # "trajectory.Earth" written inside rvcomp.targeting means rvcomp.trajectory.Earth;
+    # "trajectory.Earth" written inside rvcomp.targeting means rvcomp.models.trajectory.Earth;
     # a bare name is the current module's.
     return f"{module}.{target}", f"rvcomp.{target}"
 

@@ -66,7 +66,7 @@ def summary_text(case, r) -> str:
     case : Case
         The case traded.
     r : TradeResult
-        :func:`rvcomp.asymmetry.roll_rate_trade`'s result (SI).
+        :func:`rvcomp.studies.trade.roll_rate_trade`'s result (SI).
 
     Returns
     -------
@@ -114,7 +114,8 @@ def run(args) -> int:
         Exit status 0 (bad input raises :class:`~rvcomp.errors.CaseError`, exit 2;
         a failed solve :class:`~rvcomp.errors.SolverError`, exit 1).
     """
-    from .. import asymmetry, studies
+    from ..studies import trade
+    from .. import studies
 
     case = case_from_args(args)
     theta0 = (parse_quantity(args.theta0, "angle", "--theta0") if args.theta0
@@ -127,9 +128,9 @@ def run(args) -> int:
     if args.points < 3:
         from ..errors import CaseError
         raise CaseError("--points", args.points, "must be at least 3")
-    result = asymmetry.roll_rate_trade(case, theta0, trim, bounds=bounds,
+    result = trade.roll_rate_trade(case, theta0, trim, bounds=bounds,
                                        trim_orientation=orientation,
-                                       window=asymmetry.TradeWindow(low, high),
+                                       window=trade.TradeWindow(low, high),
                                        sweep_points=args.points)
     if args.plot:
         from ..plotting import plot_roll_rate_trade

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import re
 
-from .errors import SolverError
+from ..errors import SolverError
 
 #: What the CVODES return flags mean, and what a user can do about them.
 CVODES_FLAGS = {

@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .units import ureg  # noqa: E402
+from ..units import ureg  # noqa: E402
 
 
 def _in(values, unit_from: str, unit_to: str):
@@ -167,8 +167,8 @@ def plot_sweep(table, parameters, units: dict | None = None):
     -------
     matplotlib.figure.Figure
     """
-    from .units import KINDS
-    from .studies import STUDY_FIELDS
+    from ..units import KINDS
+    from ..studies import STUDY_FIELDS
 
     units = units or {}
     first = parameters[0]
@@ -223,7 +223,7 @@ def plot_roll_rate_trade(result, rate_unit: str = "rev/s", velocity_unit: str = 
 
     Parameters
     ----------
-    result : rvcomp.asymmetry.TradeResult
+    result : rvcomp.studies.trade.TradeResult
 
     Returns
     -------

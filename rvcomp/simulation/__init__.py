@@ -1,6 +1,6 @@
 """Exact simulation of the paper's model and its per-cycle dispersion.
 
-:func:`simulate` integrates Eqs. 1-5 (see :mod:`rvcomp.dynamics`) with
+:func:`simulate` integrates Eqs. 1-5 (see :mod:`rvcomp.models.straight_path`) with
 CasADi's CVODES interface from the entry altitude down to the case's stop
 altitude and returns a :class:`SimulationResult`.
 
@@ -31,9 +31,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import dynamics, theory
-from .errors import CaseError, PhysicsWarning, SolverError
-from .solvers import cvodes_error
+from ..models import straight_path
+
+from .. import theory
+from ..errors import CaseError, PhysicsWarning, SolverError
+from ..models.integration import cvodes_error
 
 
 @dataclass(frozen=True)
@@ -209,7 +211,7 @@ def initial_state(case, formulation: str) -> np.ndarray:
     case : Case
         The entry (θ_0, ψ(0), rates of :func:`initial_rates`) and vehicle.
     formulation : {"complex", "euler"}
-        State layout of :data:`rvcomp.dynamics.STATES`.
+        State layout of :data:`rvcomp.models.straight_path.STATES`.
 
     Returns
     -------
@@ -268,7 +270,7 @@ def estimated_oscillations(case, stop_altitude: float | None = None) -> float:
     stop = case.simulation.stop_altitude if stop_altitude is None else stop_altitude
     descent = e.speed * math.sin(e.flight_path_angle)
     rho = float(case.atmosphere.density(stop))
-    omega = math.sqrt(max(dynamics.pitch_frequency_squared(
+    omega = math.sqrt(max(straight_path.pitch_frequency_squared(
         rho, e.speed, v.normal_force_slope, v.reference_area, v.static_margin,
         v.transverse_inertia), 0.0))
     scale_height = case.atmosphere.scale_height(stop, max(stop + 1.0, min(e.altitude, stop + 10e3)))
@@ -340,7 +342,7 @@ def warn_on_approximations(case, band: dict | None = None) -> None:
             "may not hold", PhysicsWarning, stacklevel=3)
     band = theory.case_deflection_band(case) if band is None else band
     h1 = band["deflection_altitude_m"]
-    omega = math.sqrt(dynamics.pitch_frequency_squared(
+    omega = math.sqrt(straight_path.pitch_frequency_squared(
         float(case.atmosphere.density(h1)), e.speed, v.normal_force_slope, v.reference_area,
         v.static_margin, v.transverse_inertia))
     if e.roll_rate != 0 and abs(abs(e.roll_rate) - omega) < 0.2 * omega:
@@ -451,7 +453,7 @@ def simulate(case, *, stop_altitude: float | None = None, output_points: int | N
     rtol, atol : float, optional
         CVODES tolerances on the scaled states.
     formulation : {"complex", "euler"}, optional
-        Angular-motion formulation (see :mod:`rvcomp.dynamics`).
+        Angular-motion formulation (see :mod:`rvcomp.models.straight_path`).
 
     Returns
     -------
@@ -473,12 +475,12 @@ def simulate(case, *, stop_altitude: float | None = None, output_points: int | N
     check_tractable(case)
     band = theory.case_deflection_band(case)
     warn_on_approximations(case, band)
-    kind = dynamics.atmosphere_kind(case.atmosphere)
-    integrator = dynamics.straight_path_integrator(opts.formulation, kind, opts.output_points,
+    kind = straight_path.atmosphere_kind(case.atmosphere)
+    integrator = straight_path.straight_path_integrator(opts.formulation, kind, opts.output_points,
                                                    opts.rtol, opts.atol, opts.max_steps)
-    scale = dynamics.straight_path_model(opts.formulation, kind).state_scale
+    scale = straight_path.straight_path_model(opts.formulation, kind).state_scale
     x0 = initial_state(case, opts.formulation)
-    params = dynamics.case_parameters(case)
+    params = straight_path.case_parameters(case)
     started = time.perf_counter()
     try:
         out = integrator(x0=x0 / scale, p=params)

@@ -20,8 +20,8 @@ import sys
 from dataclasses import dataclass, field, replace
 
 from .atmosphere import Atmosphere, ExponentialAtmosphere, US76Atmosphere
-from .errors import CaseError
-from .units import display_unit, parse_quantity
+from ..errors import CaseError
+from ..units import display_unit, parse_quantity
 from .vehicle import Vehicle
 
 if sys.version_info >= (3, 11):
@@ -125,7 +125,7 @@ class SimulationOptions:
         well over five precession cycles of the paper case.
     rtol, atol : float
         CVODES relative and absolute tolerances (the states are scaled to
-        order one, see :mod:`rvcomp.dynamics`).
+        order one, see :mod:`rvcomp.models.straight_path`).
     output_points : int
         Number of output altitudes, uniformly spaced from entry to stop.
     formulation : str

@@ -37,7 +37,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .atmosphere import STANDARD_GRAVITY, Atmosphere, ExponentialAtmosphere, US76Atmosphere
+from ..case.atmosphere import STANDARD_GRAVITY, Atmosphere, ExponentialAtmosphere, US76Atmosphere
 
 # --- the physics, written once for CasADi expressions -----------------------------------
 

@@ -32,9 +32,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import theory
-from .io import atomic_write, save_figure, write_json
-from .units import ureg
+from .. import theory
+from ..io import atomic_write, save_figure, write_json
+from ..units import ureg
 
 FT = 0.3048
 KFT = 304.8
@@ -340,8 +340,8 @@ def reproduce_paper(case=None, result=None) -> PaperReproduction:
     -------
     PaperReproduction
     """
-    from .case import paper_case
-    from .simulation import simulate
+    from ..case import paper_case
+    from ..simulation import simulate
 
     started = time.perf_counter()
     case = paper_case() if case is None else case
@@ -545,7 +545,7 @@ def _paper_numbers(case, result, k_20, k_case, corrected, plain, plain_range, g_
 
 def figure_4(theta0: float = FIGURE4_THETA0):
     """Fig. 4: θ/θ_0 and ψ̇−/p_r against ξ, exact Eqs. 8-9 against small-angle Eqs. 10-11."""
-    from .plotting import plt
+    from ..plotting import plt
     xi = np.logspace(-2, 3, 600)
     exact = theory.angle_of_attack_exact(xi, theta0, "negative")
     small = theory.angle_of_attack_small_angle(xi, theta0)
@@ -591,7 +591,7 @@ def figure_5_6(mode: str, k_values=FIGURE56_K, cycles: float = 3.0):
     -------
     matplotlib.figure.Figure
     """
-    from .plotting import plt
+    from ..plotting import plt
     start = 1.0 if mode == "negative" else 1.0 + theory.DEFAULT_EPSILON
     fig, axes = plt.subplots(len(k_values), 2, figsize=(12, 2.3 * len(k_values) + 0.8),
                              squeeze=False)
@@ -653,7 +653,7 @@ def figure_a1(k: float = PAPER_K, theta0: float | None = None, axial_over_normal
     -------
     matplotlib.figure.Figure
     """
-    from .plotting import plt
+    from ..plotting import plt
     x = np.linspace(1.0, x_max, 2500)
     kw = dict(theta0=theta0, axial_over_normal=axial_over_normal)
     g = theory.dispersion_integral(x, k, "negative", **kw)
@@ -680,7 +680,7 @@ def figure_a1(k: float = PAPER_K, theta0: float | None = None, axial_over_normal
 
 def figure_7_8(rep: PaperReproduction):
     """Figs. 7 and 8: v and w of the exact solution, with Eqs. 23, 26 and the corrected level."""
-    from .plotting import plot_transverse_velocity
+    from ..plotting import plot_transverse_velocity
     return plot_transverse_velocity(rep.result, corrected_velocity=rep.number(
         "V̄− from the corrected").rvcomp)
 
@@ -929,7 +929,7 @@ def write_paper(out_dir, rep: PaperReproduction | None = None) -> PaperReproduct
     PaperReproduction
         With ``files`` filled in.
     """
-    from .plotting import plt
+    from ..plotting import plt
     rep = reproduce_paper() if rep is None else rep
     out = pathlib.Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

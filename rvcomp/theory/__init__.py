@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from .atmosphere import Atmosphere
+from ..case.atmosphere import Atmosphere
 
 # --- parameters of the motion -----------------------------------------------------------
 
@@ -247,7 +247,7 @@ def altitude_of_density(atmosphere: Atmosphere, density, low: float | None = Non
                         high: float | None = None):
     """The altitude [m] where ``atmosphere`` has ``density`` [kg/m³].
 
-    Inverts ρ(h) with :meth:`~rvcomp.atmosphere.Atmosphere.altitude_at_density`
+    Inverts ρ(h) with :meth:`~rvcomp.case.atmosphere.Atmosphere.altitude_at_density`
     and clips the result to the interval (low, high) (default: the model's
     range, capped at 200 km), over which the density must decrease with
     altitude.

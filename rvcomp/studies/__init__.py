@@ -41,11 +41,15 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from . import dynamics, simulation, theory
-from .case import ENTRY_FIELDS, VEHICLE_FIELDS, Case
-from .errors import CaseError, SolverError
-from .io import atomic_write, write_json
-from .units import parse_quantity
+from ..models import straight_path
+
+from .. import simulation
+
+from .. import theory
+from ..case import ENTRY_FIELDS, VEHICLE_FIELDS, Case
+from ..errors import CaseError, SolverError
+from ..io import atomic_write, write_json
+from ..units import parse_quantity
 
 # --- the fields a study may vary ---------------------------------------------------------
 
@@ -581,7 +585,7 @@ def summarise_straight_path(case: Case, states: np.ndarray) -> dict:
     ----------
     case : Case
     states : ndarray
-        Physical states of :mod:`rvcomp.dynamics` on the case's output grid,
+        Physical states of :mod:`rvcomp.models.straight_path` on the case's output grid,
         one column per output point.
 
     Returns
@@ -640,7 +644,7 @@ def _mapped(function, count: int, threads: int):
 
 @dataclass(frozen=True)
 class StraightPathStudy:
-    """Evaluates rows of study fields with the straight-path model of :mod:`rvcomp.dynamics`.
+    """Evaluates rows of study fields with the straight-path model of :mod:`rvcomp.models.straight_path`.
 
     Calling it with a table of study fields (one row per variation) integrates
     every row with one ``Function.map`` call of the cached CVODES integrator
@@ -655,9 +659,9 @@ class StraightPathStudy:
         The nominal case; rows override its fields.
     miss : bool
         Also the ground miss of each row with the 3-D trajectory of
-        :mod:`rvcomp.trajectory` (misaligned impact minus θ_0 = 0 impact, one
+        :mod:`rvcomp.models.trajectory` (misaligned impact minus θ_0 = 0 impact, one
         mapped call of its miss function), beside the closed form of Eq. 27
-        with the h_1 of Eq. 30 (:func:`rvcomp.trajectory.closed_form_miss`).
+        with the h_1 of Eq. 30 (:func:`rvcomp.models.trajectory.closed_form_miss`).
     """
 
     case: Case
@@ -683,13 +687,13 @@ class StraightPathStudy:
         for c in cases:
             simulation.check_tractable(c)
         opts = self.case.simulation
-        kind = dynamics.atmosphere_kind(self.case.atmosphere)
-        integrator = dynamics.straight_path_integrator(opts.formulation, kind, opts.output_points,
+        kind = straight_path.atmosphere_kind(self.case.atmosphere)
+        integrator = straight_path.straight_path_integrator(opts.formulation, kind, opts.output_points,
                                                        opts.rtol, opts.atol, opts.max_steps)
-        scale = dynamics.straight_path_model(opts.formulation, kind).state_scale
+        scale = straight_path.straight_path_model(opts.formulation, kind).state_scale
         x0 = np.column_stack([simulation.initial_state(c, opts.formulation) / scale
                               for c in cases])
-        params = np.column_stack([dynamics.case_parameters(c) for c in cases])
+        params = np.column_stack([straight_path.case_parameters(c) for c in cases])
         states = integrate_batch(integrator, x0, params, threads, inputs.index,
                                  "straight-path study")
         states = states * scale[:, None, None]
@@ -733,13 +737,13 @@ def ground_misses(cases, threads: int, labels):
     """
     import pandas as pd
 
-    from . import trajectory
+    from ..models import trajectory
 
     targeting = _case_targeting(cases[0])
     params = np.column_stack([trajectory.trajectory_parameters(
         c, targeting.earth, impact_altitude=targeting.impact_altitude) for c in cases])
     function = trajectory.miss_function(targeting.earth.model,
-                                        dynamics.atmosphere_kind(cases[0].atmosphere),
+                                        straight_path.atmosphere_kind(cases[0].atmosphere),
                                         targeting.integrator)
     try:
         out = _map_evaluate(function, len(cases), threads, p=params)
@@ -769,7 +773,7 @@ def integrate_batch(integrator, x0: np.ndarray, params: np.ndarray, threads: int
     Parameters
     ----------
     integrator : casadi.Function
-        A CVODES integrator (e.g. :func:`rvcomp.dynamics.straight_path_integrator`).
+        A CVODES integrator (e.g. :func:`rvcomp.models.straight_path.straight_path_integrator`).
     x0 : ndarray, shape (n_states, n_samples)
         Scaled initial states.
     params : ndarray, shape (n_parameters, n_samples)
@@ -800,7 +804,7 @@ def integrate_batch(integrator, x0: np.ndarray, params: np.ndarray, threads: int
             try:
                 integrator(x0=x0[:, j], p=params[:, j])
             except RuntimeError as exc:
-                from .solvers import cvodes_error
+                from ..models.integration import cvodes_error
                 raise cvodes_error(integrator, exc, f"{where}, row {label}") from None
         raise
     xf = np.asarray(out["xf"])
@@ -854,7 +858,7 @@ def study_fingerprint(evaluate, inputs, chunk_size: int) -> str:
     str
         SHA-256 hex digest, with the rvcomp version.
     """
-    from . import __version__
+    from .. import __version__
     import pandas as pd
 
     digest = hashlib.sha256()
@@ -1261,7 +1265,7 @@ def _aim_jacobian_function(earth: str, atmosphere: str, settings):
     """``(p, Δ) -> (impact, ∂impact/∂Δ, descent rate)``, Δ = (Δγ, Δχ) the entry correction."""
     import casadi as ca
 
-    from . import trajectory
+    from ..models import trajectory
 
     impact = trajectory.impact_function(earth, atmosphere, settings)
     n = len(trajectory.TRAJECTORY_PARAMETERS)
@@ -1278,7 +1282,7 @@ def _aim_jacobian_function(earth: str, atmosphere: str, settings):
 
 
 def _correction_rows() -> list[int]:
-    from . import trajectory
+    from ..models import trajectory
 
     return [trajectory.parameter_index(name) for name in CORRECTION_PARAMETERS]
 
@@ -1288,7 +1292,7 @@ class MonteCarloStudy:
     """Impact points of sampled entries, with and without compensation (picklable).
 
     For each sample (a row of study fields) it computes, with the 3-D
-    trajectory of :mod:`rvcomp.trajectory` integrated to impact by CVODES:
+    trajectory of :mod:`rvcomp.models.trajectory` integrated to impact by CVODES:
 
     * the uncompensated impact: the sample's entry as aimed for the nominal case;
     * the deterministically compensated impact: the entry flight-path angle
@@ -1342,9 +1346,9 @@ class MonteCarloStudy:
 
     def _impacts(self, params: np.ndarray, threads: int, labels) -> np.ndarray:
         """Impact points (2, N) of parameter columns (n_p, N) in one mapped call."""
-        from . import trajectory
+        from ..models import trajectory
 
-        kind = dynamics.atmosphere_kind(self.case.atmosphere)
+        kind = straight_path.atmosphere_kind(self.case.atmosphere)
         function = trajectory.impact_function(self.earth.model, kind, self.settings)
         count = params.shape[1]
         try:
@@ -1354,7 +1358,7 @@ class MonteCarloStudy:
                 try:
                     function(p=params[:, j])
                 except RuntimeError as exc:
-                    from .solvers import cvodes_error
+                    from ..models.integration import cvodes_error
                     raise cvodes_error(function, exc, f"Monte Carlo to impact, sample {label}",
                                        ) from None
             raise
@@ -1373,7 +1377,7 @@ class MonteCarloStudy:
         Parameters
         ----------
         params : ndarray, shape (len(TRAJECTORY_PARAMETERS), N)
-            The entries to correct, SI (:func:`rvcomp.trajectory.trajectory_parameters`).
+            The entries to correct, SI (:func:`rvcomp.models.trajectory.trajectory_parameters`).
         threads : int
             CasADi threads of each mapped integration.
         labels : sequence
@@ -1408,7 +1412,7 @@ class MonteCarloStudy:
     def __call__(self, inputs, threads: int = 1):
         import pandas as pd
 
-        from . import trajectory
+        from ..models import trajectory
 
         labels = list(inputs.index)
         records = inputs.to_dict("records")
@@ -1461,9 +1465,9 @@ def monte_carlo_study(case: Case, *, earth=None, settings=None, iterations: int 
         ``[targeting]`` section, if any, gives the Earth model, the impact
         altitude and the target; without a target, the target is where the
         nominal entry lands with θ_0 = 0 (the point it was aimed at).
-    earth : rvcomp.trajectory.Earth, optional
+    earth : rvcomp.models.trajectory.Earth, optional
         Overrides the section's Earth.
-    settings : rvcomp.trajectory.IntegratorSettings, optional
+    settings : rvcomp.models.trajectory.IntegratorSettings, optional
         Default :func:`monte_carlo_integrator`.
     iterations : int
         Chord-Newton steps of each sample's compensation (from the fixed one).
@@ -1486,14 +1490,14 @@ def monte_carlo_study(case: Case, *, earth=None, settings=None, iterations: int 
         entry angles, or the Newton steps do not bring the nominal vehicle
         within :data:`FIXED_AIM_TOLERANCE` of the target.
     """
-    from . import trajectory
+    from ..models import trajectory
 
     targeting = _case_targeting(case)
     earth = earth if earth is not None else targeting.earth
     settings = settings if settings is not None else monte_carlo_integrator()
     if not (isinstance(iterations, int) and iterations >= 1):
         raise CaseError("--iterations", iterations, "must be a positive integer")
-    kind = dynamics.atmosphere_kind(case.atmosphere)
+    kind = straight_path.atmosphere_kind(case.atmosphere)
     entry = trajectory.trajectory_parameters(case, earth,
                                              impact_altitude=targeting.impact_altitude)
     aim = _aim_jacobian_function(earth.model, kind, settings)
@@ -1501,7 +1505,7 @@ def monte_carlo_study(case: Case, *, earth=None, settings=None, iterations: int 
         point, jacobian, _ = (np.asarray(v, dtype=float)
                               for v in aim(trajectory.nominal_parameters(entry), np.zeros(2)))
     except RuntimeError as exc:
-        from .solvers import cvodes_error
+        from ..models.integration import cvodes_error
         raise cvodes_error(aim, exc, f"Monte Carlo target of {case.name}") from None
     if abs(np.linalg.det(jacobian)) <= 1e-12 * np.abs(jacobian).max() ** 2:
         raise SolverError("cvodes", f"Monte Carlo target of {case.name}",
@@ -1533,7 +1537,7 @@ def _fixed_correction(aim, entry: np.ndarray, target: np.ndarray, name: str):
         try:
             point, jacobian, descent = (np.asarray(v, dtype=float) for v in aim(entry, delta))
         except RuntimeError as exc:
-            from .solvers import cvodes_error
+            from ..models.integration import cvodes_error
             raise cvodes_error(aim, exc, f"{where}, Newton step {step}") from None
         if not np.all(descent < 0):
             raise SolverError("newton", where, f"Newton step {step} gives a path that does not "
@@ -1561,7 +1565,7 @@ def _fixed_correction(aim, entry: np.ndarray, target: np.ndarray, name: str):
 
 
 def _case_targeting(case: Case):
-    from . import targeting
+    from .. import targeting
 
     settings = case.sections.get("targeting")
     return settings if settings is not None else targeting.TargetingSettings()
@@ -1572,12 +1576,12 @@ def monte_carlo_integrator():
 
     Against rtol = atol = 1e-11 they move the impact points of the paper case
     with θ_0 up to 10 deg by at most 1.3 mm (the 1e-10 default of
-    :mod:`rvcomp.trajectory`: 3 µm), and take half the time (measured, 64
+    :mod:`rvcomp.models.trajectory`: 3 µm), and take half the time (measured, 64
     samples: 6.5 against 13.7 ms per impact). ``IntegratorSettings(jit=True)``
     passed as ``settings`` compiles the model with the system C compiler, about
     20 % faster here.
     """
-    from . import trajectory
+    from ..models import trajectory
 
     return trajectory.IntegratorSettings(method="adams", rtol=1e-7, atol=1e-7)
 

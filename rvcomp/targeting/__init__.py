@@ -3,7 +3,7 @@
 A targeting model reaches its aim point by choosing the entry flight-path
 angle γ and heading χ at a fixed entry point (optionally also the entry
 speed u). Given the misalignment θ_0 and its plane, :func:`compensate` finds
-the corrected entry whose *misaligned* trajectory (:mod:`rvcomp.trajectory`)
+the corrected entry whose *misaligned* trajectory (:mod:`rvcomp.models.trajectory`)
 impacts the target, with the smallest correction, by solving
 
     min  (Δγ² + cos²γ Δχ² + (Δu/u_0)²) / (1 mrad)²
@@ -23,7 +23,7 @@ The **aim-point offset** is where the corrected entry would land without the
 misalignment, minus the target: the correction a targeting model stores as a
 shifted aim point. The **residual miss** is measured by re-simulating the
 corrected entry with a second, independent integrator
-(:data:`~rvcomp.trajectory.REFERENCE_INTEGRATOR`, BDF with tighter
+(:data:`~rvcomp.models.trajectory.REFERENCE_INTEGRATOR`, BDF with tighter
 tolerances), not taken from the NLP's constraint.
 
 :func:`robust_compensate` minimises the expected squared miss over a sample
@@ -45,15 +45,15 @@ from dataclasses import dataclass, field, replace
 import casadi as ca
 import numpy as np
 
-from . import dynamics
-from .errors import CaseError, SolverError
-from .atmosphere import STANDARD_GRAVITY
-from .trajectory import (DEFAULT_INTEGRATOR, MEAN_EARTH_RADIUS, REFERENCE_INTEGRATOR,
+from ..models import straight_path
+from ..errors import CaseError, SolverError
+from ..case.atmosphere import STANDARD_GRAVITY
+from ..models.trajectory import (DEFAULT_INTEGRATOR, MEAN_EARTH_RADIUS, REFERENCE_INTEGRATOR,
                          TRAJECTORY_PARAMETERS, Earth, IntegratorSettings, _call, check_descent,
                          closed_form_miss, impact_function, mapped_impact_function,
                          mapped_miss_function, miss, nominal_parameters, parameter_index,
                          refuse_ascent, trajectory_parameters)
-from .units import Quantity, parse_quantity
+from ..units import Quantity, parse_quantity
 
 #: Entry variables the targeting model may change.
 CORRECTION_VARIABLES = ("flight_path_angle", "heading", "speed")
@@ -582,7 +582,7 @@ def corrected_parameters(p: np.ndarray, correction: dict) -> np.ndarray:
     Parameters
     ----------
     p : ndarray
-        Trajectory parameters (:data:`rvcomp.trajectory.TRAJECTORY_PARAMETERS`), SI.
+        Trajectory parameters (:data:`rvcomp.models.trajectory.TRAJECTORY_PARAMETERS`), SI.
     correction : dict
         Parameter name -> correction [rad or m/s].
 
@@ -733,7 +733,7 @@ def compensate(case, settings: TargetingSettings | None = None, *,
     settings = settings or case_targeting_settings(case)
     settings.validate()
     earth = settings.earth
-    kind = dynamics.atmosphere_kind(case.atmosphere)
+    kind = straight_path.atmosphere_kind(case.atmosphere)
     p = trajectory_parameters(case, earth, impact_altitude=settings.impact_altitude)
     uncompensated = miss(case, earth, settings.reference_integrator,
                          impact_altitude=settings.impact_altitude)
@@ -956,7 +956,7 @@ def robust_compensate(case, settings: TargetingSettings | None = None, *,
         robust.validate("--robust")
         settings = replace(settings, robust=robust)
     deterministic = deterministic or compensate(case, settings)
-    earth, kind = settings.earth, dynamics.atmosphere_kind(case.atmosphere)
+    earth, kind = settings.earth, straight_path.atmosphere_kind(case.atmosphere)
     inside = sample_scenarios(case, robust, samples, robust.seed, earth,
                               settings.impact_altitude)
     solver = robust_compensation_solver(earth.model, kind, settings.integrator,
@@ -1079,7 +1079,7 @@ def orientation_sweep(case, settings: TargetingSettings | None = None, points: i
     base = trajectory_parameters(case, settings.earth, impact_altitude=settings.impact_altitude)
     columns = np.repeat(base[:, None], points, axis=1)
     columns[parameter_index("misalignment_orientation")] = orientations
-    mapped = mapped_miss_function(settings.earth.model, dynamics.atmosphere_kind(case.atmosphere),
+    mapped = mapped_miss_function(settings.earth.model, straight_path.atmosphere_kind(case.atmosphere),
                                   settings.integrator, points, workers)
     out = _call(mapped, (columns,), f"orientation_sweep({case.name})")
     refuse_ascent(out[3], f"orientation_sweep({case.name})")

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
-from .errors import CaseError
+from ..errors import CaseError
 
 
 @dataclass(frozen=True)
