@@ -47,7 +47,7 @@ def test_a_slowly_rolling_damped_vehicle_trims_at_its_trim_angle(paper_case):
     trim = math.radians(1.0)
     t = asymmetry.simulate_trim(case, trim, stop_altitude=15e3, output_points=3001)
     low = t.altitude < 20e3
-    omega2 = rvcomp.models.straight_path.pitch_frequency_squared(
+    omega2 = rvcomp.models.aerodynamics.pitch_frequency_squared(
         case.atmosphere.density(t.altitude[low]), t.speed[low], case.vehicle.normal_force_slope,
         case.vehicle.reference_area, case.vehicle.static_margin, case.vehicle.transverse_inertia)
     expected = trim * asymmetry.trim_amplification(omega2, case.entry.roll_rate,

@@ -11,7 +11,7 @@ import sympy as sp
 
 from rvcomp import derivations as D
 from rvcomp import theory
-from rvcomp.models import straight_path as dynamics
+from rvcomp.models import aerodynamics
 from rvcomp.io import dumps_json
 
 #: The printed-paper discrepancies the derivations must find, by derivation.
@@ -75,7 +75,7 @@ def test_eq28_factor_two(results):
               D.x_st: 0.061}
     for form, expected in ((d.derived.rhs, 1.0), (d.printed.rhs, 0.5)):
         rho = float(form.subs(values))
-        omega2 = dynamics.pitch_frequency_squared(rho, 7010.0, 1.9, 0.164, 0.061, 20.3)
+        omega2 = aerodynamics.pitch_frequency_squared(rho, 7010.0, 1.9, 0.164, 0.061, 20.3)
         assert omega2 / 0.48**2 == pytest.approx(expected * (2.5**2 - 1), rel=1e-12)
 
 

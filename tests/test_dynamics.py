@@ -4,7 +4,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from rvcomp.models import straight_path as dynamics
+from rvcomp.models import angular_motion, parameters, straight_path
 
 
 def _euler_second_derivative_of_axis():
@@ -24,11 +24,11 @@ def test_vector_form_equals_euler_angle_form(seed):
     th, ps = rng.uniform(0.05, 1.4), rng.uniform(-3, 3)
     thd, psd = rng.normal(size=2)
     omega2, nu, mu_p = rng.uniform(0.1, 50), rng.uniform(0, 0.5), rng.normal() * 2
-    thdd, psdd = (float(v) for v in dynamics.euler_angle_accelerations(
+    thdd, psdd = (float(v) for v in angular_motion.euler_angle_accelerations(
         th, thd, psd, omega2, nu, mu_p))
     n, nd, ndd = (np.array(v).ravel() for v in _euler_second_derivative_of_axis()(
         th, ps, thd, psd, thdd, psdd))
-    vector = np.array(dynamics.axis_acceleration(ca.DM(n), ca.DM(nd), ca.DM([1, 0, 0]), omega2,
+    vector = np.array(angular_motion.axis_acceleration(ca.DM(n), ca.DM(nd), ca.DM([1, 0, 0]), omega2,
                                                  nu, mu_p)).ravel()
     np.testing.assert_allclose(vector, ndd, rtol=1e-10, atol=1e-10)
 
@@ -40,18 +40,18 @@ def test_quasi_steady_coning_of_eq8_has_no_pitch_acceleration(sign):
     pr = mu_p / 2
     xi = omega2 / pr**2
     psi_dot = pr / np.cos(theta) * (1 + sign * np.sqrt(1 + xi * np.cos(theta)))
-    theta_ddot, _ = dynamics.euler_angle_accelerations(theta, 0.0, psi_dot, omega2, 0.0, mu_p)
+    theta_ddot, _ = angular_motion.euler_angle_accelerations(theta, 0.0, psi_dot, omega2, 0.0, mu_p)
     assert abs(float(theta_ddot)) < 1e-12
 
 
 def test_models_are_built_once():
-    assert dynamics.straight_path_model("complex", "us76") is dynamics.straight_path_model(
+    assert straight_path.straight_path_model("complex", "us76") is straight_path.straight_path_model(
         "complex", "us76")
 
 
 def test_lift_vanishes_with_the_angle_of_attack(paper_case):
-    model = dynamics.straight_path_model("complex", "us76")
-    p = dynamics.case_parameters(paper_case)
+    model = straight_path.straight_path_model("complex", "us76")
+    p = parameters.case_parameters(paper_case)
     x = np.array([0.0, 7000.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
     xdot = np.array(model.time_rhs(x, p, 70e3)).ravel()
     assert np.all(xdot[2:] == 0.0)

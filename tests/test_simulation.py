@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import rvcomp
-from rvcomp.models import straight_path as dynamics
+from rvcomp.models import aerodynamics, parameters, straight_path
 from rvcomp.errors import CaseError
 
 from .conftest import FT
@@ -117,8 +117,8 @@ def test_motion_through_zero_angle_of_attack(paper_case):
 
 def test_second_integrator_scipy_dop853_agrees(paper_case, paper_result):
     solve_ivp = pytest.importorskip("scipy.integrate").solve_ivp
-    model = dynamics.straight_path_model("complex", "us76")
-    p = dynamics.case_parameters(paper_case)
+    model = straight_path.straight_path_model("complex", "us76")
+    p = parameters.case_parameters(paper_case)
     gamma = paper_case.entry.flight_path_angle
     f = model.time_rhs
 
@@ -178,11 +178,11 @@ def test_doubtful_but_valid_input_warns(paper_case, change, fragment):
 
 def test_roll_resonance_at_the_deflection_altitude_warns(paper_case):
     from rvcomp import theory
-    from rvcomp.models import straight_path as dynamics
+    from rvcomp.models import aerodynamics, parameters, straight_path
     band = theory.case_deflection_band(paper_case)
     v, e = paper_case.vehicle, paper_case.entry
     rho = float(paper_case.atmosphere.density(band["deflection_altitude_m"]))
-    omega = math.sqrt(dynamics.pitch_frequency_squared(rho, e.speed, v.normal_force_slope,
+    omega = math.sqrt(aerodynamics.pitch_frequency_squared(rho, e.speed, v.normal_force_slope,
                                                        v.reference_area, v.static_margin,
                                                        v.transverse_inertia))
     # K, and so h_1, depend on p: search a roll rate whose own h_1 sits at resonance.

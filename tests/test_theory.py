@@ -90,8 +90,8 @@ def test_b_is_the_integral_of_the_damping_rate(paper_case):
     xi = theory.xi_parameter(theory.pitch_frequency_squared(
         rho, e.speed, v.normal_force_slope, v.reference_area, v.static_margin,
         v.transverse_inertia), pr)
-    nu = theory.damping_rate(rho, e.speed, v.reference_area, v.mass, v.normal_force_slope,
-                             v.reference_diameter, v.transverse_inertia, -5.0)
+    nu = theory.damping_rate(rho, e.speed, v.mass, v.reference_area, v.reference_diameter,
+                             v.transverse_inertia, v.normal_force_slope, -5.0)
     b = nu / xi * H20 / (2 * e.speed * math.sin(e.flight_path_angle))
     assert b == pytest.approx(theory.case_damping_exponent_b(paper_case, -5.0, H20), rel=1e-12)
 

@@ -8,7 +8,7 @@ import pytest
 
 import rvcomp
 from rvcomp import simulation, theory
-from rvcomp.models import straight_path as dynamics
+from rvcomp.models import parameters, straight_path
 from rvcomp.models import trajectory
 from rvcomp.case.atmosphere import ExponentialAtmosphere
 from rvcomp.errors import CaseError, SolverError
@@ -103,11 +103,11 @@ def test_transverse_velocity_matches_the_straight_path_model(paper_case):
     traj = trajectory.simulate_trajectory(case, Earth(surface_gravity=0.0), TIGHT,
                                           output_points=points, impact_altitude=stop)
     straight_case = case.with_simulation(stop_altitude=stop)
-    params = dynamics.case_parameters(straight_case)
-    params[dynamics.PARAMETERS.index("gravity")] = 0.0
-    integrator = dynamics.straight_path_integrator("complex", "us76", points, 1e-12, 1e-12,
+    params = parameters.case_parameters(straight_case)
+    params[parameters.PARAMETERS.index("gravity")] = 0.0
+    integrator = straight_path.straight_path_integrator("complex", "us76", points, 1e-12, 1e-12,
                                                    100_000)
-    scale = dynamics.straight_path_model("complex", "us76").state_scale
+    scale = straight_path.straight_path_model("complex", "us76").state_scale
     X = np.asarray(integrator(x0=simulation.initial_state(straight_case, "complex") / scale,
                               p=params)["xf"]) * scale[:, None]
     straight_v = X[6] + 1j * X[7]

@@ -45,7 +45,7 @@ import mpmath
 import numpy as np
 import sympy as sp
 
-from ..models import straight_path
+from ..models import aerodynamics, angular_motion
 
 from .. import theory
 from ..case import paper_case
@@ -334,11 +334,11 @@ SIGN = {"positive": 1, "negative": -1}
 
 @functools.lru_cache(maxsize=None)
 def _euler_accelerations() -> ca.Function:
-    """θ̈, ψ̈ of :func:`rvcomp.models.straight_path.euler_angle_accelerations` as a CasADi Function."""
+    """θ̈, ψ̈ of :func:`rvcomp.models.angular_motion.euler_angle_accelerations` as a CasADi Function."""
     args = ca.SX.sym("theta"), ca.SX.sym("theta_dot"), ca.SX.sym("psi_dot"), \
         ca.SX.sym("omega2"), ca.SX.sym("nu"), ca.SX.sym("mu_p")
     return ca.Function("euler_angle_accelerations", list(args),
-                       list(straight_path.euler_angle_accelerations(*args)))
+                       list(angular_motion.euler_angle_accelerations(*args)))
 
 
 def _model_accelerations(theta_, theta_dot, psi_dot, omega2, nu_, mu_p):
@@ -363,7 +363,7 @@ def _linearised_modes() -> ca.Function:
     cos_theta = ca.sqrt(1 - zr**2 - zi**2)
     axis = ca.vertcat(cos_theta, zr, zi)
     axis_rate = ca.vertcat(-(zr * zr_dot + zi * zi_dot) / cos_theta, zr_dot, zi_dot)
-    accel = straight_path.axis_acceleration(axis, axis_rate, ca.DM([1, 0, 0]), omega2, nu_, mu_p)
+    accel = angular_motion.axis_acceleration(axis, axis_rate, ca.DM([1, 0, 0]), omega2, nu_, mu_p)
     rhs = ca.vertcat(zr_dot, zi_dot, accel[1], accel[2])
     jac = ca.substitute(ca.jacobian(rhs, state), state, ca.DM.zeros(4))
     return ca.Function("linearised_modes", [omega2, nu_, mu_p], [jac])
@@ -397,7 +397,7 @@ def _slow_ramp_integrator(points: int = 401) -> ca.Function:
     state = ca.SX.sym("state", 5)
     ramp_time, nu1, final_time = ca.SX.sym("T"), ca.SX.sym("nu1"), ca.SX.sym("tf")
     xi_ = ca.exp(state[4])
-    theta_ddot, psi_ddot = straight_path.euler_angle_accelerations(
+    theta_ddot, psi_ddot = angular_motion.euler_angle_accelerations(
         state[0], state[1], state[3], xi_, nu1 * xi_, 2.0)
     rhs = ca.vertcat(state[1], theta_ddot, state[3], psi_ddot, 1 / ramp_time) * final_time
     dae = {"x": state, "p": ca.vertcat(ramp_time, nu1, final_time), "ode": rhs}
@@ -826,7 +826,7 @@ def derive_eq13_xi_rate(r: _Record) -> None:
     step = 1e-3
 
     def log_xi(t_):
-        omega2 = straight_path.pitch_frequency_squared(atm.density(n["h_0"] - descent * t_), n["u"],
+        omega2 = aerodynamics.pitch_frequency_squared(atm.density(n["h_0"] - descent * t_), n["u"],
                                                   n["C_N_alpha"], n["S"], n["x_st"], n["I"])
         return np.log(omega2 / n["p_r"]**2)
 
@@ -864,11 +864,11 @@ def derive_eq14_lift(r: _Record) -> None:
     n = _paper_numbers()
     thetas = np.array([1e-3, 3e-3, 1e-2, 3e-2])
     rho_, speed = 2.6e-6, n["u"]
-    omega2 = straight_path.pitch_frequency_squared(rho_, speed, n["C_N_alpha"], n["S"], n["x_st"],
+    omega2 = aerodynamics.pitch_frequency_squared(rho_, speed, n["C_N_alpha"], n["S"], n["x_st"],
                                               n["I"])
     lift_model = np.array([
-        float(straight_path.lift_coefficient_per_sin(math.cos(v_), n["C_N_alpha"], 0.0))
-        * straight_path.dynamic_pressure(rho_, speed) * n["S"] * math.sin(v_)
+        float(aerodynamics.lift_coefficient_per_sin(math.cos(v_), n["C_N_alpha"], 0.0))
+        * aerodynamics.dynamic_pressure(rho_, speed) * n["S"] * math.sin(v_)
         for v_ in thetas]) / n["m"]
     eq14_f = _np(xi * pr**2 * l * theta * (1 + coefficient * theta**2), xi, pr, l, theta)
     predicted = eq14_f(omega2 / n["p_r"]**2, n["p_r"], n["I"] / (n["m"] * n["x_st"]), thetas)
@@ -1139,7 +1139,7 @@ def derive_eq24_26_lift_curve(r: _Record) -> None:
         n["I_x"], n["p"], n["theta_0"], n["m"], n["x_st"], n["C_A"], n["C_N_alpha"]))
     r.close("paper's case: Eq. 26 = −2.75 ft/s", v26 / FT, -2.75, atol=0.005)
     r.close("CasADi lift / (C_Nα q S sin θ) is the Eq. 24 factor",
-            [float(straight_path.lift_coefficient_per_sin(math.cos(v_), n["C_N_alpha"], n["C_A"]))
+            [float(aerodynamics.lift_coefficient_per_sin(math.cos(v_), n["C_N_alpha"], n["C_A"]))
              / n["C_N_alpha"] for v_ in (0.1, 0.35, 0.7)],
             [float(_np(factor24, theta, C_A, C_Na)(v_, n["C_A"], n["C_N_alpha"]))
              for v_ in (0.1, 0.35, 0.7)],
@@ -1609,7 +1609,7 @@ def derive_eq27_31_cross_range(r: _Record) -> None:
     r.close("rvcomp.theory.quarter_cycle_x solves Eq. 29", eq29_f(x1s, ks), 0.0, atol=1e-12)
     rho1_f = _np(rho1_derived, pr, I, x1, C_Na, u, S, x_st)
     rho1s = rho1_f(n["p_r"], n["I"], x1s, n["C_N_alpha"], n["u"], n["S"], n["x_st"])
-    omega2s = straight_path.pitch_frequency_squared(rho1s, n["u"], n["C_N_alpha"], n["S"], n["x_st"],
+    omega2s = aerodynamics.pitch_frequency_squared(rho1s, n["u"], n["C_N_alpha"], n["S"], n["x_st"],
                                                n["I"])
     r.close("the CasADi-model ω² at the derived ρ_1 gives ξ = x_1² − 1 exactly",
             omega2s / n["p_r"]**2, x1s**2 - 1, rtol=1e-12)

@@ -29,6 +29,7 @@ integrator serves every case of the same structure (it is built once and
 cached). Time is a state.
 """
 
+
 from __future__ import annotations
 
 import functools
@@ -37,252 +38,13 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..case.atmosphere import STANDARD_GRAVITY, Atmosphere, ExponentialAtmosphere, US76Atmosphere
+from .aerodynamics import damping_rate, dynamic_pressure, lift_coefficient_per_sin, pitch_frequency_squared
+from .angular_motion import axis_acceleration, euler_angle_accelerations
+from .parameters import PARAMETERS, symbolic_density
 
-# --- the physics, written once for CasADi expressions -----------------------------------
+__all__ = ["STATES", "state_index", "StraightPathModel", "straight_path_model", "straight_path_sigma_derivatives",
+           "straight_path_integrator"]
 
-
-def dynamic_pressure(density, speed):
-    """Dynamic pressure q = ρ u² / 2 [Pa].
-
-    Parameters
-    ----------
-    density : casadi.SX or float
-        ρ [kg/m³].
-    speed : casadi.SX or float
-        u [m/s].
-
-    Returns
-    -------
-    casadi.SX or float
-        q [Pa].
-    """
-    return 0.5 * density * speed**2
-
-
-def pitch_frequency_squared(density, speed, normal_force_slope, reference_area,
-                            static_margin, transverse_inertia):
-    """ω² = C_Nα q S x_st / I [rad²/s²], the undamped pitch frequency of Eq. 5.
-
-    Parameters
-    ----------
-    density : casadi.SX or float
-        ρ [kg/m³].
-    speed : casadi.SX or float
-        u [m/s].
-    normal_force_slope : casadi.SX or float
-        C_Nα [1/rad].
-    reference_area : casadi.SX or float
-        S [m²].
-    static_margin : casadi.SX or float
-        x_st [m].
-    transverse_inertia : casadi.SX or float
-        I [kg m²].
-
-    Returns
-    -------
-    casadi.SX or float
-        ω² [rad²/s²].
-    """
-    return (normal_force_slope * dynamic_pressure(density, speed) * reference_area
-            * static_margin / transverse_inertia)
-
-
-def damping_rate(density, speed, mass, reference_area, reference_diameter,
-                 transverse_inertia, normal_force_slope, pitch_damping_sum):
-    """ν [1/s] of Eq. B2: M_θ̇/I ≈ M_ψ̇/I = −ν (Eq. B1).
-
-    ν ≈ (ρ u S / 2m) (C_Nα − (m d² / 2I)(C_mq + C_mα̇)). The argument order
-    differs from :func:`rvcomp.theory.damping_rate`.
-
-    Parameters
-    ----------
-    density : casadi.SX or float
-        ρ [kg/m³].
-    speed : casadi.SX or float
-        u [m/s].
-    mass : casadi.SX or float
-        m [kg].
-    reference_area : casadi.SX or float
-        S [m²].
-    reference_diameter : casadi.SX or float
-        d [m].
-    transverse_inertia : casadi.SX or float
-        I [kg m²].
-    normal_force_slope : casadi.SX or float
-        C_Nα [1/rad].
-    pitch_damping_sum : casadi.SX or float
-        C_mq + C_mα̇ [1/rad].
-
-    Returns
-    -------
-    casadi.SX or float
-        ν [1/s].
-    """
-    return (density * speed * reference_area / (2 * mass)) * (
-        normal_force_slope
-        - mass * reference_diameter**2 / (2 * transverse_inertia) * pitch_damping_sum)
-
-
-def lift_coefficient_per_sin(cos_theta, normal_force_slope, axial_force_coefficient):
-    """C_L / sin θ = C_Nα cos θ − C_A [-] (Eq. 24 with C_N = C_Nα sin θ).
-
-    Regular at θ = 0, where sin θ vanishes with the lift.
-
-    Parameters
-    ----------
-    cos_theta : casadi.SX or float
-        cos θ [-].
-    normal_force_slope : casadi.SX or float
-        C_Nα [1/rad].
-    axial_force_coefficient : casadi.SX or float
-        C_A [-].
-
-    Returns
-    -------
-    casadi.SX or float
-        C_L / sin θ [-].
-    """
-    return normal_force_slope * cos_theta - axial_force_coefficient
-
-
-def drag_coefficient(cos_theta, sin_theta, normal_force_slope, axial_force_coefficient):
-    """C_D = C_A cos θ + C_N sin θ = C_A cos θ + C_Nα sin²θ [-], the force along û.
-
-    Parameters
-    ----------
-    cos_theta, sin_theta : casadi.SX or float
-        cos θ and sin θ [-].
-    normal_force_slope : casadi.SX or float
-        C_Nα [1/rad].
-    axial_force_coefficient : casadi.SX or float
-        C_A [-].
-
-    Returns
-    -------
-    casadi.SX or float
-        C_D [-].
-    """
-    return axial_force_coefficient * cos_theta + normal_force_slope * sin_theta**2
-
-
-def euler_angle_accelerations(theta, theta_dot, psi_dot, omega_squared, nu, axial_spin_term):
-    """θ̈ and ψ̈ from Eqs. 2 and 3 with M(θ)/I = −ω² sin θ (Eq. 5) and M_θ̇/I = M_ψ̇/I = −ν.
-
-    Parameters
-    ----------
-    theta, theta_dot, psi_dot
-        θ [rad], θ̇ [rad/s], ψ̇ [rad/s].
-    omega_squared : ω² [rad²/s²].
-    nu : ν [1/s], zero without damping.
-    axial_spin_term : μ p [rad/s].
-
-    Returns
-    -------
-    (θ̈, ψ̈) [rad/s²]
-    """
-    s, c = ca.sin(theta), ca.cos(theta)
-    theta_ddot = (-axial_spin_term * psi_dot * s + psi_dot**2 * s * c
-                  - omega_squared * s - nu * theta_dot)
-    # Eq. 3: d/dt(ψ̇ sin θ) = ψ̈ sin θ + ψ̇ θ̇ cos θ.
-    psi_ddot = (axial_spin_term * theta_dot - 2 * psi_dot * theta_dot * c) / s - nu * psi_dot
-    return theta_ddot, psi_ddot
-
-
-def axis_acceleration(axis, axis_rate, velocity_direction, omega_squared, nu, axial_spin_term):
-    """n̈ for the unit axis vector n: the vector form of Eqs. 2-4, with no singularity.
-
-    The angular momentum of the spinning body is H = I_x p n + I n × ṅ and
-    dH/dt = M, with the static moment M/I = ω² n × û (Eq. 5: magnitude
-    ω² sin θ, turning the axis toward the velocity direction û) and the
-    damping moment M/I = −ν n × ṅ (Eqs. B1-B2). With p constant (Eq. 4 and
-    no roll moment) and n·n̈ = −|ṅ|²,
-
-        n̈ = −|ṅ|² n − n × (ω² n × û − ν n × ṅ − μ p ṅ).
-
-    Parameters
-    ----------
-    axis, axis_rate, velocity_direction : 3-vectors
-        n [-], ṅ [1/s], û [-] (unit vectors in any non-rotating frame).
-    omega_squared : ω² [rad²/s²].
-    nu : ν [1/s].
-    axial_spin_term : μ p [rad/s].
-
-    Returns
-    -------
-    n̈ [1/s²], a 3-vector.
-    """
-    moment = (omega_squared * ca.cross(axis, velocity_direction)
-              - nu * ca.cross(axis, axis_rate) - axial_spin_term * axis_rate)
-    return -ca.dot(axis_rate, axis_rate) * axis - ca.cross(axis, moment)
-
-
-# --- parameters -------------------------------------------------------------------------
-
-#: Names of the entries of the parameter vector every model takes, in order (SI).
-PARAMETERS = (
-    "mass", "roll_inertia", "transverse_inertia", "static_margin", "reference_area",
-    "reference_diameter", "axial_force_coefficient", "normal_force_slope",
-    "pitch_damping_sum", "damping_enabled", "flight_path_angle", "roll_rate",
-    "entry_altitude", "altitude_drop", "gravity",
-    "atmosphere_0", "atmosphere_1", "atmosphere_2",
-)
-
-
-def atmosphere_kind(atmosphere: Atmosphere) -> str:
-    """The structural kind of an atmosphere, part of a model's cache key."""
-    if isinstance(atmosphere, US76Atmosphere):
-        return "us76"
-    if isinstance(atmosphere, ExponentialAtmosphere):
-        return "exponential"
-    raise TypeError(f"unsupported atmosphere {type(atmosphere).__name__}")
-
-
-def atmosphere_parameters(atmosphere: Atmosphere) -> list[float]:
-    """The three numbers that parametrise an atmosphere of its kind."""
-    if isinstance(atmosphere, US76Atmosphere):
-        return [atmosphere.density_scale, 0.0, 0.0]
-    return [atmosphere.reference_density, atmosphere.scale_height_m,
-            atmosphere.reference_altitude]
-
-
-def symbolic_density(kind: str, altitude, atm):
-    """Density [kg/m³] at ``altitude`` for an atmosphere of ``kind`` with parameters ``atm``.
-
-    Parameters
-    ----------
-    kind : {"us76", "exponential"}
-        Atmosphere structure.
-    altitude : casadi.SX
-        h [m].
-    atm : sequence of casadi.SX
-        The three numbers of :func:`atmosphere_parameters`: the density scale
-        [-] (US76; the other two unused), or ρ_0 [kg/m³], H [m] and h_ref [m]
-        (exponential, Eq. 12).
-
-    Returns
-    -------
-    casadi.SX
-        ρ(h) [kg/m³].
-    """
-    if kind == "us76":
-        return atm[0] * US76Atmosphere().casadi_density(altitude)
-    return atm[0] * ca.exp(-(altitude - atm[2]) / atm[1])
-
-
-def case_parameters(case) -> np.ndarray:
-    """The parameter vector (:data:`PARAMETERS`) of a case, SI."""
-    v, e = case.vehicle, case.entry
-    return np.array([
-        v.mass, v.roll_inertia, v.transverse_inertia, v.static_margin, v.reference_area,
-        v.reference_diameter, v.axial_force_coefficient, v.normal_force_slope,
-        v.pitch_damping_sum, float(v.damping_enabled), e.flight_path_angle, e.roll_rate,
-        e.altitude, e.altitude - case.simulation.stop_altitude, STANDARD_GRAVITY,
-        *atmosphere_parameters(case.atmosphere),
-    ], dtype=float)
-
-
-# --- the straight-path model ------------------------------------------------------------
 
 #: State names and scales (physical = scale × scaled) of each formulation.
 STATES = {
@@ -291,6 +53,30 @@ STATES = {
     "euler": (("time", 1.0), ("speed", 1e3), ("theta", 1.0), ("theta_rate", 1.0),
               ("psi", 10.0), ("psi_rate", 1.0), ("v", 1.0), ("w", 1.0)),
 }
+
+
+
+def state_index(formulation: str, name: str) -> int:
+    """The position of the state ``name`` in the state vector of ``formulation``.
+
+    Parameters
+    ----------
+    formulation : {"complex", "euler"}
+        The formulation (:data:`STATES`).
+    name : str
+        A state name of that formulation, e.g. ``"speed"`` or ``"v"``.
+
+    Returns
+    -------
+    int
+        Its row in the state vector (and in an integrator's ``xf``).
+    """
+    names = [n for n, _ in STATES[formulation]]
+    try:
+        return names.index(name)
+    except ValueError:
+        raise KeyError(f"{name!r} is not a state of the {formulation!r} formulation; "
+                       f"its states are {', '.join(names)}") from None
 
 
 @dataclass(frozen=True)
@@ -313,11 +99,6 @@ class StraightPathModel:
     atmosphere: str
     rhs: ca.Function
     time_rhs: ca.Function
-
-    @property
-    def state_names(self) -> tuple[str, ...]:
-        """Names of the states in order (``"time"``, ``"speed"``, ..., ``"v"``, ``"w"``)."""
-        return tuple(name for name, _ in STATES[self.formulation])
 
     @property
     def state_scale(self) -> np.ndarray:

@@ -3,7 +3,7 @@
 The vehicle is a point mass carrying the spinning axis of the core model: its
 unit axis n moves under the static and damping moments and the gyroscopic
 coupling of its roll rate (the vector form of Eqs. 2-5,
-:func:`rvcomp.models.straight_path.axis_acceleration`), while its centre of mass moves
+:func:`rvcomp.models.angular_motion.axis_acceleration`), while its centre of mass moves
 under gravity and the aerodynamic force of that axis,
 
     F = q S [(C_Nα cos θ − C_A) n⊥ − (C_A cos θ + C_Nα sin²θ) û],
@@ -93,7 +93,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from . import straight_path
+from . import aerodynamics, angular_motion, parameters
 
 from .. import theory
 from ..case.atmosphere import STANDARD_GRAVITY
@@ -266,7 +266,7 @@ def trajectory_parameters(case, earth: Earth = Earth(), *, heading: float = 0.0,
         e.misalignment_orientation, pitch_rate, precession_rate,
         float(e.motion == "symmetric-coning"),
         impact_altitude, earth.surface_gravity, earth.radius,
-        *straight_path.atmosphere_parameters(case.atmosphere),
+        *parameters.atmosphere_parameters(case.atmosphere),
     ], dtype=float)
 
 
@@ -336,28 +336,28 @@ def _time_derivatives(earth_model: str, atmosphere: str, x, p, altitude):
     axis, axis_rate = x[7:10], x[10:13]
     up, gravity = _local_up_and_gravity(earth_model,
                                         _entry_position(earth_model, P) + displacement, P)
-    rho = straight_path.symbolic_density(atmosphere, altitude,
+    rho = parameters.symbolic_density(atmosphere, altitude,
                                     [P["atmosphere_0"], P["atmosphere_1"], P["atmosphere_2"]])
     speed = ca.norm_2(velocity)
     u_hat = velocity / speed
-    q = straight_path.dynamic_pressure(rho, speed)
+    q = aerodynamics.dynamic_pressure(rho, speed)
     area, cna, ca_ = P["reference_area"], P["normal_force_slope"], P["axial_force_coefficient"]
     cos_theta = ca.dot(axis, u_hat)
     axis_normal = axis - cos_theta * u_hat
     sin_theta_sq = ca.dot(axis_normal, axis_normal)
     # Lift along n⊥ with C_L / sin θ (Eq. 24); drag C_A cos θ + C_N sin θ along −û, written
     # with sin²θ = |n⊥|² so that θ = 0 is regular.
-    force = q * area * (straight_path.lift_coefficient_per_sin(cos_theta, cna, ca_) * axis_normal
+    force = q * area * (aerodynamics.lift_coefficient_per_sin(cos_theta, cna, ca_) * axis_normal
                         - (ca_ * cos_theta + cna * sin_theta_sq) * u_hat)
     mu_p = P["roll_inertia"] / P["transverse_inertia"] * P["roll_rate"]
-    omega2 = straight_path.pitch_frequency_squared(rho, speed, cna, area, P["static_margin"],
+    omega2 = aerodynamics.pitch_frequency_squared(rho, speed, cna, area, P["static_margin"],
                                               P["transverse_inertia"])
     # Only the moment part of Eq. B2: its C_Nα part is the velocity turning toward the axis
     # under the lift, which this model integrates itself.
-    nu = P["damping_enabled"] * straight_path.damping_rate(
+    nu = P["damping_enabled"] * aerodynamics.damping_rate(
         rho, speed, P["mass"], area, P["reference_diameter"], P["transverse_inertia"], 0.0,
         P["pitch_damping_sum"])
-    axis_accel = straight_path.axis_acceleration(axis, axis_rate, u_hat, omega2, nu, mu_p)
+    axis_accel = angular_motion.axis_acceleration(axis, axis_rate, u_hat, omega2, nu, mu_p)
     xdot = ca.vertcat(1, velocity, force / P["mass"] + gravity, axis_rate, axis_accel)
     return xdot, ca.dot(up, velocity)
 
@@ -764,7 +764,7 @@ def impact_point(case, earth: Earth = Earth(), settings: IntegratorSettings = DE
         If CVODES fails or the path does not descend to impact.
     """
     p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
-    function = impact_function(earth.model, straight_path.atmosphere_kind(case.atmosphere), settings)
+    function = impact_function(earth.model, parameters.atmosphere_kind(case.atmosphere), settings)
     out = _call(function, (p,), f"impact_point({case.name})")
     check_descent(out, f"impact_point({case.name})")
     ground, tof, speed, hdot = (np.asarray(v, dtype=float).ravel() for v in out[:4])
@@ -907,7 +907,7 @@ def miss(case, earth: Earth = Earth(), settings: IntegratorSettings = DEFAULT_IN
         If CVODES fails or a path does not descend to impact.
     """
     p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
-    function = miss_function(earth.model, straight_path.atmosphere_kind(case.atmosphere), settings)
+    function = miss_function(earth.model, parameters.atmosphere_kind(case.atmosphere), settings)
     m, actual, nominal, ascent = (np.asarray(v, dtype=float).ravel()
                                   for v in _call(function, (p,), f"miss({case.name})"))
     refuse_ascent(ascent, f"miss({case.name})")
@@ -966,7 +966,7 @@ def miss_sensitivities(case, earth: Earth = Earth(),
     for name in wrt:
         parameter_index(name)
     p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
-    function = miss_jacobian_function(earth.model, straight_path.atmosphere_kind(case.atmosphere),
+    function = miss_jacobian_function(earth.model, parameters.atmosphere_kind(case.atmosphere),
                                       settings, wrt)
     m, jac = _call(function, (p, np.zeros(len(wrt))), f"miss_sensitivities({case.name})")
     return MissSensitivities(np.asarray(m, dtype=float).ravel(), wrt,
@@ -1052,7 +1052,7 @@ def simulate_trajectory(case, earth: Earth = Earth(),
     SolverError
         If CVODES fails or the altitude stops decreasing somewhere on the grid.
     """
-    kind = straight_path.atmosphere_kind(case.atmosphere)
+    kind = parameters.atmosphere_kind(case.atmosphere)
     model = trajectory_model(earth.model, kind)
     integrator = trajectory_integrator(earth.model, kind, settings, output_points)
     p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)

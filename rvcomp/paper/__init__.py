@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import theory
+from ..simulation.cycles import turn_altitude
 from ..io import atomic_write, save_figure, write_json
 from ..units import ureg
 
@@ -270,12 +271,7 @@ def simulated_turn_altitude(result, angle: float = math.pi / 2) -> float:
         The altitude [m], interpolated linearly between output points; NaN
         if ψ never turns that far.
     """
-    turned = np.abs(result.psi - result.psi[0])
-    j = int(np.argmax(turned >= angle))
-    if turned[j] < angle:
-        return math.nan
-    frac = (angle - turned[j - 1]) / (turned[j] - turned[j - 1])
-    return float(result.altitude[j - 1] + frac * (result.altitude[j] - result.altitude[j - 1]))
+    return turn_altitude(result.altitude, result.psi, angle)
 
 
 def figure4_agreement(theta0: float = FIGURE4_THETA0, xi_max: float = 1e3) -> dict:

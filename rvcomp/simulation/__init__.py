@@ -31,33 +31,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..models import straight_path
+from ..models import aerodynamics, parameters, straight_path
 
 from .. import theory
 from ..errors import CaseError, PhysicsWarning, SolverError
 from ..models.integration import cvodes_error
-
-
-@dataclass(frozen=True)
-class Cycle:
-    """One complete precession cycle of the lift vector.
-
-    Attributes
-    ----------
-    altitude_start, altitude_end : float
-        Altitudes [m] where the cycle begins and ends.
-    time_start, time_end : float
-        Times [s] since entry.
-    mean_v, mean_w : float
-        (1/Δψ)∫ V dψ over the cycle, real and imaginary parts [m/s].
-    """
-
-    altitude_start: float
-    altitude_end: float
-    time_start: float
-    time_end: float
-    mean_v: float
-    mean_w: float
+from .cycles import (Cycle, net_dispersion_velocity, output_altitudes, precession_cycles,
+                     unwrapped_precession)
 
 
 @dataclass(frozen=True)
@@ -147,7 +127,7 @@ class SimulationResult:
         chosen = self.cycles[first:None if count is None else first + count]
         if not chosen:
             raise ValueError(f"the simulation has only {len(self.cycles)} complete cycles")
-        return complex(np.mean([c.mean_v for c in chosen]), np.mean([c.mean_w for c in chosen]))
+        return net_dispersion_velocity(chosen, self.v, self.w)
 
     def to_dict(self) -> dict:
         """The summary in SI with unit-suffixed keys (what ``rvcomp simulate --json`` prints)."""
@@ -270,7 +250,7 @@ def estimated_oscillations(case, stop_altitude: float | None = None) -> float:
     stop = case.simulation.stop_altitude if stop_altitude is None else stop_altitude
     descent = e.speed * math.sin(e.flight_path_angle)
     rho = float(case.atmosphere.density(stop))
-    omega = math.sqrt(max(straight_path.pitch_frequency_squared(
+    omega = math.sqrt(max(aerodynamics.pitch_frequency_squared(
         rho, e.speed, v.normal_force_slope, v.reference_area, v.static_margin,
         v.transverse_inertia), 0.0))
     scale_height = case.atmosphere.scale_height(stop, max(stop + 1.0, min(e.altitude, stop + 10e3)))
@@ -342,7 +322,7 @@ def warn_on_approximations(case, band: dict | None = None) -> None:
             "may not hold", PhysicsWarning, stacklevel=3)
     band = theory.case_deflection_band(case) if band is None else band
     h1 = band["deflection_altitude_m"]
-    omega = math.sqrt(straight_path.pitch_frequency_squared(
+    omega = math.sqrt(aerodynamics.pitch_frequency_squared(
         float(case.atmosphere.density(h1)), e.speed, v.normal_force_slope, v.reference_area,
         v.static_margin, v.transverse_inertia))
     if e.roll_rate != 0 and abs(abs(e.roll_rate) - omega) < 0.2 * omega:
@@ -351,90 +331,6 @@ def warn_on_approximations(case, band: dict | None = None) -> None:
             f"frequency ({omega:.4g} rad/s) at the deflection altitude {h1:.6g} m: pitch-roll "
             "resonance there would amplify body-fixed trim asymmetries, which the paper's "
             "model leaves out", PhysicsWarning, stacklevel=3)
-
-
-def unwrapped_precession(zeta: np.ndarray, psi0: float) -> tuple[np.ndarray, np.ndarray]:
-    """Continuous precession angle ψ [rad] from samples of ζ = sin θ e^{iψ}.
-
-    Parameters
-    ----------
-    zeta : ndarray of complex
-        The complex angle of attack along the solution.
-    psi0 : float
-        ψ(0) [rad]; the result starts there exactly.
-
-    Returns
-    -------
-    psi : ndarray
-        ψ unwrapped [rad]; where ζ = 0 it holds the last defined angle.
-    defined : ndarray of bool
-        Where ζ ≠ 0, so that ψ is defined.
-    """
-    defined = np.abs(zeta) > 0
-    if not np.any(defined):
-        return np.full(zeta.shape, psi0), defined
-    angle = np.angle(zeta)
-    filled = np.where(defined, angle, np.nan)
-    # Carry the last defined angle across samples where ζ vanishes.
-    idx = np.where(defined, np.arange(zeta.size), 0)
-    np.maximum.accumulate(idx, out=idx)
-    first = int(np.argmax(defined))
-    filled = filled[idx]
-    filled[:first] = angle[first]
-    psi = np.unwrap(filled)
-    return psi + (psi0 - psi[0]), defined
-
-
-def precession_cycles(time_, altitude, psi, v, w) -> list[Cycle]:
-    """Split the solution into complete precession cycles and average V over each.
-
-    A cycle ends when the accumulated precession angle |ψ − ψ(0)| first
-    reaches the next multiple of 2π in the direction of the net precession.
-    The mean of V over a cycle is (1/Δψ)∫V dψ by the trapezoidal rule on the
-    output grid, with the cycle ends interpolated linearly between samples.
-
-    Parameters
-    ----------
-    time_ : ndarray
-        t [s] at the output points.
-    altitude : ndarray
-        h [m].
-    psi : ndarray
-        ψ unwrapped [rad] (:func:`unwrapped_precession`).
-    v, w : ndarray
-        The transverse velocity components [m/s].
-
-    Returns
-    -------
-    list of Cycle
-        The complete cycles in order, each with its mean v and w [m/s]; empty
-        if ψ does not turn.
-    """
-    turned = psi - psi[0]
-    direction = np.sign(turned[-1])
-    if direction == 0:
-        return []
-    progress = direction * turned
-    columns = np.vstack([progress, v, w, time_, altitude])
-
-    def point(j, frac):
-        return columns[:, j - 1] + frac * (columns[:, j] - columns[:, j - 1])
-
-    cycles = []
-    start_j, start = 0, columns[:, 0]
-    for k in range(1, int(progress.max() // (2 * np.pi)) + 1):
-        j = int(np.argmax(progress >= 2 * np.pi * k))
-        frac = (2 * np.pi * k - progress[j - 1]) / (progress[j] - progress[j - 1])
-        end = point(j, frac)
-        seg = np.column_stack([start, columns[:, start_j + 1:j], end])
-        dpsi = seg[0, -1] - seg[0, 0]
-        cycles.append(Cycle(
-            altitude_start=float(start[4]), altitude_end=float(end[4]),
-            time_start=float(start[3]), time_end=float(end[3]),
-            mean_v=float(np.trapezoid(seg[1], seg[0]) / dpsi),
-            mean_w=float(np.trapezoid(seg[2], seg[0]) / dpsi)))
-        start_j, start = j, end
-    return cycles
 
 
 def simulate(case, *, stop_altitude: float | None = None, output_points: int | None = None,
@@ -475,12 +371,12 @@ def simulate(case, *, stop_altitude: float | None = None, output_points: int | N
     check_tractable(case)
     band = theory.case_deflection_band(case)
     warn_on_approximations(case, band)
-    kind = straight_path.atmosphere_kind(case.atmosphere)
+    kind = parameters.atmosphere_kind(case.atmosphere)
     integrator = straight_path.straight_path_integrator(opts.formulation, kind, opts.output_points,
                                                    opts.rtol, opts.atol, opts.max_steps)
     scale = straight_path.straight_path_model(opts.formulation, kind).state_scale
     x0 = initial_state(case, opts.formulation)
-    params = straight_path.case_parameters(case)
+    params = parameters.case_parameters(case)
     started = time.perf_counter()
     try:
         out = integrator(x0=x0 / scale, p=params)
@@ -495,8 +391,7 @@ def simulate(case, *, stop_altitude: float | None = None, output_points: int | N
     X = np.asarray(out["xf"]) * scale[:, None]
     if not np.all(np.isfinite(X)):
         raise SolverError("cvodes", f"simulate({case.name})", "non-finite state in the solution")
-    sigma = np.linspace(0.0, 1.0, opts.output_points)
-    altitude = case.entry.altitude - sigma * (case.entry.altitude - opts.stop_altitude)
+    altitude = output_altitudes(case)
     time_, speed, v, w = X[0], X[1], X[6], X[7]
     mu_p = case.vehicle.inertia_ratio * case.entry.roll_rate
     if opts.formulation == "complex":
@@ -516,11 +411,7 @@ def simulate(case, *, stop_altitude: float | None = None, output_points: int | N
     turned = psi[-1] - psi[0]
     mode = "none" if case.entry.angle_of_attack == 0 or turned == 0 else (
         "negative" if turned < 0 else "positive")
-    if cycles:
-        dispersion = complex(np.mean([c.mean_v for c in cycles]),
-                             np.mean([c.mean_w for c in cycles]))
-    else:
-        dispersion = complex(v[-1], w[-1])
+    dispersion = net_dispersion_velocity(cycles, v, w)
     return SimulationResult(
         case=case, time=time_, altitude=altitude, speed=speed, theta=theta, psi=psi,
         psi_rate=psi_rate, v=v, w=w, cycles=cycles, precession_mode=mode,

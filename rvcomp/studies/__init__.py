@@ -41,9 +41,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..models import straight_path
+from ..models import parameters, straight_path
 
 from .. import simulation
+from ..simulation import cycles
 
 from .. import theory
 from ..case import ENTRY_FIELDS, VEHICLE_FIELDS, Case
@@ -551,33 +552,6 @@ def sweep_grid(parameters: dict):
 # --- the straight-path model over a batch -------------------------------------------------
 
 
-def quarter_cycle_altitude(altitude: np.ndarray, psi: np.ndarray) -> float:
-    """The altitude [m] where the lift vector has first turned through a quarter cycle.
-
-    The exact counterpart of h_1 (Eqs. 29-30): |ψ − ψ(0)| first reaches π/2,
-    interpolated linearly between output points; NaN if it never does.
-
-    Parameters
-    ----------
-    altitude : ndarray
-        h [m] at the output points, from entry down.
-    psi : ndarray
-        ψ unwrapped [rad] at the same points.
-
-    Returns
-    -------
-    float
-        The altitude [m], or NaN.
-    """
-    turned = np.abs(psi - psi[0])
-    above = np.nonzero(turned >= np.pi / 2)[0]
-    if above.size == 0:
-        return math.nan
-    j = int(above[0])
-    frac = (np.pi / 2 - turned[j - 1]) / (turned[j] - turned[j - 1])
-    return float(altitude[j - 1] + frac * (altitude[j] - altitude[j - 1]))
-
-
 def summarise_straight_path(case: Case, states: np.ndarray) -> dict:
     """The dispersion summary of one straight-path solution (SI).
 
@@ -595,23 +569,16 @@ def summarise_straight_path(case: Case, states: np.ndarray) -> dict:
         over all complete cycles, as :func:`rvcomp.simulate` defines it),
         ``cycles``, ``deflection_altitude_m`` (exact quarter-cycle altitude).
     """
-    opts = case.simulation
-    sigma = np.linspace(0.0, 1.0, opts.output_points)
-    altitude = case.entry.altitude - sigma * (case.entry.altitude - opts.stop_altitude)
-    time_, v, w = states[0], states[6], states[7]
-    if opts.formulation == "complex":
-        psi, _ = simulation.unwrapped_precession(states[2] + 1j * states[3],
-                                                  case.entry.misalignment_orientation)
-    else:
-        psi = states[4]
-    cycles = simulation.precession_cycles(time_, altitude, psi, v, w)
-    if cycles:
-        v_bar = float(np.mean([c.mean_v for c in cycles]))
-        w_bar = float(np.mean([c.mean_w for c in cycles]))
-    else:
-        v_bar, w_bar = float(v[-1]), float(w[-1])
-    return {"v_bar_m_s": v_bar, "w_bar_m_s": w_bar, "cycles": len(cycles),
-            "deflection_altitude_m": quarter_cycle_altitude(altitude, psi)}
+    altitude = cycles.output_altitudes(case)
+    time_, v, w = (states[straight_path.state_index(case.simulation.formulation, name)]
+                   for name in ("time", "v", "w"))
+    psi = cycles.precession_angle(states, case.simulation.formulation,
+                                  case.entry.misalignment_orientation)
+    complete = cycles.precession_cycles(time_, altitude, psi, v, w)
+    dispersion = cycles.net_dispersion_velocity(complete, v, w)
+    v_bar, w_bar = dispersion.real, dispersion.imag
+    return {"v_bar_m_s": v_bar, "w_bar_m_s": w_bar, "cycles": len(complete),
+            "deflection_altitude_m": cycles.turn_altitude(altitude, psi)}
 
 
 def closed_form_summary(case: Case) -> dict:
@@ -687,13 +654,13 @@ class StraightPathStudy:
         for c in cases:
             simulation.check_tractable(c)
         opts = self.case.simulation
-        kind = straight_path.atmosphere_kind(self.case.atmosphere)
+        kind = parameters.atmosphere_kind(self.case.atmosphere)
         integrator = straight_path.straight_path_integrator(opts.formulation, kind, opts.output_points,
                                                        opts.rtol, opts.atol, opts.max_steps)
         scale = straight_path.straight_path_model(opts.formulation, kind).state_scale
         x0 = np.column_stack([simulation.initial_state(c, opts.formulation) / scale
                               for c in cases])
-        params = np.column_stack([straight_path.case_parameters(c) for c in cases])
+        params = np.column_stack([parameters.case_parameters(c) for c in cases])
         states = integrate_batch(integrator, x0, params, threads, inputs.index,
                                  "straight-path study")
         states = states * scale[:, None, None]
@@ -743,7 +710,7 @@ def ground_misses(cases, threads: int, labels):
     params = np.column_stack([trajectory.trajectory_parameters(
         c, targeting.earth, impact_altitude=targeting.impact_altitude) for c in cases])
     function = trajectory.miss_function(targeting.earth.model,
-                                        straight_path.atmosphere_kind(cases[0].atmosphere),
+                                        parameters.atmosphere_kind(cases[0].atmosphere),
                                         targeting.integrator)
     try:
         out = _map_evaluate(function, len(cases), threads, p=params)
@@ -1348,7 +1315,7 @@ class MonteCarloStudy:
         """Impact points (2, N) of parameter columns (n_p, N) in one mapped call."""
         from ..models import trajectory
 
-        kind = straight_path.atmosphere_kind(self.case.atmosphere)
+        kind = parameters.atmosphere_kind(self.case.atmosphere)
         function = trajectory.impact_function(self.earth.model, kind, self.settings)
         count = params.shape[1]
         try:
@@ -1497,7 +1464,7 @@ def monte_carlo_study(case: Case, *, earth=None, settings=None, iterations: int 
     settings = settings if settings is not None else monte_carlo_integrator()
     if not (isinstance(iterations, int) and iterations >= 1):
         raise CaseError("--iterations", iterations, "must be a positive integer")
-    kind = straight_path.atmosphere_kind(case.atmosphere)
+    kind = parameters.atmosphere_kind(case.atmosphere)
     entry = trajectory.trajectory_parameters(case, earth,
                                              impact_altitude=targeting.impact_altitude)
     aim = _aim_jacobian_function(earth.model, kind, settings)

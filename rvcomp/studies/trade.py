@@ -31,7 +31,7 @@ not defined): the angle of e measured from the plane of n and û is the roll
 angle φ of Eq. 4, φ̇ = p − ψ̇ cos θ (checked in the tests). The axial
 component of a × û would change the roll rate, which, as in the paper, is
 held constant; only the component normal to n turns the axis, and
-:func:`rvcomp.models.straight_path.axis_acceleration` applies unchanged with the
+:func:`rvcomp.models.angular_motion.axis_acceleration` applies unchanged with the
 effective velocity direction (a × û) × n (:func:`trim_moment_direction`).
 With θ_T = 0 the model is exactly the complex formulation of
 :mod:`rvcomp.models.straight_path`.
@@ -57,13 +57,13 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..models import straight_path
+from ..models import aerodynamics, angular_motion, parameters, straight_path
 
 from .. import simulation
 from ..errors import CaseError, SolverError
 
-#: Parameters of the trim model: those of :data:`rvcomp.models.straight_path.PARAMETERS`, then θ_T.
-TRIM_PARAMETERS = straight_path.PARAMETERS + ("trim_angle",)
+#: Parameters of the trim model: those of :data:`rvcomp.models.parameters.PARAMETERS`, then θ_T.
+TRIM_PARAMETERS = parameters.PARAMETERS + ("trim_angle",)
 
 #: States and scales (physical = scale × scaled): the complex formulation of
 #: :mod:`rvcomp.models.straight_path` with the body-fixed direction e after the angular rates.
@@ -120,7 +120,7 @@ def trim_moment_direction(axis, aerodynamic_axis_, velocity_direction):
     -------
     casadi 3-vector
         û_eff [-], which replaces û in the static moment of
-        :func:`rvcomp.models.straight_path.axis_acceleration`.
+        :func:`rvcomp.models.angular_motion.axis_acceleration`.
     """
     return ca.cross(ca.cross(aerodynamic_axis_, velocity_direction), axis)
 
@@ -149,15 +149,15 @@ def body_direction_rate(axis, axis_rate, body_direction, roll_rate):
 
 def _trim_time_derivatives(atmosphere: str, x, p, altitude):
     P = dict(zip(TRIM_PARAMETERS, ca.vertsplit(p)))
-    rho = straight_path.symbolic_density(
+    rho = parameters.symbolic_density(
         atmosphere, altitude, [P["atmosphere_0"], P["atmosphere_1"], P["atmosphere_2"]])
     speed = x[1]
-    q = straight_path.dynamic_pressure(rho, speed)
+    q = aerodynamics.dynamic_pressure(rho, speed)
     mu_p = P["roll_inertia"] / P["transverse_inertia"] * P["roll_rate"]
-    omega2 = straight_path.pitch_frequency_squared(rho, speed, P["normal_force_slope"],
+    omega2 = aerodynamics.pitch_frequency_squared(rho, speed, P["normal_force_slope"],
                                               P["reference_area"], P["static_margin"],
                                               P["transverse_inertia"])
-    nu = P["damping_enabled"] * straight_path.damping_rate(
+    nu = P["damping_enabled"] * aerodynamics.damping_rate(
         rho, speed, P["mass"], P["reference_area"], P["reference_diameter"],
         P["transverse_inertia"], P["normal_force_slope"], P["pitch_damping_sum"])
     zr, zi, zr_dot, zi_dot = x[2], x[3], x[4], x[5]
@@ -168,13 +168,13 @@ def _trim_time_derivatives(atmosphere: str, x, p, altitude):
     axis_rate = ca.vertcat(-(zr * zr_dot + zi * zi_dot) / cos_theta, zr_dot, zi_dot)
     velocity_direction = ca.DM([1, 0, 0])
     aero = aerodynamic_axis(axis, body, P["trim_angle"])
-    accel = straight_path.axis_acceleration(
+    accel = angular_motion.axis_acceleration(
         axis, axis_rate, trim_moment_direction(axis, aero, velocity_direction), omega2, nu, mu_p)
     body_dot = body_direction_rate(axis, axis_rate, body, P["roll_rate"])
     # The forces follow the geometric axis: L e^{iψ} = (C_L / sin θ) q S ζ (Eq. 24).
-    lift_over_sin = straight_path.lift_coefficient_per_sin(
+    lift_over_sin = aerodynamics.lift_coefficient_per_sin(
         cos_theta, P["normal_force_slope"], P["axial_force_coefficient"]) * q * P["reference_area"]
-    drag = straight_path.drag_coefficient(cos_theta, ca.sqrt(sin2), P["normal_force_slope"],
+    drag = aerodynamics.drag_coefficient(cos_theta, ca.sqrt(sin2), P["normal_force_slope"],
                                      P["axial_force_coefficient"]) * q * P["reference_area"]
     speed_dot = -drag / P["mass"] + P["gravity"] * ca.sin(P["flight_path_angle"])
     # Eq. 1: dV/dt = −(i/m) L e^{iψ}.
@@ -273,9 +273,9 @@ def trim_parameters(case, trim_angle: float) -> np.ndarray:
     Returns
     -------
     ndarray
-        :func:`rvcomp.models.straight_path.case_parameters` followed by θ_T, SI.
+        :func:`rvcomp.models.parameters.case_parameters` followed by θ_T, SI.
     """
-    return np.concatenate([straight_path.case_parameters(case), [float(trim_angle)]])
+    return np.concatenate([parameters.case_parameters(case), [float(trim_angle)]])
 
 
 def check_trim(trim_angle: float, trim_orientation: float = 0.0) -> None:
@@ -414,7 +414,7 @@ def simulate_trim(case, trim_angle: float, trim_orientation: float = 0.0, *,
         case = case.with_simulation(**changes)
     opts = case.simulation
     simulation.check_tractable(case)
-    kind = straight_path.atmosphere_kind(case.atmosphere)
+    kind = parameters.atmosphere_kind(case.atmosphere)
     grid = tuple(np.linspace(0.0, 1.0, opts.output_points).tolist())
     integrator = trim_integrator(kind, grid, opts.rtol, opts.atol, opts.max_steps)
     x0 = trim_initial_state(case, trim_orientation)
@@ -762,7 +762,7 @@ def dispersion_sweep(case, theta0: float, trim_angle: float, roll_rates, *,
     trade_case = _trade_case(case, window)
     for rate in (rates.min(), rates.max()):
         simulation.check_tractable(trade_case.with_entry(roll_rate=float(rate)))
-    kind = straight_path.atmosphere_kind(case.atmosphere)
+    kind = parameters.atmosphere_kind(case.atmosphere)
     sigma = tuple(window.sigma(trade_case).tolist())
     function = dispersion_velocity_function(kind, sigma, tuple(window.weights().tolist()),
                                             rtol, atol, trade_case.simulation.max_steps)
@@ -781,7 +781,7 @@ def dispersion_sweep(case, theta0: float, trim_angle: float, roll_rates, *,
     for j, rate in enumerate(rates):
         e26 = abs(float(dynamics_eq26(case, theta0, rate)))
         lift = window_lift_per_mass(case, trim_angle, speeds[j], window)
-        omega2 = straight_path.pitch_frequency_squared(
+        omega2 = aerodynamics.pitch_frequency_squared(
             case.atmosphere.density(window.altitudes(trade_case)), speeds[j], v.normal_force_slope,
             v.reference_area, v.static_margin, v.transverse_inertia)
         kappa = np.abs(trim_amplification(omega2, rate, v.inertia_ratio))
@@ -1054,7 +1054,7 @@ def roll_rate_trade(case, theta0: float, trim_angle: float, *, bounds=None,
                                                 sweep_table["trim_m_s"])
 
     trade_case = _trade_case(case, window)
-    kind = straight_path.atmosphere_kind(case.atmosphere)
+    kind = parameters.atmosphere_kind(case.atmosphere)
     function = dispersion_velocity_function(kind, tuple(window.sigma(trade_case).tolist()),
                                             tuple(window.weights().tolist()), rtol, atol,
                                             trade_case.simulation.max_steps)

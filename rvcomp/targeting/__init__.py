@@ -45,7 +45,7 @@ from dataclasses import dataclass, field, replace
 import casadi as ca
 import numpy as np
 
-from ..models import straight_path
+from ..models import parameters
 from ..errors import CaseError, SolverError
 from ..case.atmosphere import STANDARD_GRAVITY
 from ..models.trajectory import (DEFAULT_INTEGRATOR, MEAN_EARTH_RADIUS, REFERENCE_INTEGRATOR,
@@ -733,7 +733,7 @@ def compensate(case, settings: TargetingSettings | None = None, *,
     settings = settings or case_targeting_settings(case)
     settings.validate()
     earth = settings.earth
-    kind = straight_path.atmosphere_kind(case.atmosphere)
+    kind = parameters.atmosphere_kind(case.atmosphere)
     p = trajectory_parameters(case, earth, impact_altitude=settings.impact_altitude)
     uncompensated = miss(case, earth, settings.reference_integrator,
                          impact_altitude=settings.impact_altitude)
@@ -956,7 +956,7 @@ def robust_compensate(case, settings: TargetingSettings | None = None, *,
         robust.validate("--robust")
         settings = replace(settings, robust=robust)
     deterministic = deterministic or compensate(case, settings)
-    earth, kind = settings.earth, straight_path.atmosphere_kind(case.atmosphere)
+    earth, kind = settings.earth, parameters.atmosphere_kind(case.atmosphere)
     inside = sample_scenarios(case, robust, samples, robust.seed, earth,
                               settings.impact_altitude)
     solver = robust_compensation_solver(earth.model, kind, settings.integrator,
@@ -1079,7 +1079,7 @@ def orientation_sweep(case, settings: TargetingSettings | None = None, points: i
     base = trajectory_parameters(case, settings.earth, impact_altitude=settings.impact_altitude)
     columns = np.repeat(base[:, None], points, axis=1)
     columns[parameter_index("misalignment_orientation")] = orientations
-    mapped = mapped_miss_function(settings.earth.model, straight_path.atmosphere_kind(case.atmosphere),
+    mapped = mapped_miss_function(settings.earth.model, parameters.atmosphere_kind(case.atmosphere),
                                   settings.integrator, points, workers)
     out = _call(mapped, (columns,), f"orientation_sweep({case.name})")
     refuse_ascent(out[3], f"orientation_sweep({case.name})")

@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from ..case.atmosphere import Atmosphere
+from ..models.aerodynamics import damping_rate, pitch_frequency_squared  # noqa: F401  (re-exported)
 
 # --- parameters of the motion -----------------------------------------------------------
 
@@ -35,34 +36,6 @@ def reduced_roll_rate(roll_rate, roll_inertia, transverse_inertia):
         p_r [rad/s].
     """
     return 0.5 * np.asarray(roll_inertia) / np.asarray(transverse_inertia) * np.asarray(roll_rate)
-
-
-def pitch_frequency_squared(density, speed, normal_force_slope, reference_area, static_margin,
-                            transverse_inertia):
-    """Undamped pitch frequency squared ω² = C_Nα q S x_st / I, q = ρu²/2 (Eq. 5).
-
-    Parameters
-    ----------
-    density : array_like
-        ρ [kg/m³].
-    speed : array_like
-        u [m/s].
-    normal_force_slope : float
-        C_Nα [1/rad].
-    reference_area : float
-        S [m²].
-    static_margin : float
-        x_st [m].
-    transverse_inertia : float
-        I [kg m²].
-
-    Returns
-    -------
-    ndarray
-        ω² [rad²/s²].
-    """
-    return (np.asarray(normal_force_slope) * 0.5 * np.asarray(density) * np.asarray(speed)**2
-            * reference_area * static_margin / transverse_inertia)
 
 
 def xi_parameter(omega_squared, reduced_roll_rate_):
@@ -1183,39 +1156,6 @@ def dispersion_velocity_from_integral(g, roll_inertia, roll_rate, angle_of_attac
 
 
 # --- damping (Appendix B) -------------------------------------------------------------
-
-
-def damping_rate(density, speed, reference_area, mass, normal_force_slope, reference_diameter,
-                 transverse_inertia, pitch_damping_sum):
-    """Damping rate ν ≈ (ρ u S / 2m) (C_Nα − (m d² / 2I)(C_mq + C_mα̇)) (Eqs. B1-B2).
-
-    Parameters
-    ----------
-    density : array_like
-        ρ [kg/m³].
-    speed : array_like
-        u [m/s].
-    reference_area : float
-        S [m²].
-    mass : float
-        m [kg].
-    normal_force_slope : float
-        C_Nα [1/rad].
-    reference_diameter : float
-        d [m].
-    transverse_inertia : float
-        I [kg m²].
-    pitch_damping_sum : array_like
-        C_mq + C_mα̇ [1/rad] (negative for a damped vehicle).
-
-    Returns
-    -------
-    ndarray
-        ν = −M_θ̇/I [1/s].
-    """
-    return (np.asarray(density) * np.asarray(speed) * reference_area / (2.0 * mass)
-            * (normal_force_slope - mass * reference_diameter**2 / (2.0 * transverse_inertia)
-               * np.asarray(pitch_damping_sum)))
 
 
 def damping_exponent_b(reduced_roll_rate_, transverse_inertia, scale_height, speed, mass,

@@ -1,0 +1,226 @@
+"""Precession cycles of an exact solution: the per-cycle means, the net dispersion, h_1.
+
+The one home of the quantities every exact solution is summarised by, whatever
+model produced it (:func:`rvcomp.simulate`, the studies' batches, the paper's
+figures): the unwrapped precession angle, the complete precession cycles and
+their lift-angle means (1/Δψ)∮V dψ, the net dispersion velocity over all
+complete cycles, and the altitude where the lift vector has turned through a
+quarter cycle (the exact counterpart of the h_1 of Eqs. 29-30).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Cycle", "output_altitudes", "unwrapped_precession", "precession_angle",
+           "precession_cycles", "net_dispersion_velocity", "turn_altitude"]
+
+
+@dataclass(frozen=True)
+class Cycle:
+    """One complete precession cycle of the lift vector.
+
+    Attributes
+    ----------
+    altitude_start, altitude_end : float
+        Altitudes [m] where the cycle begins and ends.
+    time_start, time_end : float
+        Times [s] since entry.
+    mean_v, mean_w : float
+        (1/Δψ)∫ V dψ over the cycle, real and imaginary parts [m/s].
+    """
+
+    altitude_start: float
+    altitude_end: float
+    time_start: float
+    time_end: float
+    mean_v: float
+    mean_w: float
+
+
+
+def output_altitudes(case) -> np.ndarray:
+    """The altitudes [m] of the output grid of a straight-path solution of ``case``.
+
+    The models integrate over σ = (h_0 − h)/(h_0 − h_stop) ∈ [0, 1] with
+    ``case.simulation.output_points`` uniform outputs, both ends included.
+
+    Parameters
+    ----------
+    case : Case
+        The case; its entry altitude, stop altitude and output points are used.
+
+    Returns
+    -------
+    ndarray
+        h [m] at each output point, from entry down.
+    """
+    opts = case.simulation
+    sigma = np.linspace(0.0, 1.0, opts.output_points)
+    return case.entry.altitude - sigma * (case.entry.altitude - opts.stop_altitude)
+
+
+def unwrapped_precession(zeta: np.ndarray, psi0: float) -> tuple[np.ndarray, np.ndarray]:
+    """Continuous precession angle ψ [rad] from samples of ζ = sin θ e^{iψ}.
+
+    Parameters
+    ----------
+    zeta : ndarray of complex
+        The complex angle of attack along the solution.
+    psi0 : float
+        ψ(0) [rad]; the result starts there exactly.
+
+    Returns
+    -------
+    psi : ndarray
+        ψ unwrapped [rad]; where ζ = 0 it holds the last defined angle.
+    defined : ndarray of bool
+        Where ζ ≠ 0, so that ψ is defined.
+    """
+    defined = np.abs(zeta) > 0
+    if not np.any(defined):
+        return np.full(zeta.shape, psi0), defined
+    angle = np.angle(zeta)
+    filled = np.where(defined, angle, np.nan)
+    # Carry the last defined angle across samples where ζ vanishes.
+    idx = np.where(defined, np.arange(zeta.size), 0)
+    np.maximum.accumulate(idx, out=idx)
+    first = int(np.argmax(defined))
+    filled = filled[idx]
+    filled[:first] = angle[first]
+    psi = np.unwrap(filled)
+    return psi + (psi0 - psi[0]), defined
+
+
+def precession_cycles(time_, altitude, psi, v, w) -> list[Cycle]:
+    """Split the solution into complete precession cycles and average V over each.
+
+    A cycle ends when the accumulated precession angle |ψ − ψ(0)| first
+    reaches the next multiple of 2π in the direction of the net precession.
+    The mean of V over a cycle is (1/Δψ)∫V dψ by the trapezoidal rule on the
+    output grid, with the cycle ends interpolated linearly between samples.
+
+    Parameters
+    ----------
+    time_ : ndarray
+        t [s] at the output points.
+    altitude : ndarray
+        h [m].
+    psi : ndarray
+        ψ unwrapped [rad] (:func:`unwrapped_precession`).
+    v, w : ndarray
+        The transverse velocity components [m/s].
+
+    Returns
+    -------
+    list of Cycle
+        The complete cycles in order, each with its mean v and w [m/s]; empty
+        if ψ does not turn.
+    """
+    turned = psi - psi[0]
+    direction = np.sign(turned[-1])
+    if direction == 0:
+        return []
+    progress = direction * turned
+    columns = np.vstack([progress, v, w, time_, altitude])
+
+    def point(j, frac):
+        return columns[:, j - 1] + frac * (columns[:, j] - columns[:, j - 1])
+
+    cycles = []
+    start_j, start = 0, columns[:, 0]
+    for k in range(1, int(progress.max() // (2 * np.pi)) + 1):
+        j = int(np.argmax(progress >= 2 * np.pi * k))
+        frac = (2 * np.pi * k - progress[j - 1]) / (progress[j] - progress[j - 1])
+        end = point(j, frac)
+        seg = np.column_stack([start, columns[:, start_j + 1:j], end])
+        dpsi = seg[0, -1] - seg[0, 0]
+        cycles.append(Cycle(
+            altitude_start=float(start[4]), altitude_end=float(end[4]),
+            time_start=float(start[3]), time_end=float(end[3]),
+            mean_v=float(np.trapezoid(seg[1], seg[0]) / dpsi),
+            mean_w=float(np.trapezoid(seg[2], seg[0]) / dpsi)))
+        start_j, start = j, end
+    return cycles
+
+
+def precession_angle(states: np.ndarray, formulation: str, psi0: float) -> np.ndarray:
+    """ψ unwrapped [rad] along a straight-path solution, in either formulation.
+
+    Parameters
+    ----------
+    states : ndarray
+        Physical states of :mod:`rvcomp.models.straight_path`, one column per
+        output point.
+    formulation : {"complex", "euler"}
+        Their formulation (:data:`rvcomp.models.straight_path.STATES`).
+    psi0 : float
+        ψ(0) [rad].
+
+    Returns
+    -------
+    ndarray
+        ψ [rad] at each output point.
+    """
+    from ..models.straight_path import state_index
+
+    if formulation == "complex":
+        zeta = states[state_index("complex", "zeta_re")] + 1j * states[state_index("complex", "zeta_im")]
+        return unwrapped_precession(zeta, psi0)[0]
+    return states[state_index("euler", "psi")]
+
+
+def net_dispersion_velocity(cycles, v: np.ndarray, w: np.ndarray) -> complex:
+    """The net dispersion velocity [m/s]: the mean of V over all complete cycles.
+
+    Where the solution holds no complete cycle (ψ turns less than 2π, or not at
+    all), the deflection is not yet averaged and the final V is returned.
+
+    Parameters
+    ----------
+    cycles : list of Cycle
+        The complete cycles (:func:`precession_cycles`).
+    v, w : ndarray
+        The transverse velocity components [m/s] along the solution.
+
+    Returns
+    -------
+    complex
+        v̄ + i w̄ [m/s].
+    """
+    if cycles:
+        return complex(np.mean([c.mean_v for c in cycles]), np.mean([c.mean_w for c in cycles]))
+    return complex(v[-1], w[-1])
+
+
+def turn_altitude(altitude: np.ndarray, psi: np.ndarray, angle: float = math.pi / 2) -> float:
+    """The altitude [m] where the lift vector has first turned through ``angle``.
+
+    With ``angle`` = π/2 this is the exact counterpart of the h_1 of Eqs.
+    29-30: |ψ − ψ(0)| first reaches π/2, interpolated linearly between output
+    points.
+
+    Parameters
+    ----------
+    altitude : ndarray
+        h [m] at the output points, from entry down.
+    psi : ndarray
+        ψ unwrapped [rad] at the same points.
+    angle : float
+        Precession angle turned since entry [rad].
+
+    Returns
+    -------
+    float
+        The altitude [m]; NaN if ψ never turns that far.
+    """
+    turned = np.abs(psi - psi[0])
+    above = np.nonzero(turned >= angle)[0]
+    if above.size == 0:
+        return math.nan
+    j = int(above[0])
+    frac = (angle - turned[j - 1]) / (turned[j] - turned[j - 1])
+    return float(altitude[j - 1] + frac * (altitude[j] - altitude[j - 1]))
