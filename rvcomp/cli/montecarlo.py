@@ -110,7 +110,7 @@ def display_unit_of(field: str, case=None) -> str:
     Parameters
     ----------
     field : str
-        A key of :data:`rvcomp.studies.STUDY_FIELDS`.
+        A key of :data:`rvcomp.case.fields.STUDY_FIELDS`.
     case : Case, optional
         The case whose file's units are preferred.
 
@@ -119,7 +119,7 @@ def display_unit_of(field: str, case=None) -> str:
     str
         A unit pint understands, or ``""``.
     """
-    from ..studies import STUDY_FIELDS
+    from ..case.fields import STUDY_FIELDS
     from ..units import KINDS
 
     kind = STUDY_FIELDS[field]
@@ -130,7 +130,7 @@ def display_unit_of(field: str, case=None) -> str:
 
 
 def _describe(distribution, case=None) -> str:
-    from ..studies import STUDY_FIELDS
+    from ..case.fields import STUDY_FIELDS
     from ..units import KINDS, ureg
 
     si_unit = KINDS[STUDY_FIELDS[distribution.field]][0]

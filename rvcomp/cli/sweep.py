@@ -57,7 +57,7 @@ def register(subparsers) -> None:
 
 
 def _display(name: str, value: float) -> str:
-    from ..studies import STUDY_FIELDS
+    from ..case.fields import STUDY_FIELDS
 
     kind = STUDY_FIELDS[name]
     unit = DISPLAY_UNITS.get(kind)
@@ -121,6 +121,7 @@ def run(args) -> int:
         a failed integration :class:`~rvcomp.errors.SolverError`, exit 1).
     """
     from .. import studies
+    from ..case.fields import STUDY_FIELDS
     from ..errors import CaseError
 
     case = case_from_args(args)
@@ -132,7 +133,7 @@ def run(args) -> int:
     names = list(parameters)
     if args.plot:
         from ..plotting import plot_sweep
-        units = {n: DISPLAY_UNITS.get(studies.STUDY_FIELDS[n]) for n in names}
+        units = {n: DISPLAY_UNITS.get(STUDY_FIELDS[n]) for n in names}
         save_figure(plot_sweep(table, names, {k: v for k, v in units.items() if v}), args.plot)
     if args.json:
         emit_json({"case": case.name, "parameters": names,

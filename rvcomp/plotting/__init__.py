@@ -168,7 +168,7 @@ def plot_sweep(table, parameters, units: dict | None = None):
     matplotlib.figure.Figure
     """
     from ..units import KINDS
-    from ..studies import STUDY_FIELDS
+    from ..case.fields import STUDY_FIELDS
 
     units = units or {}
     first = parameters[0]

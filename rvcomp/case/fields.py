@@ -1,0 +1,119 @@
+"""The case fields a study may vary, by dotted name, and how to read and set them.
+
+Sweeps, Monte Carlo distributions, the roll-rate trade and correction tables
+all name a field of the case as ``section.key`` (``entry.roll_rate``); this is
+the one list of those names, with the unit kind of each.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+from ..errors import CaseError
+from . import ENTRY_FIELDS, VEHICLE_FIELDS, Case
+
+__all__ = ["STUDY_FIELDS", "resolve_field", "nominal_value", "apply_values"]
+
+#: Fields a study may vary: dotted name -> unit kind (see :data:`rvcomp.units.KINDS`).
+STUDY_FIELDS = {
+    **{f"entry.{name}": kind for name, (kind, _) in ENTRY_FIELDS.items()},
+    **{f"vehicle.{name}": kind for name, (kind, _) in VEHICLE_FIELDS.items()},
+    "atmosphere.density_scale": "dimensionless",
+}
+
+
+def resolve_field(name: str, where: str, source: str | None = None) -> str:
+    """The dotted study field for ``name``, which may omit its section (``roll_rate``).
+
+    Parameters
+    ----------
+    name : str
+        ``entry.roll_rate`` or, when unambiguous, ``roll_rate``.
+    where : str
+        The option or case key the name came from, named in errors.
+    source : str, optional
+        The case file, named in errors.
+
+    Returns
+    -------
+    str
+        A key of :data:`STUDY_FIELDS`.
+
+    Raises
+    ------
+    CaseError
+        If ``name`` is not a field a study can vary.
+    """
+    if name in STUDY_FIELDS:
+        return name
+    matches = [f for f in STUDY_FIELDS if f.split(".", 1)[1] == name]
+    if len(matches) == 1:
+        return matches[0]
+    raise CaseError(where, name, "is not a case field a study can vary; allowed: "
+                    + ", ".join(sorted(STUDY_FIELDS)), source)
+
+
+def nominal_value(case: Case, name: str) -> float:
+    """The value [SI] of study field ``name`` in ``case``.
+
+    ``atmosphere.density_scale`` is the US 1976 density scale, or 1 for an
+    exponential atmosphere (where it multiplies the reference density).
+
+    Parameters
+    ----------
+    case : Case
+        The case.
+    name : str
+        A key of :data:`STUDY_FIELDS`.
+
+    Returns
+    -------
+    float
+        The value in the field's SI unit.
+    """
+    section, key = name.split(".", 1)
+    if section == "atmosphere":
+        return float(getattr(case.atmosphere, "density_scale", 1.0))
+    return float(getattr(getattr(case, section), key))
+
+
+def apply_values(case: Case, values: dict) -> Case:
+    """A copy of ``case`` with study fields set to ``values`` (SI), validated.
+
+    Parameters
+    ----------
+    case : Case
+        The nominal case.
+    values : dict
+        Keys of :data:`STUDY_FIELDS` -> values in their SI units.
+
+    Returns
+    -------
+    Case
+        The case with those fields replaced.
+
+    Raises
+    ------
+    CaseError
+        Naming the field whose value the case rejects.
+    """
+    entry, vehicle = {}, {}
+    atmosphere = case.atmosphere
+    for name, value in values.items():
+        section, key = name.split(".", 1)
+        value = float(value)
+        if section == "entry":
+            entry[key] = value
+        elif section == "vehicle":
+            vehicle[key] = value
+        else:
+            if not (value > 0 and math.isfinite(value)):
+                raise CaseError(name, value, "must be a positive density scale factor")
+            if hasattr(atmosphere, "density_scale"):
+                atmosphere = replace(atmosphere, density_scale=value)
+            else:
+                atmosphere = replace(atmosphere,
+                                     reference_density=case.atmosphere.reference_density * value)
+    return replace(case, entry=replace(case.entry, **entry),
+                   vehicle=replace(case.vehicle, **vehicle), atmosphere=atmosphere)
