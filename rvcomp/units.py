@@ -19,6 +19,10 @@ ureg = pint.UnitRegistry()
 ureg.define("rev = revolution")
 Quantity = ureg.Quantity
 
+#: The international foot [m] (exact), and a thousand of them: the paper's units.
+FOOT = 0.3048
+KILOFOOT = 1000 * FOOT
+
 #: Named kinds of quantity: SI unit, its dimension, an example for messages.
 KINDS = {
     "length": ("m", "[length]", "300 kft"),
