@@ -32,6 +32,7 @@ from scipy.integrate import solve_ivp
 
 import rvcomp
 from rvcomp.models import trajectory as tr
+from rvcomp.models.integration import IntegratorSettings, REFERENCE_INTEGRATOR
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
 from trajectory_numpy import make_problem  # noqa: E402
@@ -102,13 +103,13 @@ def compiled_rhs_cost(evaluations=20000):
 
 def main():
     case = rvcomp.paper_case()
-    ref = np.array(tr.impact_function("flat", "us76", tr.REFERENCE_INTEGRATOR)(
+    ref = np.array(tr.impact_function("flat", "us76", REFERENCE_INTEGRATOR)(
         tr.trajectory_parameters(case))[0]).ravel()
     rows = []
     for jit in (False, True):
         chosen = None
         for tol in TOLERANCES:
-            settings = tr.IntegratorSettings(rtol=tol, atol=tol, **({"jit": True} if jit else {}))
+            settings = IntegratorSettings(rtol=tol, atol=tol, **({"jit": True} if jit else {}))
             run, integrator = rvcomp_impact(case, settings)
             if np.max(np.abs(run() - ref)) <= TARGET_M:
                 chosen = (tol, settings, run, integrator)

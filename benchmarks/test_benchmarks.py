@@ -15,6 +15,7 @@ import pytest
 import rvcomp
 from rvcomp import targeting
 from rvcomp.models import trajectory as tr
+from rvcomp.models.integration import IntegratorSettings
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
 
@@ -49,7 +50,7 @@ def test_simulate_scipy_dop853(benchmark, case):
 @pytest.mark.benchmark(group="trajectory to impact")
 @pytest.mark.parametrize("jit", [False, True])
 def test_impact_rvcomp(benchmark, case, jit):
-    settings = tr.IntegratorSettings(rtol=1e-8, atol=1e-8, jit=jit)
+    settings = IntegratorSettings(rtol=1e-8, atol=1e-8, jit=jit)
     f = tr.impact_function("flat", "us76", settings)
     p = tr.trajectory_parameters(case)
     f(p)

@@ -37,7 +37,7 @@ import numpy as np
 
 import rvcomp
 from rvcomp import studies
-from rvcomp.models import trajectory
+from rvcomp.theory.ground_miss import closed_form_miss
 
 MISALIGNMENT = """
 [uncertainty]
@@ -72,7 +72,7 @@ def closed_form_cep(case, table) -> float:
     unit-angle evaluation per plane scales to every sample.
     """
     unit = case.with_entry(angle_of_attack=math.radians(1.0))
-    misses = np.array([trajectory.closed_form_miss(unit, psi).vector
+    misses = np.array([closed_form_miss(unit, psi).vector
                        for psi in table["entry.misalignment_orientation"]])
     misses *= (table["entry.angle_of_attack"].to_numpy() / math.radians(1.0))[:, None]
     return float(np.median(np.hypot(misses[:, 0], misses[:, 1])))

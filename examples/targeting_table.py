@@ -38,8 +38,8 @@ import numpy as np
 
 import rvcomp
 from rvcomp import targeting
-from rvcomp.models import trajectory
 from rvcomp.io import atomic_write
+from rvcomp.simulation.trajectory import miss_sensitivities
 
 THETA0_DEG = (1.0, 2.0, 5.0, 10.0, 20.0, 30.0, 45.0)
 THETA0_DEG_FAST = (5.0, 20.0)
@@ -105,7 +105,7 @@ def harmonics(case, rows) -> None:
 
 
 def sensitivities(case) -> None:
-    s = trajectory.miss_sensitivities(case)
+    s = miss_sensitivities(case)
     print(f"\n  linear correction coefficients at the case (theta0 = "
           f"{math.degrees(case.entry.angle_of_attack):g} deg, plane = "
           f"{math.degrees(case.entry.misalignment_orientation):g} deg), AD through CVODES:")

@@ -14,15 +14,18 @@ Quick use::
 """
 
 from .case import Case, Entry, SimulationOptions, case_from_dict, load_case, loads_case, paper_case
-from .errors import CaseError, PhysicsWarning, RvcompError, SolverError
-from .simulation import SimulationResult, simulate
 from .case.vehicle import Vehicle
+from .errors import CaseError, PhysicsWarning, RvcompError, SolverError
+from .models.earth import Earth
+from .simulation import SimulationResult, simulate
+from .simulation.trajectory import impact_point, miss, simulate_trajectory
 
 __version__ = "0.1.0"
 
 __all__ = [
     "Case", "Entry", "SimulationOptions", "Vehicle", "SimulationResult",
     "case_from_dict", "load_case", "loads_case", "paper_case", "simulate",
+    "Earth", "impact_point", "miss", "simulate_trajectory",
     "CaseError", "PhysicsWarning", "RvcompError", "SolverError",
     "__version__",
 ]

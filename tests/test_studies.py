@@ -320,7 +320,15 @@ def test_covariance_ellipse_against_explicit_sums_and_coverage():
 
 @pytest.fixture(scope="module")
 def trajectory():
-    return pytest.importorskip("rvcomp.models.trajectory")
+    """The 3-D trajectory's settings and impact point, in one namespace for these tests."""
+    import types
+
+    from rvcomp.models import integration
+    from rvcomp.simulation.trajectory import impact_point
+
+    return types.SimpleNamespace(IntegratorSettings=integration.IntegratorSettings,
+                                 REFERENCE_INTEGRATOR=integration.REFERENCE_INTEGRATOR,
+                                 impact_point=impact_point)
 
 
 @pytest.fixture(scope="module")

@@ -12,7 +12,10 @@ from rvcomp.models import trajectory
 from rvcomp.case import paper_case_path
 from rvcomp.errors import CaseError, SolverError
 from rvcomp.targeting import RobustSettings, TargetingSettings
-from rvcomp.models.trajectory import Earth, IntegratorSettings
+from rvcomp.models.earth import Earth
+from rvcomp.models.integration import DEFAULT_INTEGRATOR, IntegratorSettings
+from rvcomp.simulation.trajectory import impact_point, miss
+
 
 #: A third integrator, neither the NLP's nor the result's, to check the residuals.
 CHECK = IntegratorSettings(method="bdf", rtol=1e-12, atol=1e-12)
@@ -29,7 +32,7 @@ def _landing(case, result, settings=CHECK):
     corrected = case.with_entry(
         flight_path_angle=case.entry.flight_path_angle + c.get("flight_path_angle", 0.0),
         speed=case.entry.speed + c.get("speed", 0.0))
-    return trajectory.impact_point(corrected, result.settings.earth, settings,
+    return impact_point(corrected, result.settings.earth, settings,
                                    heading=c.get("heading", 0.0)).vector
 
 
@@ -132,7 +135,7 @@ def test_large_misalignments_in_any_plane_are_compensated(paper_case, theta0_deg
 
 
 def test_spherical_earth_and_a_given_target(paper_case):
-    nominal = trajectory.impact_point(paper_case.with_entry(angle_of_attack=0.0),
+    nominal = impact_point(paper_case.with_entry(angle_of_attack=0.0),
                                       Earth("spherical"))
     target = (nominal.downrange + 500.0, nominal.crossrange - 200.0)
     settings = TargetingSettings(earth=Earth("spherical"), target=target)
@@ -185,7 +188,7 @@ def test_warm_start_and_the_cached_solver(paper_case):
     assert warm.residual_miss < 0.01
     for name in cold.correction:
         assert warm.correction[name] == pytest.approx(cold.correction[name], rel=1e-4)
-    key = ("flat", "us76", trajectory.DEFAULT_INTEGRATOR, ("flight_path_angle", "heading"))
+    key = ("flat", "us76", DEFAULT_INTEGRATOR, ("flight_path_angle", "heading"))
     assert targeting.compensation_solver(*key) is targeting.compensation_solver(*key)
 
 
@@ -229,4 +232,4 @@ def test_orientation_sweep_leads_by_90_deg_like_the_closed_form(paper_case):
     turning = sweep.miss - sweep.plane_independent_part
     assert np.max(np.abs(turning[:, 1])) == pytest.approx(np.max(np.abs(sweep.closed_form[:, 1])),
                                                           rel=0.25)
-    np.testing.assert_allclose(sweep.miss[0], trajectory.miss(paper_case).vector, atol=1e-6)
+    np.testing.assert_allclose(sweep.miss[0], miss(paper_case).vector, atol=1e-6)

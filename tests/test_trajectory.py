@@ -12,7 +12,11 @@ from rvcomp.models import parameters, straight_path
 from rvcomp.models import trajectory
 from rvcomp.case.atmosphere import ExponentialAtmosphere
 from rvcomp.errors import CaseError, SolverError
-from rvcomp.models.trajectory import Earth, IntegratorSettings
+from rvcomp.models.earth import Earth, entry_frame
+from rvcomp.models.integration import DEFAULT_INTEGRATOR, IntegratorSettings, REFERENCE_INTEGRATOR
+from rvcomp.simulation.trajectory import impact_point, impact_points, miss, miss_sensitivities, simulate_trajectory
+from rvcomp.theory.ground_miss import closed_form_miss
+
 
 TIGHT = IntegratorSettings(method="bdf", rtol=1e-12, atol=1e-12)
 #: Accurate sensitivities: Adams at 1e-13 (CVODES controls the sensitivity error too).
@@ -27,7 +31,7 @@ def paper_sweep_quarters(paper_case):
     columns = np.repeat(p[:, None], 4, axis=1)
     columns[trajectory.parameter_index("misalignment_orientation")] = np.radians([0, 90, 180,
                                                                                    270])
-    out = trajectory.mapped_miss_function("flat", "us76", trajectory.DEFAULT_INTEGRATOR, 4)(
+    out = trajectory.mapped_miss_function("flat", "us76", DEFAULT_INTEGRATOR, 4)(
         columns)
     return np.asarray(out[0]).T
 
@@ -35,7 +39,7 @@ def paper_sweep_quarters(paper_case):
 def test_vacuum_flat_earth_is_a_parabola(paper_case):
     case = paper_case.with_atmosphere(VACUUM)
     e = case.entry
-    point = trajectory.impact_point(case, settings=TIGHT)
+    point = impact_point(case, settings=TIGHT)
     g = rvcomp.case.atmosphere.STANDARD_GRAVITY
     vz, vx = e.speed * math.sin(e.flight_path_angle), e.speed * math.cos(e.flight_path_angle)
     t = (-vz + math.sqrt(vz**2 + 2 * g * e.altitude)) / g
@@ -48,7 +52,7 @@ def test_vacuum_flat_earth_is_a_parabola(paper_case):
 def test_vacuum_sphere_conserves_energy_and_angular_momentum(paper_case):
     case = paper_case.with_atmosphere(VACUUM)
     earth = Earth("spherical")
-    traj = trajectory.simulate_trajectory(case, earth, TIGHT, output_points=51, heading=0.3)
+    traj = simulate_trajectory(case, earth, TIGHT, output_points=51, heading=0.3)
     mu = earth.surface_gravity * earth.radius**2
     r = traj.position + np.array([0.0, 0.0, -(earth.radius + case.entry.altitude)])
     energy = 0.5 * np.sum(traj.velocity**2, axis=1) - mu / np.linalg.norm(r, axis=1)
@@ -62,7 +66,7 @@ def test_vacuum_sphere_conserves_energy_and_angular_momentum(paper_case):
 
 def test_without_gravity_or_misalignment_the_path_is_straight(paper_case):
     case = paper_case.with_entry(angle_of_attack=0.0)
-    point = trajectory.impact_point(case, Earth(surface_gravity=0.0), TIGHT)
+    point = impact_point(case, Earth(surface_gravity=0.0), TIGHT)
     e = case.entry
     assert point.downrange == pytest.approx(e.altitude / math.tan(e.flight_path_angle),
                                             rel=1e-11)
@@ -71,7 +75,7 @@ def test_without_gravity_or_misalignment_the_path_is_straight(paper_case):
 
 
 def test_axis_stays_a_unit_vector_normal_to_its_rate(paper_case):
-    traj = trajectory.simulate_trajectory(paper_case, output_points=401)
+    traj = simulate_trajectory(paper_case, output_points=401)
     assert np.max(np.abs(np.linalg.norm(traj.axis, axis=1) - 1)) < 1e-6
     assert np.max(np.abs(np.einsum("ij,ij->i", traj.axis, traj.axis_rate))) < 1e-6
     assert traj.angle_of_attack[0] == pytest.approx(paper_case.entry.angle_of_attack, abs=1e-14)
@@ -100,7 +104,7 @@ def test_transverse_velocity_matches_the_straight_path_model(paper_case):
     # the angle of attack; both are negligible above 200 kft, past the deflection.
     case = paper_case.with_entry(misalignment_orientation=0.7)
     stop, points = 60_960.0, 601
-    traj = trajectory.simulate_trajectory(case, Earth(surface_gravity=0.0), TIGHT,
+    traj = simulate_trajectory(case, Earth(surface_gravity=0.0), TIGHT,
                                           output_points=points, impact_altitude=stop)
     straight_case = case.with_simulation(stop_altitude=stop)
     params = parameters.case_parameters(straight_case)
@@ -111,7 +115,7 @@ def test_transverse_velocity_matches_the_straight_path_model(paper_case):
     X = np.asarray(integrator(x0=simulation.initial_state(straight_case, "complex") / scale,
                               p=params)["xf"]) * scale[:, None]
     straight_v = X[6] + 1j * X[7]
-    _, e_up, e_right = (np.asarray(v).ravel() for v in trajectory.entry_frame(
+    _, e_up, e_right = (np.asarray(v).ravel() for v in entry_frame(
         case.entry.flight_path_angle, 0.0))
     paper_v = -1j * (traj.velocity @ e_up + 1j * (traj.velocity @ e_right))
     assert np.max(np.abs(paper_v - straight_v)) < 5e-3 * np.max(np.abs(straight_v))
@@ -122,8 +126,8 @@ def test_transverse_velocity_matches_the_straight_path_model(paper_case):
 @pytest.mark.parametrize("earth", ["flat", "spherical"])
 def test_paper_case_deflection_leads_the_plane_by_90_deg(paper_case, earth):
     gamma = paper_case.entry.flight_path_angle
-    m0 = trajectory.miss(paper_case, Earth(earth)).vector
-    m180 = trajectory.miss(paper_case.with_entry(misalignment_orientation=math.pi),
+    m0 = miss(paper_case, Earth(earth)).vector
+    m180 = miss(paper_case.with_entry(misalignment_orientation=math.pi),
                            Earth(earth)).vector
     # The part of the miss that turns with the plane; the cross-plane direction undoes the
     # 1/sin γ stretch of its in-plane component on the ground.
@@ -131,7 +135,7 @@ def test_paper_case_deflection_leads_the_plane_by_90_deg(paper_case, earth):
     direction = math.degrees(math.atan2(deflection[1], deflection[0] * math.sin(gamma)))
     assert direction == pytest.approx(-90.0, abs=15.0)  # ψ_0 = 0: leads by 90 deg, ψ decreasing
     # For p < 0 the precession reverses and so does the lead.
-    mirrored = trajectory.miss(paper_case.with_entry(roll_rate=-paper_case.entry.roll_rate),
+    mirrored = miss(paper_case.with_entry(roll_rate=-paper_case.entry.roll_rate),
                                Earth(earth)).vector
     assert mirrored[1] == pytest.approx(-m0[1], rel=0.05)
 
@@ -163,21 +167,21 @@ def test_paper_case_vertical_deflection_is_stretched_by_1_over_sin_gamma(paper_c
 
 
 def test_closed_form_miss_directions(paper_case):
-    cf = trajectory.closed_form_miss(paper_case)
+    cf = closed_form_miss(paper_case)
     assert cf.deflection_direction == pytest.approx(-math.pi / 2)
     assert cf.crossrange == pytest.approx(-cf.magnitude) and abs(cf.downrange) < 1e-12
-    up = trajectory.closed_form_miss(paper_case, orientation=math.pi / 2)
+    up = closed_form_miss(paper_case, orientation=math.pi / 2)
     assert up.downrange == pytest.approx(cf.magnitude / math.sin(
         paper_case.entry.flight_path_angle))
     assert cf.dispersion_velocity == pytest.approx(-2.898 * 0.3048, rel=1e-3)  # Eq. 23
     with pytest.raises(CaseError, match="zero-coning"):
-        trajectory.closed_form_miss(paper_case.with_entry(motion="symmetric-coning"))
+        closed_form_miss(paper_case.with_entry(motion="symmetric-coning"))
 
 
 def test_sensitivities_match_central_differences(paper_case):
     case = paper_case.with_entry(misalignment_orientation=0.4)
     wrt = trajectory.SENSITIVITY_PARAMETERS
-    sens = trajectory.miss_sensitivities(case, settings=SENSITIVE, wrt=wrt)
+    sens = miss_sensitivities(case, settings=SENSITIVE, wrt=wrt)
     p = trajectory.trajectory_parameters(case)
     # Fourth-order central differences (steps ±h, ±2h) of the same integrator in one
     # mapped call; relative steps of 1e-3 balance truncation (~h⁴) and integration noise.
@@ -198,7 +202,7 @@ def test_sensitivities_match_central_differences(paper_case):
         fd = (8 * (f1 - fm1) - (f2 - fm2)) / (12 * steps[name])
         ad = sens.jacobian[:, j]
         assert np.max(np.abs(fd - ad)) < 1e-5 * np.max(np.abs(ad)), name
-    np.testing.assert_allclose(sens.miss, trajectory.miss(case, settings=SENSITIVE).vector,
+    np.testing.assert_allclose(sens.miss, miss(case, settings=SENSITIVE).vector,
                                atol=1e-9)
     assert sens.to_dict()["roll_rate"] == {"downrange": sens.jacobian[0, 2],
                                            "crossrange": sens.jacobian[1, 2],
@@ -209,9 +213,9 @@ def test_batched_impacts_equal_single_calls(paper_case):
     base = trajectory.trajectory_parameters(paper_case)
     rows = np.repeat(base[None, :], 3, axis=0)
     rows[:, trajectory.parameter_index("angle_of_attack")] = [0.0, 0.2, 0.4]
-    batch = trajectory.impact_points(rows)
+    batch = impact_points(rows)
     for k, theta in enumerate((0.0, 0.2, 0.4)):
-        single = trajectory.impact_point(paper_case.with_entry(angle_of_attack=theta))
+        single = impact_point(paper_case.with_entry(angle_of_attack=theta))
         np.testing.assert_allclose(batch["impact"][k], single.vector, rtol=0, atol=1e-9)
         assert batch["time_of_flight"][k] == pytest.approx(single.time_of_flight, rel=1e-12)
 
@@ -228,7 +232,7 @@ def test_a_path_that_does_not_descend_is_a_solver_error(paper_case):
     case = paper_case.with_entry(speed=12_000.0, flight_path_angle=math.radians(1.0),
                                  angle_of_attack=0.0).with_atmosphere(VACUUM)
     with pytest.raises(SolverError, match="descend|decrease"):
-        trajectory.impact_point(case, Earth("spherical"))
+        impact_point(case, Earth("spherical"))
 
 
 def test_bad_inputs_name_the_field(paper_case):
@@ -237,7 +241,7 @@ def test_bad_inputs_name_the_field(paper_case):
     with pytest.raises(CaseError, match="impact_altitude"):
         trajectory.trajectory_parameters(paper_case, impact_altitude=200e3)
     with pytest.raises(ValueError, match="unknown trajectory parameter"):
-        trajectory.miss_sensitivities(paper_case, wrt=("mass_flow",))
+        miss_sensitivities(paper_case, wrt=("mass_flow",))
 
 
 def test_impact_agrees_with_scipy_dop853_on_an_independent_numpy_model(paper_case):
@@ -255,7 +259,7 @@ def test_impact_agrees_with_scipy_dop853_on_an_independent_numpy_model(paper_cas
     rhs, y0, impact = make_problem(paper_case)
     sol = solve_ivp(rhs, (0.0, 1e3), y0, method="DOP853", rtol=1e-9, atol=1e-9, events=impact)
     ground = sol.y_events[0][0][:2]
-    impact_of = trajectory.impact_function("flat", "us76", trajectory.REFERENCE_INTEGRATOR)
+    impact_of = trajectory.impact_function("flat", "us76", REFERENCE_INTEGRATOR)
     out = impact_of(trajectory.trajectory_parameters(paper_case))
     np.testing.assert_allclose(ground, np.asarray(out[0]).ravel(), atol=1e-4)
     # 0.1 mm at the impact descent rate (about 3.5 km/s) is 3e-8 s.

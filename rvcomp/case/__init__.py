@@ -276,7 +276,7 @@ SIMULATION_FIELDS = {
 #: Optional sections parsed by other modules: name -> "module:function".
 #: Each function takes (mapping, source) and returns the parsed section.
 OPTIONAL_SECTIONS = {
-    "targeting": "rvcomp.targeting:parse_targeting_section",
+    "targeting": "rvcomp.case.targeting:parse_targeting_section",
     "uncertainty": "rvcomp.studies:parse_uncertainty_section",
 }
 

@@ -7,7 +7,7 @@ import math
 from ..errors import CaseError
 from ..io import save_figure
 from ..targeting import case_targeting_settings, compensate, orientation_sweep, robust_compensate
-from ..models.trajectory import miss_sensitivities
+from ..simulation.trajectory import miss_sensitivities
 from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json
 
 EXAMPLES = """\

@@ -86,24 +86,23 @@ from __future__ import annotations
 
 import functools
 import math
-import time
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
 
-from . import aerodynamics, angular_motion, parameters
-
-from .. import theory
-from ..case.atmosphere import STANDARD_GRAVITY
 from ..errors import CaseError, SolverError
+from . import aerodynamics, angular_motion, parameters
+from .earth import EARTH_MODELS, Earth, entry_frame, entry_position, ground_point, local_up_and_gravity
+from .integration import DEFAULT_INTEGRATOR, JIT_OPTIONS, IntegratorSettings, cvodes_options
 
-#: Mean Earth radius (IUGG) [m].
-MEAN_EARTH_RADIUS = 6_371_008.8
-
-#: Earth models.
-EARTH_MODELS = ("flat", "spherical")
+__all__ = ["TRAJECTORY_PARAMETERS", "PARAMETER_UNITS", "STATES", "STATE_SCALE", "state_slice",
+           "MINIMUM_DESCENT_RATE", "SENSITIVITY_PARAMETERS", "parameter_index",
+           "trajectory_parameters", "TrajectoryModel", "trajectory_model",
+           "trajectory_integrator", "IMPACT_OUTPUTS", "impact_function", "nominal_parameters",
+           "miss_function", "miss_jacobian_function", "mapped_impact_function",
+           "mapped_miss_function", "check_descent", "refuse_ascent", "DESCENT_HINT"]
 
 #: Names of the entries of the trajectory parameter vector, in order (SI).
 TRAJECTORY_PARAMETERS = (
@@ -159,81 +158,31 @@ def parameter_index(name: str) -> int:
                          f"{', '.join(TRAJECTORY_PARAMETERS)}") from None
 
 
-# --- settings ---------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Earth:
-    """A non-rotating Earth.
+def state_slice(name: str) -> slice:
+    """The rows of a named quantity in the state vector (:data:`STATES`).
 
     Parameters
     ----------
-    model : {"flat", "spherical"}
-        Flat ground with uniform gravity, or a sphere with inverse-square gravity.
-    radius : float
-        R [m] (spherical model; with the flat model it only labels the case).
-    surface_gravity : float
-        g_0 [m/s²], gravity at zero altitude; μ = g_0 R² for the sphere.
+    name : {"time", "position", "velocity", "axis", "axis_rate", "ascent"}
+        ``"position"`` is the displacement from the entry point (x, y, z).
+
+    Returns
+    -------
+    slice
+        Its rows in a state vector or in an integrator's ``xf``.
     """
-
-    model: str = "flat"
-    radius: float = MEAN_EARTH_RADIUS
-    surface_gravity: float = STANDARD_GRAVITY
-
-    def __post_init__(self):
-        if self.model not in EARTH_MODELS:
-            raise CaseError("targeting.earth", self.model, "must be 'flat' or 'spherical'")
-        if not (math.isfinite(self.radius) and self.radius > 0):
-            raise CaseError("targeting.earth_radius", self.radius, "must be a positive length")
-        if not (math.isfinite(self.surface_gravity) and self.surface_gravity >= 0):
-            raise CaseError("targeting.surface_gravity", self.surface_gravity,
-                            "must be a finite acceleration >= 0")
+    return _STATE_SLICES[name]
 
 
-@dataclass(frozen=True)
-class IntegratorSettings:
-    """CVODES settings of a trajectory integrator (part of the cache key).
+_STATE_SLICES = {"time": slice(0, 1), "position": slice(1, 4), "velocity": slice(4, 7),
+                 "axis": slice(7, 10), "axis_rate": slice(10, 13), "ascent": slice(13, 14)}
+_TIME, _POSITION, _VELOCITY = _STATE_SLICES["time"], _STATE_SLICES["position"], _STATE_SLICES["velocity"]
+_AXIS, _AXIS_RATE, _ASCENT = _STATE_SLICES["axis"], _STATE_SLICES["axis_rate"], _STATE_SLICES["ascent"]
 
-    Parameters
-    ----------
-    method : {"adams", "bdf"}
-        Adams-Moulton with functional iteration suits the non-stiff
-        oscillation of the axis (about half the steps of BDF at equal
-        accuracy); BDF with Newton iteration is the independent check.
-    rtol, atol : float
-        Tolerances on the scaled states (:data:`STATES`).
-    max_steps : int
-        Step budget from entry to impact.
-    jit : bool
-        Compile the right-hand side and its derivatives to machine code with
-        the system C compiler (CasADi's ``jit`` with the ``shell`` compiler,
-        ``-O3``) when the integrator is built: about a third of a second once
-        per structure and process, then each integration runs up to twice as
-        fast. Where no compiler is available rvcomp warns and integrates the
-        CasADi graph as usual. CasADi writes the generated C and the compiled
-        objects to the working folder and removes them at exit; derivative
-        functions (sensitivities) are compiled when first used, which for the
-        compensation NLP takes several seconds, so the default is off.
-    """
-
-    method: str = "adams"
-    rtol: float = 1e-10
-    atol: float = 1e-10
-    max_steps: int = 2_000_000
-    jit: bool = False
-
-    def __post_init__(self):
-        if self.method not in ("adams", "bdf"):
-            raise ValueError(f"method must be 'adams' or 'bdf', got {self.method!r}")
-        if not (0 < self.rtol < 1 and 0 < self.atol < 1):
-            raise ValueError("rtol and atol must be in (0, 1)")
-
-
-#: The integrator the targeting NLP and the sensitivities use.
-DEFAULT_INTEGRATOR = IntegratorSettings()
-#: A second, independent integrator (BDF/Newton, tighter tolerances) for checks and
-#: the re-simulation of corrected entries.
-REFERENCE_INTEGRATOR = IntegratorSettings(method="bdf", rtol=1e-11, atol=1e-11)
+#: The hint of a trajectory integration that fails without a CVODES flag that says why.
+DESCENT_HINT = ("the altitude must decrease monotonically from entry to impact (it is the "
+                "independent variable); a climbing or skipping path, or too tight tolerances, "
+                "stop the integration")
 
 
 def trajectory_parameters(case, earth: Earth = Earth(), *, heading: float = 0.0,
@@ -273,31 +222,6 @@ def trajectory_parameters(case, earth: Earth = Earth(), *, heading: float = 0.0,
 # --- the model --------------------------------------------------------------------------
 
 
-def entry_frame(flight_path_angle, heading):
-    """û, e_2 (up in the vertical plane), e_3 (right) at entry, in the ground frame G.
-
-    Works for CasADi symbols and floats alike; regular for a vertical entry.
-
-    Parameters
-    ----------
-    flight_path_angle : casadi.SX, casadi.MX or float
-        γ below the horizontal [rad].
-    heading : casadi.SX, casadi.MX or float
-        χ to the right of downrange [rad].
-
-    Returns
-    -------
-    tuple of casadi 3-vectors
-        û (along the entry velocity), e_2 and e_3, unit vectors [-] in G.
-    """
-    sg, cg = ca.sin(flight_path_angle), ca.cos(flight_path_angle)
-    sc, cc = ca.sin(heading), ca.cos(heading)
-    u_hat = ca.vertcat(cg * cc, cg * sc, sg)
-    e_up = ca.vertcat(sg * cc, sg * sc, -cg)
-    e_right = ca.vertcat(-sc, cc, 0)
-    return u_hat, e_up, e_right
-
-
 def _entry_state(p):
     """Physical initial state (:data:`STATES`) from the parameter vector ``p``."""
     P = dict(zip(TRAJECTORY_PARAMETERS, ca.vertsplit(p)))
@@ -310,32 +234,17 @@ def _entry_state(p):
     psi_rate = P["precession_rate"] + P["symmetric_coning"] * mu_p / ca.cos(theta)
     axis_rate = (P["pitch_rate"] * (-ca.sin(theta) * u_hat + ca.cos(theta) * e_psi)
                  + psi_rate * ca.sin(theta) * e_psi_normal)
+    # time, position (the entry point), velocity, axis, axis rate, ascent measure
     return ca.vertcat(0, 0, 0, 0, P["speed"] * u_hat, axis, axis_rate, 0)
-
-
-def _entry_position(earth_model: str, P):
-    """Position of the entry point: in G (flat), from the Earth's centre (spherical)."""
-    if earth_model == "flat":
-        return ca.vertcat(0, 0, -P["entry_altitude"])
-    return ca.vertcat(0, 0, -(P["earth_radius"] + P["entry_altitude"]))
-
-
-def _local_up_and_gravity(earth_model: str, position, P):
-    """Unit up vector and gravitational acceleration at ``position`` (see _entry_position)."""
-    if earth_model == "flat":
-        return ca.DM([0, 0, -1]), ca.vertcat(0, 0, P["surface_gravity"])
-    r = ca.norm_2(position)
-    mu = P["surface_gravity"] * P["earth_radius"]**2
-    return position / r, -mu * position / r**3
 
 
 def _time_derivatives(earth_model: str, atmosphere: str, x, p, altitude):
     """dx/dt (physical states) and ḣ at ``altitude``."""
     P = dict(zip(TRAJECTORY_PARAMETERS, ca.vertsplit(p)))
-    displacement, velocity = x[1:4], x[4:7]
-    axis, axis_rate = x[7:10], x[10:13]
-    up, gravity = _local_up_and_gravity(earth_model,
-                                        _entry_position(earth_model, P) + displacement, P)
+    displacement, velocity = x[_POSITION], x[_VELOCITY]
+    axis, axis_rate = x[_AXIS], x[_AXIS_RATE]
+    up, gravity = local_up_and_gravity(earth_model, entry_position(earth_model, P) + displacement,
+                                       P)
     rho = parameters.symbolic_density(atmosphere, altitude,
                                     [P["atmosphere_0"], P["atmosphere_1"], P["atmosphere_2"]])
     speed = ca.norm_2(velocity)
@@ -360,17 +269,6 @@ def _time_derivatives(earth_model: str, atmosphere: str, x, p, altitude):
     axis_accel = angular_motion.axis_acceleration(axis, axis_rate, u_hat, omega2, nu, mu_p)
     xdot = ca.vertcat(1, velocity, force / P["mass"] + gravity, axis_rate, axis_accel)
     return xdot, ca.dot(up, velocity)
-
-
-def _ground_point(earth_model: str, x, p):
-    """(downrange, crossrange) [m] of the physical state ``x`` (see the module docstring)."""
-    P = dict(zip(TRAJECTORY_PARAMETERS, ca.vertsplit(p)))
-    displacement = x[1:4]
-    if earth_model == "flat":
-        return ca.vertcat(displacement[0], displacement[1])
-    r = _entry_position(earth_model, P) + displacement
-    radius = P["earth_radius"]
-    return ca.vertcat(radius * ca.atan2(r[0], -r[2]), radius * ca.asin(r[1] / ca.norm_2(r)))
 
 
 @dataclass(frozen=True)
@@ -440,31 +338,12 @@ def trajectory_model(earth: str = "flat", atmosphere: str = "us76") -> Trajector
                       [ca.vertcat(xdot_s * (drop / descent), ascent) / scale],
                       ["x", "p", "sigma"], ["dxdsigma"])
     entry_state = ca.Function("entry_state", [p], [_entry_state(p)], ["p"], ["x0"])
-    ground_point = ca.Function("ground_point", [xp, p], [_ground_point(earth, xp, p)],
-                               ["x", "p"], ["ground"])
-    up, _ = _local_up_and_gravity(earth, _entry_position(earth, P) + xp[1:4], P)
-    descent_rate = ca.Function("descent_rate", [xp, p], [ca.dot(up, xp[4:7])], ["x", "p"],
-                               ["hdot"])
-    return TrajectoryModel(earth, atmosphere, rhs, time_rhs, entry_state, ground_point,
-                           descent_rate)
-
-
-def _cvodes_options(settings: IntegratorSettings) -> dict:
-    # A failing integration is reported once, as a SolverError; SUNDIALS' and CasADi's own
-    # warnings would only repeat it on stderr.
-    options = {"reltol": settings.rtol, "abstol": settings.atol,
-               "max_num_steps": settings.max_steps, "disable_internal_warnings": True,
-               "show_eval_warnings": False}
-    if settings.method == "adams":
-        options.update(linear_multistep_method="adams", nonlinear_solver_iteration="functional")
-    if settings.jit:
-        options.update(JIT_OPTIONS)
-    return options
-
-
-#: CasADi options that compile an integrator's functions with the system C compiler.
-JIT_OPTIONS = {"jit": True, "compiler": "shell",
-               "jit_options": {"flags": ["-O3"], "verbose": False}, "jit_cleanup": True}
+    ground = ca.Function("ground_point", [xp, p], [ground_point(earth, xp[_POSITION], P)],
+                         ["x", "p"], ["ground"])
+    up, _ = local_up_and_gravity(earth, entry_position(earth, P) + xp[_POSITION], P)
+    descent_rate = ca.Function("descent_rate", [xp, p], [ca.dot(up, xp[_VELOCITY])],
+                               ["x", "p"], ["hdot"])
+    return TrajectoryModel(earth, atmosphere, rhs, time_rhs, entry_state, ground, descent_rate)
 
 
 @functools.lru_cache(maxsize=64)
@@ -502,7 +381,7 @@ def trajectory_integrator(earth: str, atmosphere: str, settings: IntegratorSetti
     dae = {"x": x, "p": p, "t": sigma, "ode": model.rhs(x, p, sigma)}
     grid = np.linspace(0.0, 1.0, output_points)[1:]
     name = f"trajectory_{earth}_{atmosphere}_{settings.method}"
-    options = _cvodes_options(settings)
+    options = cvodes_options(settings)
     try:
         return ca.integrator(name, "cvodes", dae, 0.0, grid.tolist(), options)
     except RuntimeError as exc:
@@ -553,8 +432,8 @@ def impact_function(earth: str = "flat", atmosphere: str = "us76",
     xf = scale * integrator(x0=model.entry_state(p) / scale, p=p)["xf"]
     return ca.Function(
         "impact", [p],
-        [model.ground_point(xf, p), xf[0], ca.norm_2(xf[4:7]), model.descent_rate(xf, p),
-         xf[13], xf],
+        [model.ground_point(xf, p), xf[_TIME], ca.norm_2(xf[_VELOCITY]),
+         model.descent_rate(xf, p), xf[_ASCENT], xf],
         ["p"], list(IMPACT_OUTPUTS), {"ad_weight": 0, "ad_weight_sp": 0})
 
 
@@ -639,20 +518,52 @@ def miss_jacobian_function(earth: str, atmosphere: str, settings: IntegratorSett
                        ["miss", "jacobian"])
 
 
-# --- evaluating cases ----------------------------------------------------------------
+@functools.lru_cache(maxsize=32)
+def mapped_impact_function(earth: str, atmosphere: str, settings: IntegratorSettings, count: int,
+                           workers: int = 2) -> ca.Function:
+    """``impact_function(...).map(count, "thread", workers)``, cached.
+
+    Parameters
+    ----------
+    earth, atmosphere : str
+        Model structure (see :func:`impact_function`).
+    settings : IntegratorSettings
+        CVODES settings.
+    count : int
+        Number of parameter columns evaluated per call.
+    workers : int
+        Threads.
+
+    Returns
+    -------
+    casadi.Function
+        :func:`impact_function` on a (len(TRAJECTORY_PARAMETERS), count) matrix.
+    """
+    return impact_function(earth, atmosphere, settings).map(count, "thread", workers)
 
 
-def _call(function: ca.Function, args, what: str, hint: str = ""):
-    """Call a CasADi Function wrapping CVODES; turn its failures into SolverError."""
-    try:
-        return function(**args) if isinstance(args, dict) else function(*args)
-    except RuntimeError as exc:
-        lines = [line for line in str(exc).strip().splitlines() if line.strip()]
-        reason = lines[-1] if lines else repr(exc)
-        raise SolverError("cvodes", what, reason, hint or (
-            "the altitude must decrease monotonically from entry to impact (it is the "
-            "independent variable); a climbing or skipping path, or too tight tolerances, "
-            "stop the integration")) from None
+@functools.lru_cache(maxsize=32)
+def mapped_miss_function(earth: str, atmosphere: str, settings: IntegratorSettings, count: int,
+                         workers: int = 2) -> ca.Function:
+    """``miss_function(...).map(count, "thread", workers)``, cached.
+
+    Parameters
+    ----------
+    earth, atmosphere : str
+        Model structure (see :func:`miss_function`).
+    settings : IntegratorSettings
+        CVODES settings.
+    count : int
+        Number of parameter columns evaluated per call.
+    workers : int
+        Threads.
+
+    Returns
+    -------
+    casadi.Function
+        :func:`miss_function` on a (len(TRAJECTORY_PARAMETERS), count) matrix.
+    """
+    return miss_function(earth, atmosphere, settings).map(count, "thread", workers)
 
 
 def check_descent(out, what: str) -> None:
@@ -705,459 +616,3 @@ def refuse_ascent(ascent, what: str) -> None:
             f"fell below {MINIMUM_DESCENT_RATE:g} m/s)",
             "altitude is the independent variable and must decrease monotonically from entry "
             "to impact: a ballistic entry that neither climbs nor skips is required")
-
-
-@dataclass(frozen=True)
-class ImpactPoint:
-    """Where one entry lands (SI).
-
-    Attributes
-    ----------
-    downrange, crossrange : float
-        Ground coordinates [m] (see the module docstring).
-    time_of_flight : float
-        From entry to impact [s].
-    impact_speed : float
-        [m/s].
-    impact_flight_path_angle : float
-        Below the local horizontal [rad].
-    """
-
-    downrange: float
-    crossrange: float
-    time_of_flight: float
-    impact_speed: float
-    impact_flight_path_angle: float
-
-    @property
-    def vector(self) -> np.ndarray:
-        """(downrange, crossrange) [m]."""
-        return np.array([self.downrange, self.crossrange])
-
-
-def impact_point(case, earth: Earth = Earth(), settings: IntegratorSettings = DEFAULT_INTEGRATOR,
-                 *, heading: float = 0.0, impact_altitude: float = 0.0) -> ImpactPoint:
-    """Integrate a case from entry to impact and return where it lands.
-
-    Parameters
-    ----------
-    case : Case
-        The vehicle, entry and atmosphere.
-    earth : Earth
-        Earth model.
-    settings : IntegratorSettings
-        CVODES settings.
-    heading : float
-        Entry heading χ [rad] to the right of the downrange axis.
-    impact_altitude : float
-        Altitude of the ground at impact [m], below the entry altitude.
-
-    Returns
-    -------
-    ImpactPoint
-        Ground coordinates [m], time of flight [s], impact speed [m/s] and
-        flight-path angle [rad].
-
-    Raises
-    ------
-    SolverError
-        If CVODES fails or the path does not descend to impact.
-    """
-    p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
-    function = impact_function(earth.model, parameters.atmosphere_kind(case.atmosphere), settings)
-    out = _call(function, (p,), f"impact_point({case.name})")
-    check_descent(out, f"impact_point({case.name})")
-    ground, tof, speed, hdot = (np.asarray(v, dtype=float).ravel() for v in out[:4])
-    return ImpactPoint(float(ground[0]), float(ground[1]), float(tof[0]), float(speed[0]),
-                       float(math.asin(min(1.0, -hdot[0] / speed[0]))))
-
-
-def impact_points(parameters, earth: str = "flat", atmosphere: str = "us76",
-                  settings: IntegratorSettings = DEFAULT_INTEGRATOR, workers: int = 2) -> dict:
-    """Impact points of many parameter vectors at once (threads), for Monte Carlo studies.
-
-    Parameters
-    ----------
-    parameters : array_like, shape (N, len(TRAJECTORY_PARAMETERS))
-        One parameter vector per row (see :func:`trajectory_parameters`).
-    earth, atmosphere : str
-        Model structure.
-    settings : IntegratorSettings
-    workers : int
-        Threads of ``Function.map(N, "thread", workers)``.
-
-    Returns
-    -------
-    dict of ndarray
-        ``impact`` (N, 2) [m], ``time_of_flight`` (N,) [s], ``impact_speed`` (N,) [m/s].
-    """
-    P = np.atleast_2d(np.asarray(parameters, dtype=float))
-    if P.shape[1] != len(TRAJECTORY_PARAMETERS):
-        raise ValueError(f"parameters must have {len(TRAJECTORY_PARAMETERS)} columns")
-    mapped = mapped_impact_function(earth, atmosphere, settings, P.shape[0], workers)
-    out = _call(mapped, (P.T,), f"impact_points({P.shape[0]} entries)")
-    check_descent(out, f"impact_points({P.shape[0]} entries)")
-    ground, tof, speed = (np.asarray(v, dtype=float) for v in out[:3])
-    return {"impact": ground.T.copy(), "time_of_flight": tof.ravel(),
-            "impact_speed": speed.ravel()}
-
-
-@functools.lru_cache(maxsize=32)
-def mapped_impact_function(earth: str, atmosphere: str, settings: IntegratorSettings, count: int,
-                           workers: int = 2) -> ca.Function:
-    """``impact_function(...).map(count, "thread", workers)``, cached.
-
-    Parameters
-    ----------
-    earth, atmosphere : str
-        Model structure (see :func:`impact_function`).
-    settings : IntegratorSettings
-        CVODES settings.
-    count : int
-        Number of parameter columns evaluated per call.
-    workers : int
-        Threads.
-
-    Returns
-    -------
-    casadi.Function
-        :func:`impact_function` on a (len(TRAJECTORY_PARAMETERS), count) matrix.
-    """
-    return impact_function(earth, atmosphere, settings).map(count, "thread", workers)
-
-
-@functools.lru_cache(maxsize=32)
-def mapped_miss_function(earth: str, atmosphere: str, settings: IntegratorSettings, count: int,
-                         workers: int = 2) -> ca.Function:
-    """``miss_function(...).map(count, "thread", workers)``, cached.
-
-    Parameters
-    ----------
-    earth, atmosphere : str
-        Model structure (see :func:`miss_function`).
-    settings : IntegratorSettings
-        CVODES settings.
-    count : int
-        Number of parameter columns evaluated per call.
-    workers : int
-        Threads.
-
-    Returns
-    -------
-    casadi.Function
-        :func:`miss_function` on a (len(TRAJECTORY_PARAMETERS), count) matrix.
-    """
-    return miss_function(earth, atmosphere, settings).map(count, "thread", workers)
-
-
-@dataclass(frozen=True)
-class Miss:
-    """The miss of a misaligned entry (SI).
-
-    Attributes
-    ----------
-    downrange, crossrange : float
-        Impact of the misaligned vehicle minus that of the same entry with
-        θ_0 = 0 [m].
-    impact, nominal_impact : ndarray
-        The two impact points (downrange, crossrange) [m].
-    """
-
-    downrange: float
-    crossrange: float
-    impact: np.ndarray
-    nominal_impact: np.ndarray
-
-    @property
-    def vector(self) -> np.ndarray:
-        """(downrange, crossrange) miss [m]."""
-        return np.array([self.downrange, self.crossrange])
-
-    @property
-    def magnitude(self) -> float:
-        """Distance between the two impact points [m]."""
-        return float(math.hypot(self.downrange, self.crossrange))
-
-
-def miss(case, earth: Earth = Earth(), settings: IntegratorSettings = DEFAULT_INTEGRATOR,
-         *, heading: float = 0.0, impact_altitude: float = 0.0) -> Miss:
-    """The ground miss of a case's misalignment: its impact minus that with θ_0 = 0.
-
-    Parameters
-    ----------
-    case : Case
-        The vehicle, entry and atmosphere.
-    earth : Earth
-        Earth model.
-    settings : IntegratorSettings
-        CVODES settings of both impacts.
-    heading : float
-        Entry heading χ [rad] to the right of the downrange axis.
-    impact_altitude : float
-        Altitude of the ground at impact [m], below the entry altitude.
-
-    Returns
-    -------
-    Miss
-        The miss and both impact points [m].
-
-    Raises
-    ------
-    SolverError
-        If CVODES fails or a path does not descend to impact.
-    """
-    p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
-    function = miss_function(earth.model, parameters.atmosphere_kind(case.atmosphere), settings)
-    m, actual, nominal, ascent = (np.asarray(v, dtype=float).ravel()
-                                  for v in _call(function, (p,), f"miss({case.name})"))
-    refuse_ascent(ascent, f"miss({case.name})")
-    return Miss(float(m[0]), float(m[1]), actual, nominal)
-
-
-@dataclass(frozen=True)
-class MissSensitivities:
-    """The linear correction coefficients of the miss (SI).
-
-    Attributes
-    ----------
-    miss : ndarray
-        (downrange, crossrange) [m] at the case.
-    parameters : tuple of str
-        The parameters differentiated with respect to.
-    jacobian : ndarray, shape (2, len(parameters))
-        ∂(downrange, crossrange)/∂parameter [m per SI unit of the parameter].
-    units : tuple of str
-        SI unit of each parameter.
-    """
-
-    miss: np.ndarray
-    parameters: tuple
-    jacobian: np.ndarray
-    units: tuple
-
-    def to_dict(self) -> dict:
-        """``{parameter: {"downrange": ∂/∂, "crossrange": ∂/∂, "unit": "m/<SI unit>"}}``."""
-        return {name: {"downrange": float(self.jacobian[0, j]),
-                       "crossrange": float(self.jacobian[1, j]), "unit": f"m/({unit})"}
-                for j, (name, unit) in enumerate(zip(self.parameters, self.units))}
-
-
-def miss_sensitivities(case, earth: Earth = Earth(),
-                       settings: IntegratorSettings = DEFAULT_INTEGRATOR,
-                       wrt: tuple = SENSITIVITY_PARAMETERS, *, heading: float = 0.0,
-                       impact_altitude: float = 0.0) -> MissSensitivities:
-    """The Jacobian of the miss by algorithmic differentiation through CVODES.
-
-    Parameters
-    ----------
-    case : Case
-    earth : Earth
-    settings : IntegratorSettings
-        Also the accuracy of the sensitivities (CVODES controls their error).
-    wrt : tuple of str
-        Names from :data:`TRAJECTORY_PARAMETERS`; by default θ_0, its orientation,
-        the roll rate, the static margin, the entry speed and flight-path angle.
-
-    Returns
-    -------
-    MissSensitivities
-    """
-    wrt = tuple(wrt)
-    for name in wrt:
-        parameter_index(name)
-    p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
-    function = miss_jacobian_function(earth.model, parameters.atmosphere_kind(case.atmosphere),
-                                      settings, wrt)
-    m, jac = _call(function, (p, np.zeros(len(wrt))), f"miss_sensitivities({case.name})")
-    return MissSensitivities(np.asarray(m, dtype=float).ravel(), wrt,
-                             np.asarray(jac, dtype=float), tuple(PARAMETER_UNITS[n] for n in wrt))
-
-
-# --- the whole trajectory ----------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Trajectory:
-    """A trajectory from entry to impact on a uniform altitude grid (SI).
-
-    Attributes
-    ----------
-    case : Case
-    earth : Earth
-    altitude, time : ndarray
-        h [m] (from h_0 down to the impact altitude), t [s].
-    position : ndarray, shape (N, 3)
-        Displacement from the entry point in the ground frame G [m].
-    velocity : ndarray, shape (N, 3)
-        Inertial velocity in G [m/s].
-    axis, axis_rate : ndarray, shape (N, 3)
-        n [-] and ṅ [1/s] in G.
-    downrange, crossrange : ndarray
-        Ground track [m].
-    speed, flight_path_angle : ndarray
-        u [m/s], γ below the local horizontal [rad].
-    angle_of_attack : ndarray
-        θ = angle between n and the velocity [rad].
-    descent_rate : ndarray
-        ḣ [m/s].
-    wall_time : float
-        Integration time [s].
-    """
-
-    case: object
-    earth: Earth
-    altitude: np.ndarray
-    time: np.ndarray
-    position: np.ndarray
-    velocity: np.ndarray
-    axis: np.ndarray
-    axis_rate: np.ndarray
-    downrange: np.ndarray
-    crossrange: np.ndarray
-    speed: np.ndarray
-    flight_path_angle: np.ndarray
-    angle_of_attack: np.ndarray
-    descent_rate: np.ndarray
-    wall_time: float = field(default=0.0, compare=False)
-
-
-def simulate_trajectory(case, earth: Earth = Earth(),
-                        settings: IntegratorSettings = DEFAULT_INTEGRATOR,
-                        output_points: int = 2001, *, heading: float = 0.0,
-                        impact_altitude: float = 0.0) -> Trajectory:
-    """Integrate a case from entry to impact and return the states on an altitude grid.
-
-    Parameters
-    ----------
-    case : Case
-        The vehicle, entry and atmosphere.
-    earth : Earth
-        Earth model.
-    settings : IntegratorSettings
-        CVODES settings.
-    output_points : int
-        Number of altitudes, uniformly spaced from h_0 to the impact altitude.
-    heading : float
-        Entry heading χ [rad] to the right of the downrange axis.
-    impact_altitude : float
-        Altitude of the ground at impact [m], below the entry altitude.
-
-    Returns
-    -------
-    Trajectory
-        The states on the grid, SI.
-
-    Raises
-    ------
-    SolverError
-        If CVODES fails or the altitude stops decreasing somewhere on the grid.
-    """
-    kind = parameters.atmosphere_kind(case.atmosphere)
-    model = trajectory_model(earth.model, kind)
-    integrator = trajectory_integrator(earth.model, kind, settings, output_points)
-    p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
-    x0 = np.asarray(model.entry_state(p), dtype=float).ravel()
-    what = f"simulate_trajectory({case.name})"
-    started = time.perf_counter()
-    out = _call(integrator, {"x0": x0 / STATE_SCALE, "p": p}, what)
-    wall = time.perf_counter() - started
-    X = np.column_stack([x0, np.asarray(out["xf"], dtype=float) * STATE_SCALE[:, None]])
-    if not np.all(np.isfinite(X)):
-        raise SolverError("cvodes", what, "non-finite state in the solution")
-    ground = np.asarray(model.ground_point(X, np.repeat(p[:, None], X.shape[1], axis=1)))
-    hdot = np.asarray(model.descent_rate(X, np.repeat(p[:, None], X.shape[1], axis=1))).ravel()
-    check_descent((ground[:, -1], X[0, -1], 0.0, hdot[-1], X[13, -1]), what)
-    velocity = X[4:7].T
-    speed = np.linalg.norm(velocity, axis=1)
-    axis = X[7:10].T
-    cos_theta = np.einsum("ij,ij->i", axis, velocity) / (np.linalg.norm(axis, axis=1) * speed)
-    sigma = np.linspace(0.0, 1.0, output_points)
-    altitude = case.entry.altitude - sigma * (case.entry.altitude - impact_altitude)
-    return Trajectory(
-        case=case, earth=earth, altitude=altitude, time=X[0], position=X[1:4].T,
-        velocity=velocity, axis=axis, axis_rate=X[10:13].T, downrange=ground[0],
-        crossrange=ground[1], speed=speed,
-        flight_path_angle=np.arcsin(np.clip(-hdot / speed, -1.0, 1.0)),
-        angle_of_attack=np.arccos(np.clip(cos_theta, -1.0, 1.0)), descent_rate=hdot,
-        wall_time=wall)
-
-
-# --- the closed form -------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class ClosedFormMiss:
-    """The paper's prediction of the ground miss (Eq. 27 with h_1 of Eq. 30), SI.
-
-    Attributes
-    ----------
-    downrange, crossrange : float
-        Ground miss [m]: the in-plane (vertical) part of the deflection
-        stretched by 1/sin γ onto the ground, the horizontal part as Eq. 27.
-    magnitude : float
-        |V̄| h_1 / (u sin γ) [m], Eq. 27 (the miss of a horizontal deflection).
-    dispersion_velocity : float
-        V̄− of Eq. 23 [m/s].
-    deflection_altitude : float
-        h_1 of Eq. 30 [m].
-    deflection_direction : float
-        Direction of the deflection in the cross plane, from the up direction
-        e_2 toward the right e_3 [rad]: ψ_0 − 90 deg for p > 0.
-    """
-
-    downrange: float
-    crossrange: float
-    magnitude: float
-    dispersion_velocity: float
-    deflection_altitude: float
-    deflection_direction: float
-
-    @property
-    def vector(self) -> np.ndarray:
-        """(downrange, crossrange) ground miss [m]."""
-        return np.array([self.downrange, self.crossrange])
-
-
-def closed_form_miss(case, orientation: float | None = None) -> ClosedFormMiss:
-    """The closed-form ground miss of a case's misalignment (negative precession).
-
-    The net transverse velocity is Eq. 23, V̄− = −I_x p θ_0 / (m x_st),
-    turned by the misalignment plane: V = V̄− e^{iψ_0}, and physically
-    ΔV_phys = i V (the −i of Eq. 1), i.e. the deflection leads the plane of
-    θ_0 by 90 deg in the sense of the negative precession. It acts at h_1
-    (Eq. 30, the end of the first quarter cycle); from there to the ground the
-    path is a straight line of length h_1 / sin γ, so a horizontal velocity
-    change Δv gives the crossrange Δv h_1/(u sin γ) of Eq. 27, and a change
-    Δv in the vertical plane (normal to the velocity) turns γ by Δv/u and
-    moves the impact downrange by Δv h_1/(u sin²γ): 1/sin γ times more.
-
-    Parameters
-    ----------
-    case : Case
-        Entry motion ``"zero-coning"`` (the paper's negative precession).
-    orientation : float, optional
-        ψ_0 [rad] instead of the case's misalignment orientation.
-
-    Raises
-    ------
-    CaseError
-        For another entry motion, which the closed form does not cover.
-    """
-    e = case.entry
-    if e.motion != "zero-coning":
-        raise CaseError("entry.motion", e.motion,
-                        "the closed form (Eqs. 23, 27, 30) is for 'zero-coning' entries "
-                        "(negative precession)")
-    psi0 = e.misalignment_orientation if orientation is None else orientation
-    velocity = theory.case_dispersion_velocity_eq23(case)
-    h1 = theory.case_deflection_altitude(case) if e.roll_rate != 0 else e.altitude
-    gamma, u = e.flight_path_angle, e.speed
-    physical = 1j * velocity * complex(math.cos(psi0), math.sin(psi0))
-    path = h1 / (u * math.sin(gamma))
-    return ClosedFormMiss(
-        downrange=float(physical.real * path / math.sin(gamma)),
-        crossrange=float(physical.imag * path),
-        magnitude=float(abs(velocity) * path),
-        dispersion_velocity=float(velocity),
-        deflection_altitude=float(h1),
-        deflection_direction=float(math.atan2(physical.imag, physical.real)))

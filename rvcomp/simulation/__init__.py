@@ -39,6 +39,10 @@ from ..models.integration import cvodes_error
 from .cycles import (Cycle, net_dispersion_velocity, output_altitudes, precession_cycles,
                      unwrapped_precession)
 
+__all__ = ["Cycle", "SimulationResult", "simulate", "initial_rates", "initial_state",
+           "MAX_OSCILLATIONS", "estimated_oscillations", "check_tractable",
+           "warn_on_approximations"]
+
 
 @dataclass(frozen=True)
 class SimulationResult:

@@ -51,6 +51,10 @@ from ..case import ENTRY_FIELDS, VEHICLE_FIELDS, Case
 from ..errors import CaseError, SolverError
 from ..io import atomic_write, write_json
 from ..units import parse_quantity
+from ..models.earth import Earth
+from ..models.integration import IntegratorSettings
+from ..simulation.trajectory import miss as trajectory_miss
+from ..theory.ground_miss import closed_form_miss
 from ..case.fields import STUDY_FIELDS, apply_values, nominal_value, resolve_field  # noqa: F401
 
 # --- distributions and the [uncertainty] section -----------------------------------------
@@ -523,7 +527,7 @@ class StraightPathStudy:
         Also the ground miss of each row with the 3-D trajectory of
         :mod:`rvcomp.models.trajectory` (misaligned impact minus θ_0 = 0 impact, one
         mapped call of its miss function), beside the closed form of Eq. 27
-        with the h_1 of Eq. 30 (:func:`rvcomp.models.trajectory.closed_form_miss`).
+        with the h_1 of Eq. 30 (:func:`rvcomp.models.closed_form_miss`).
     """
 
     case: Case
@@ -611,7 +615,7 @@ def ground_misses(cases, threads: int, labels):
         out = _map_evaluate(function, len(cases), threads, p=params)
     except RuntimeError:
         for c in cases:
-            trajectory.miss(c, targeting.earth, targeting.integrator,
+            trajectory_miss(c, targeting.earth, targeting.integrator,
                             impact_altitude=targeting.impact_altitude)
         raise
     miss = np.asarray(out["miss"], dtype=float).reshape(2, len(cases))
@@ -620,7 +624,7 @@ def ground_misses(cases, threads: int, labels):
     columns = {"miss_downrange_m": miss[0], "miss_crossrange_m": miss[1],
                "miss_m": np.hypot(miss[0], miss[1])}
     if all(c.entry.motion == "zero-coning" for c in cases):
-        closed = [trajectory.closed_form_miss(c) for c in cases]
+        closed = [closed_form_miss(c) for c in cases]
         columns.update({"closed_form_miss_downrange_m": [m.downrange for m in closed],
                         "closed_form_miss_crossrange_m": [m.crossrange for m in closed],
                         "closed_form_miss_m": [math.hypot(m.downrange, m.crossrange)
@@ -1327,9 +1331,9 @@ def monte_carlo_study(case: Case, *, earth=None, settings=None, iterations: int 
         ``[targeting]`` section, if any, gives the Earth model, the impact
         altitude and the target; without a target, the target is where the
         nominal entry lands with θ_0 = 0 (the point it was aimed at).
-    earth : rvcomp.models.trajectory.Earth, optional
+    earth : rvcomp.models.Earth, optional
         Overrides the section's Earth.
-    settings : rvcomp.models.trajectory.IntegratorSettings, optional
+    settings : rvcomp.models.IntegratorSettings, optional
         Default :func:`monte_carlo_integrator`.
     iterations : int
         Chord-Newton steps of each sample's compensation (from the fixed one).
@@ -1445,7 +1449,7 @@ def monte_carlo_integrator():
     """
     from ..models import trajectory
 
-    return trajectory.IntegratorSettings(method="adams", rtol=1e-7, atol=1e-7)
+    return IntegratorSettings(method="adams", rtol=1e-7, atol=1e-7)
 
 
 def monte_carlo(case: Case, samples: int | None = None, seed: int | None = None, *,

@@ -55,12 +55,12 @@ def test_compensate_summary_lengths_follow_the_case_unit(capsys, tmp_path):
 
 
 def test_compensate_help_lists_every_targeting_key(capsys):
-    from rvcomp.targeting import _ROBUST_KEYS, _TARGETING_KEYS
+    from rvcomp.case.targeting import ROBUST_KEYS, TARGETING_KEYS
 
     with pytest.raises(SystemExit):
         main(["compensate", "--help"])
     help_text = capsys.readouterr().out
-    for key in _TARGETING_KEYS + _ROBUST_KEYS:
+    for key in TARGETING_KEYS + ROBUST_KEYS:
         assert f"  {key} = " in help_text or key == "robust", key
     assert "[targeting.robust]" in help_text
 

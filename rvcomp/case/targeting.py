@@ -1,0 +1,334 @@
+"""The ``[targeting]`` section of a case: target, Earth model, corrections, robust scenarios.
+
+Parsed with the rest of the case (:func:`rvcomp.case.case_from_dict`) into a
+:class:`TargetingSettings`, which :mod:`rvcomp.targeting` solves with.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from ..errors import CaseError
+from ..models.earth import MEAN_EARTH_RADIUS, Earth
+from ..models.integration import DEFAULT_INTEGRATOR, REFERENCE_INTEGRATOR, IntegratorSettings
+from ..units import Quantity, parse_quantity
+from .atmosphere import STANDARD_GRAVITY
+
+__all__ = ["CORRECTION_VARIABLES", "DEFAULT_ANGLE_BOUND", "DEFAULT_SPEED_FRACTION",
+           "DISTRIBUTIONS", "TARGETING_KEYS", "ROBUST_KEYS", "RobustSettings",
+           "TargetingSettings", "parse_targeting_section", "case_targeting_settings"]
+
+#: Entry variables the targeting model may change.
+CORRECTION_VARIABLES = ("flight_path_angle", "heading", "speed")
+
+#: Default correction bounds: angles [rad]; the speed as a fraction of u_0.
+DEFAULT_ANGLE_BOUND = math.radians(5.0)
+DEFAULT_SPEED_FRACTION = 0.05
+
+#: Distributions of the robust compensation's scenarios.
+DISTRIBUTIONS = ("uniform", "normal")
+
+
+@dataclass(frozen=True)
+class RobustSettings:
+    """The uncertainty robust compensation averages over.
+
+    Parameters
+    ----------
+    distribution : {"uniform", "normal"}
+        Uniform over nominal ± spread, or normal with standard deviation spread.
+    orientation_spread : float
+        Of the misalignment plane ψ_0 [rad] (default 30 deg).
+    angle_of_attack_spread : float
+        Of θ_0 [rad] (samples are clipped to [0, 89] deg).
+    roll_rate_spread : float
+        Of p [rad/s].
+    samples : int
+        Scenarios in the NLP (Latin-hypercube stratified).
+    validation_samples : int
+        Independent scenarios for the out-of-sample comparison.
+    seed : int
+        Seeds the in-sample draw; the validation draw uses ``seed + 1``.
+    """
+
+    distribution: str = "uniform"
+    orientation_spread: float = math.radians(30.0)
+    angle_of_attack_spread: float = 0.0
+    roll_rate_spread: float = 0.0
+    samples: int = 16
+    validation_samples: int = 64
+    seed: int = 1
+
+    def validate(self, prefix: str = "targeting.robust", source: str | None = None) -> None:
+        """Check every setting; raise :class:`~rvcomp.errors.CaseError` naming the first bad one.
+
+        Parameters
+        ----------
+        prefix : str
+            Section name the errors put before the key (``targeting.robust.samples``).
+        source : str, optional
+            The case file named in the error.
+
+        Raises
+        ------
+        CaseError
+            An unknown distribution, a negative or non-finite spread, sample
+            counts outside 2 to 4096, or a negative seed.
+        """
+        if self.distribution not in DISTRIBUTIONS:
+            raise CaseError(f"{prefix}.distribution", self.distribution,
+                            "must be 'uniform' or 'normal'", source)
+        for name in ("orientation_spread", "angle_of_attack_spread", "roll_rate_spread"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise CaseError(f"{prefix}.{name}", value, "must be finite and >= 0", source)
+        for name, low in (("samples", 2), ("validation_samples", 2)):
+            value = getattr(self, name)
+            if not (isinstance(value, int) and not isinstance(value, bool) and low <= value
+                    <= 4096):
+                raise CaseError(f"{prefix}.{name}", value,
+                                f"must be an integer from {low} to 4096", source)
+        if not (isinstance(self.seed, int) and not isinstance(self.seed, bool)
+                and self.seed >= 0):
+            raise CaseError(f"{prefix}.seed", self.seed, "must be an integer >= 0", source)
+
+
+@dataclass(frozen=True)
+class TargetingSettings:
+    """How the miss is compensated (the ``[targeting]`` section of a case).
+
+    Parameters
+    ----------
+    earth : Earth
+        Earth model, radius and surface gravity.
+    target : tuple of float, optional
+        (downrange, crossrange) of the target in the ground frame [m]; by
+        default the impact of the uncorrected entry with θ_0 = 0 (the point
+        it was aimed at).
+    variables : tuple of str
+        Entry variables that may change, from :data:`CORRECTION_VARIABLES`.
+    bounds : dict
+        Correction bounds per variable, (low, high) [rad or m/s]; by default
+        ±5 deg for the angles (kept within 0 < γ ≤ 90 deg) and ±5 % of u_0.
+    impact_altitude : float
+        Ground altitude at the target [m].
+    residual_tolerance : float
+        Largest residual miss of the independent re-simulation accepted [m].
+    robust : RobustSettings
+    integrator, reference_integrator : IntegratorSettings
+        For the NLP, and for the re-simulation that measures the results.
+    """
+
+    earth: Earth = field(default_factory=Earth)
+    target: tuple | None = None
+    variables: tuple = ("flight_path_angle", "heading")
+    bounds: dict = field(default_factory=dict)
+    impact_altitude: float = 0.0
+    residual_tolerance: float = 0.01
+    robust: RobustSettings = field(default_factory=RobustSettings)
+    integrator: IntegratorSettings = DEFAULT_INTEGRATOR
+    reference_integrator: IntegratorSettings = REFERENCE_INTEGRATOR
+
+    def validate(self, prefix: str = "targeting", source: str | None = None) -> None:
+        """Check every setting; raise :class:`~rvcomp.errors.CaseError` naming the first bad one.
+
+        Parameters
+        ----------
+        prefix : str
+            Section name the errors put before the key (``targeting.vary``).
+        source : str, optional
+            The case file named in the error.
+
+        Raises
+        ------
+        CaseError
+            No or unknown correction variables, bounds that exclude a zero
+            correction, a non-finite target, a negative impact altitude, a
+            residual tolerance ≤ 0, or bad robust settings.
+        """
+        if not self.variables:
+            raise CaseError(f"{prefix}.vary", list(self.variables),
+                            f"must name at least one of {', '.join(CORRECTION_VARIABLES)}",
+                            source)
+        for name in self.variables:
+            if name not in CORRECTION_VARIABLES:
+                raise CaseError(f"{prefix}.vary", list(self.variables),
+                                f"may hold only {', '.join(CORRECTION_VARIABLES)}", source)
+        if len(set(self.variables)) != len(self.variables):
+            raise CaseError(f"{prefix}.vary", list(self.variables), "names a variable twice",
+                            source)
+        for name, (low, high) in self.bounds.items():
+            if name not in CORRECTION_VARIABLES:
+                raise CaseError(f"{prefix}.{name}_bounds", (low, high), "unknown variable",
+                                source)
+            if not (math.isfinite(low) and math.isfinite(high) and low <= 0 <= high
+                    and low < high):
+                raise CaseError(f"{prefix}.{name}_bounds", (low, high),
+                                "must be finite [low, high] with low <= 0 <= high, low < high "
+                                "(a correction of zero must be allowed)", source)
+        if self.target is not None and not all(math.isfinite(t) for t in self.target):
+            raise CaseError(f"{prefix}.target", self.target, "must be finite", source)
+        if not (math.isfinite(self.impact_altitude) and self.impact_altitude >= 0):
+            raise CaseError(f"{prefix}.impact_altitude", self.impact_altitude,
+                            "must be an altitude >= 0", source)
+        if not (math.isfinite(self.residual_tolerance) and self.residual_tolerance > 0):
+            raise CaseError(f"{prefix}.residual_tolerance", self.residual_tolerance,
+                            "must be a positive length", source)
+        self.robust.validate(f"{prefix}.robust", source)
+
+
+#: The keys of ``[targeting]`` and of ``[targeting.robust]``.
+TARGETING_KEYS = ("earth", "earth_radius", "surface_gravity", "target_downrange",
+                   "target_crossrange", "impact_altitude", "vary", "flight_path_angle_bounds",
+                   "heading_bounds", "speed_bounds", "residual_tolerance", "robust")
+ROBUST_KEYS = ("distribution", "orientation_spread", "angle_of_attack_spread",
+                "roll_rate_spread", "samples", "validation_samples", "seed")
+
+
+def _check_table(name, mapping, allowed, source):
+    if not isinstance(mapping, dict):
+        raise CaseError(name, mapping, "must be a TOML table", source)
+    for key in mapping:
+        if key not in allowed:
+            raise CaseError(f"{name}.{key}", mapping[key],
+                            f"unknown key; allowed keys are {', '.join(sorted(allowed))}", source)
+
+
+def _parse_bounds(name, value, kind, source):
+    if not (isinstance(value, (list, tuple)) and len(value) == 2):
+        raise CaseError(name, value, "must be a pair [low, high], e.g. [\"-2 deg\", \"2 deg\"]",
+                        source)
+    return tuple(parse_quantity(v, kind, name, source) for v in value)
+
+
+def _parse_integer(name, value, source):
+    if not isinstance(value, int) or isinstance(value, bool):
+        raise CaseError(name, value, "must be an integer", source)
+    return value
+
+
+def parse_targeting_section(mapping, source: str | None = None) -> TargetingSettings:
+    """Parse the ``[targeting]`` section of a case file.
+
+    Keys (all optional)::
+
+        earth = "flat"                      # or "spherical"
+        earth_radius = "6371.0088 km"
+        surface_gravity = "9.80665 m/s**2"
+        target_downrange = "150 km"         # both or neither; default: the
+        target_crossrange = "0 km"          #   uncorrected entry's θ0 = 0 impact
+        impact_altitude = "0 m"
+        vary = ["flight_path_angle", "heading"]   # and/or "speed"
+        flight_path_angle_bounds = ["-5 deg", "5 deg"]
+        heading_bounds = ["-5 deg", "5 deg"]
+        speed_bounds = ["-100 m/s", "100 m/s"]
+        residual_tolerance = "1 cm"
+
+        [targeting.robust]
+        distribution = "uniform"            # or "normal"
+        orientation_spread = "30 deg"       # half-width (uniform) or sigma (normal)
+        angle_of_attack_spread = "0 deg"
+        roll_rate_spread = "0 rev/s"
+        samples = 16
+        validation_samples = 64
+        seed = 1
+
+    Parameters
+    ----------
+    mapping : dict
+        The section as read from TOML (quantities as strings with units).
+    source : str, optional
+        The case file, named in errors.
+
+    Returns
+    -------
+    TargetingSettings
+        In SI.
+
+    Raises
+    ------
+    CaseError
+        Naming the first bad key.
+    """
+    _check_table("targeting", mapping, TARGETING_KEYS, source)
+    earth_model = mapping.get("earth", "flat")
+    if earth_model not in ("flat", "spherical"):
+        raise CaseError("targeting.earth", earth_model, "must be 'flat' or 'spherical'", source)
+    radius = parse_quantity(mapping.get("earth_radius", f"{MEAN_EARTH_RADIUS} m"), "length",
+                            "targeting.earth_radius", source)
+    gravity = _parse_gravity(mapping, source)
+    try:
+        earth = Earth(earth_model, radius, gravity)
+    except CaseError as exc:
+        raise CaseError(exc.field, exc.value, exc.allowed, source) from None
+    target = None
+    has = [k in mapping for k in ("target_downrange", "target_crossrange")]
+    if any(has) and not all(has):
+        missing = "target_crossrange" if has[0] else "target_downrange"
+        raise CaseError(f"targeting.{missing}", "(missing)",
+                        "give both target_downrange and target_crossrange, or neither", source)
+    if all(has):
+        target = (parse_quantity(mapping["target_downrange"], "length",
+                                 "targeting.target_downrange", source),
+                  parse_quantity(mapping["target_crossrange"], "length",
+                                 "targeting.target_crossrange", source))
+    variables = mapping.get("vary", ["flight_path_angle", "heading"])
+    if not (isinstance(variables, list) and all(isinstance(v, str) for v in variables)):
+        raise CaseError("targeting.vary", variables,
+                        f"must be a list of names from {', '.join(CORRECTION_VARIABLES)}", source)
+    bounds = {}
+    for name, kind in (("flight_path_angle", "angle"), ("heading", "angle"),
+                       ("speed", "speed")):
+        key = f"{name}_bounds"
+        if key in mapping:
+            bounds[name] = _parse_bounds(f"targeting.{key}", mapping[key], kind, source)
+    impact_altitude = parse_quantity(mapping.get("impact_altitude", "0 m"), "length",
+                                     "targeting.impact_altitude", source)
+    tolerance = parse_quantity(mapping.get("residual_tolerance", "1 cm"), "length",
+                               "targeting.residual_tolerance", source)
+    robust = _parse_robust(mapping.get("robust", {}), source)
+    settings = TargetingSettings(earth=earth, target=target, variables=tuple(variables),
+                                 bounds=bounds, impact_altitude=impact_altitude,
+                                 residual_tolerance=tolerance, robust=robust)
+    settings.validate(source=source)
+    return settings
+
+
+def _parse_gravity(mapping, source) -> float:
+    value = mapping.get("surface_gravity")
+    if value is None:
+        return STANDARD_GRAVITY
+    field_name = "targeting.surface_gravity"
+    # No "acceleration" kind in rvcomp.units: a speed per time is checked by hand.
+    try:
+        quantity = Quantity(value) if isinstance(value, str) else None
+        result = float(quantity.to("m/s**2").magnitude)
+    except Exception:
+        raise CaseError(field_name, value, "expected an acceleration with units, e.g. "
+                        "'9.80665 m/s**2'", source) from None
+    if not (math.isfinite(result) and result >= 0):
+        raise CaseError(field_name, value, "must be a finite acceleration >= 0", source)
+    return result
+
+
+def _parse_robust(mapping, source) -> RobustSettings:
+    _check_table("targeting.robust", mapping, ROBUST_KEYS, source)
+    values = {}
+    if "distribution" in mapping:
+        values["distribution"] = mapping["distribution"]
+    for key, kind in (("orientation_spread", "angle"), ("angle_of_attack_spread", "angle"),
+                      ("roll_rate_spread", "angular_rate")):
+        if key in mapping:
+            values[key] = parse_quantity(mapping[key], kind, f"targeting.robust.{key}", source)
+    for key in ("samples", "validation_samples", "seed"):
+        if key in mapping:
+            values[key] = _parse_integer(f"targeting.robust.{key}", mapping[key], source)
+    robust = RobustSettings(**values)
+    robust.validate(source=source)
+    return robust
+
+
+def case_targeting_settings(case) -> TargetingSettings:
+    """The case's ``[targeting]`` section, or the defaults."""
+    return case.sections.get("targeting") or TargetingSettings()

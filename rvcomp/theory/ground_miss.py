@@ -1,0 +1,99 @@
+"""The closed-form ground miss of a misaligned entry: Eq. 27 with the h_1 of Eq. 30.
+
+The paper's crossrange (Eq. 27) is the horizontal deflection Δv h_1/(u sin γ);
+a deflection in the vertical plane moves the impact downrange 1/sin γ times
+more (``docs/frames.md``). :func:`closed_form_miss` turns the paper's V̄ of
+Eq. 23 by the misalignment plane and maps it onto the ground in the frame of
+the 3-D trajectory, for comparison with its exact miss.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import CaseError
+from . import case_deflection_altitude, case_dispersion_velocity_eq23, cross_range
+
+__all__ = ["ClosedFormMiss", "closed_form_miss"]
+
+
+@dataclass(frozen=True)
+class ClosedFormMiss:
+    """The paper's prediction of the ground miss (Eq. 27 with h_1 of Eq. 30), SI.
+
+    Attributes
+    ----------
+    downrange, crossrange : float
+        Ground miss [m]: the in-plane (vertical) part of the deflection
+        stretched by 1/sin γ onto the ground, the horizontal part as Eq. 27.
+    magnitude : float
+        |V̄| h_1 / (u sin γ) [m], Eq. 27 (the miss of a horizontal deflection).
+    dispersion_velocity : float
+        V̄− of Eq. 23 [m/s].
+    deflection_altitude : float
+        h_1 of Eq. 30 [m].
+    deflection_direction : float
+        Direction of the deflection in the cross plane, from the up direction
+        e_2 toward the right e_3 [rad]: ψ_0 − 90 deg for p > 0.
+    """
+
+    downrange: float
+    crossrange: float
+    magnitude: float
+    dispersion_velocity: float
+    deflection_altitude: float
+    deflection_direction: float
+
+    @property
+    def vector(self) -> np.ndarray:
+        """(downrange, crossrange) ground miss [m]."""
+        return np.array([self.downrange, self.crossrange])
+
+
+def closed_form_miss(case, orientation: float | None = None) -> ClosedFormMiss:
+    """The closed-form ground miss of a case's misalignment (negative precession).
+
+    The net transverse velocity is Eq. 23, V̄− = −I_x p θ_0 / (m x_st),
+    turned by the misalignment plane: V = V̄− e^{iψ_0}, and physically
+    ΔV_phys = i V (the −i of Eq. 1), i.e. the deflection leads the plane of
+    θ_0 by 90 deg in the sense of the negative precession. It acts at h_1
+    (Eq. 30, the end of the first quarter cycle); from there to the ground the
+    path is a straight line of length h_1 / sin γ, so a horizontal velocity
+    change Δv gives the crossrange Δv h_1/(u sin γ) of Eq. 27, and a change
+    Δv in the vertical plane (normal to the velocity) turns γ by Δv/u and
+    moves the impact downrange by Δv h_1/(u sin²γ): 1/sin γ times more.
+
+    Parameters
+    ----------
+    case : Case
+        Entry motion ``"zero-coning"`` (the paper's negative precession).
+    orientation : float, optional
+        ψ_0 [rad] instead of the case's misalignment orientation.
+
+    Raises
+    ------
+    CaseError
+        For another entry motion, which the closed form does not cover.
+    """
+    e = case.entry
+    if e.motion != "zero-coning":
+        raise CaseError("entry.motion", e.motion,
+                        "the closed form (Eqs. 23, 27, 30) is for 'zero-coning' entries "
+                        "(negative precession)")
+    psi0 = e.misalignment_orientation if orientation is None else orientation
+    velocity = case_dispersion_velocity_eq23(case)
+    h1 = case_deflection_altitude(case) if e.roll_rate != 0 else e.altitude
+    gamma, u = e.flight_path_angle, e.speed
+    # ΔV_phys = i V (the −i of Eq. 1), turned into the misalignment plane.
+    physical = 1j * velocity * complex(math.cos(psi0), math.sin(psi0))
+    horizontal = complex(cross_range(physical, h1, u, gamma))
+    return ClosedFormMiss(
+        downrange=float(horizontal.real / math.sin(gamma)),
+        crossrange=float(horizontal.imag),
+        magnitude=float(abs(horizontal)),
+        dispersion_velocity=float(velocity),
+        deflection_altitude=float(h1),
+        deflection_direction=float(math.atan2(physical.imag, physical.real)))
