@@ -18,7 +18,6 @@ the closed-form theory see one atmosphere.
 
 from __future__ import annotations
 
-import functools
 import importlib.resources
 import math
 from dataclasses import dataclass
@@ -26,11 +25,18 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from ..caching import built_once
 from ..errors import CaseError
 
 
 class Atmosphere:
-    """Base class: density ρ(h) [kg/m³] over ``[bottom_altitude, top_altitude]`` [m]."""
+    """Base class: density ρ(h) [kg/m³] over ``[bottom_altitude, top_altitude]`` [m].
+
+    An atmosphere is a small frozen value: the CasADi Functions and grids that
+    evaluate and invert it are cached at module level, keyed by its structure
+    (:meth:`_functions`), so that a case that has been used still pickles to a
+    few kilobytes for worker processes and Dask tasks.
+    """
 
     bottom_altitude: float = 0.0
     top_altitude: float = math.inf
@@ -39,20 +45,23 @@ class Atmosphere:
         """Density [kg/m³] as a CasADi expression of ``altitude`` [m]."""
         raise NotImplementedError
 
+    def _functions(self) -> "_DensityFunctions":
+        """The cached numeric Functions of the density shape (see :meth:`_scale`)."""
+        return _density_functions(self._shape())
+
+    def _shape(self) -> "Atmosphere":
+        """The atmosphere whose density, times :meth:`_scale`, is this one's."""
+        return self
+
+    def _scale(self) -> float:
+        """A constant factor on the density of :meth:`_shape` [-]."""
+        return 1.0
+
     def density(self, altitude):
         """Density [kg/m³] at ``altitude`` [m] (scalar or array)."""
         altitude = np.asarray(altitude, dtype=float)
-        values = np.asarray(self._density_function()(altitude.reshape(1, -1))).reshape(
-            altitude.shape)
-        return values
-
-    @functools.cached_property
-    def _numeric(self):
-        h = ca.SX.sym("h")
-        return ca.Function("density", [h], [self.casadi_density(h)])
-
-    def _density_function(self):
-        return self._numeric
+        values = np.asarray(self._functions().density(altitude.reshape(1, -1)))
+        return self._scale() * values.reshape(altitude.shape)
 
     def altitude_at_density(self, density):
         """The altitude [m] where the density equals ``density`` [kg/m³] (inverse of ρ(h)).
@@ -71,32 +80,18 @@ class Atmosphere:
         ndarray
             Altitudes [m].
         """
-        target = np.log(np.asarray(density, dtype=float))
-        grid, log_rho = self._inverse_grid
+        functions = self._functions()
+        # A constant factor on the density is a constant shift of ln ρ: invert the shape.
+        target = np.log(np.asarray(density, dtype=float) / self._scale())
+        grid, log_rho = functions.inverse_grid
         # np.interp needs increasing abscissae; ln ρ decreases with altitude.
         h = np.interp(target, log_rho[::-1], grid[::-1])
         for _ in range(4):
-            value, slope = self._log_density_and_slope(h)
+            value, slope = functions.log_density_and_slope(np.reshape(h, (1, -1)))
+            value = np.asarray(value).reshape(np.shape(h))
+            slope = np.asarray(slope).reshape(np.shape(h))
             h = np.clip(h - (value - target) / slope, grid[0], grid[-1])
         return h
-
-    @functools.cached_property
-    def _inverse_grid(self):
-        top = min(self.top_altitude, 200e3)
-        grid = np.linspace(self.bottom_altitude, top, 801)
-        return grid, np.log(self.density(grid))
-
-    @functools.cached_property
-    def _log_density_slope_function(self):
-        h = ca.MX.sym("h")
-        log_rho = ca.log(self.casadi_density(h))
-        return ca.Function("log_density_slope", [h], [log_rho, ca.jacobian(log_rho, h)])
-
-    def _log_density_and_slope(self, altitude):
-        altitude = np.asarray(altitude, dtype=float)
-        value, slope = self._log_density_slope_function(altitude.reshape(1, -1))
-        return (np.asarray(value).reshape(altitude.shape),
-                np.asarray(slope).reshape(altitude.shape))
 
     def covers(self, altitude: float) -> bool:
         """Whether ``altitude`` [m] is inside the model's range."""
@@ -130,7 +125,30 @@ class Atmosphere:
         return -1.0 / slope
 
 
-@functools.lru_cache(maxsize=1)
+@dataclass(frozen=True)
+class _DensityFunctions:
+    """Numeric evaluation of one atmosphere: ρ(h), (ln ρ, d ln ρ/dh), the inverse grid."""
+
+    density: ca.Function
+    log_density_and_slope: ca.Function
+    inverse_grid: tuple
+
+
+@built_once(maxsize=64)
+def _density_functions(atmosphere: "Atmosphere") -> _DensityFunctions:
+    # Keyed by the atmosphere's value (frozen dataclasses hash by their fields).
+    h = ca.MX.sym("h")
+    rho = atmosphere.casadi_density(h)
+    density = ca.Function("density", [h], [rho])
+    log_rho = ca.log(rho)
+    log_slope = ca.Function("log_density_slope", [h], [log_rho, ca.jacobian(log_rho, h)])
+    top = min(atmosphere.top_altitude, 200e3)
+    grid = np.linspace(atmosphere.bottom_altitude, top, 801)
+    log_grid = np.log(np.asarray(density(grid.reshape(1, -1))).ravel())
+    return _DensityFunctions(density, log_slope, (grid, log_grid))
+
+
+@built_once(maxsize=1)
 def us76_table() -> tuple[np.ndarray, np.ndarray]:
     """The shipped US 1976 table: altitude [m] and density [kg/m³]."""
     path = importlib.resources.files("rvcomp") / "data" / "us76_density.csv"
@@ -139,7 +157,7 @@ def us76_table() -> tuple[np.ndarray, np.ndarray]:
     return data[:, 0].copy(), data[:, 1].copy()
 
 
-@functools.lru_cache(maxsize=1)
+@built_once(maxsize=1)
 def _us76_log_density_spline() -> ca.Function:
     altitude, density = us76_table()
     return ca.interpolant("us76_log_density", "bspline", [altitude.tolist()],
@@ -176,18 +194,16 @@ class US76Atmosphere(Atmosphere):
         """
         return self.density_scale * ca.exp(_us76_log_density_spline()(altitude))
 
-    def _density_function(self):
-        return _us76_numeric(self.density_scale)
+    def _shape(self) -> "US76Atmosphere":
+        # One cache entry serves every density scale (Monte Carlo studies vary it).
+        return _STANDARD_US76
 
-    def __hash__(self):
-        return hash(("us76", self.density_scale))
+    def _scale(self) -> float:
+        return self.density_scale
 
 
-@functools.lru_cache(maxsize=16)
-def _us76_numeric(scale: float) -> ca.Function:
-    h = ca.MX.sym("h")
-    return ca.Function("us76_density", [h],
-                       [scale * ca.exp(_us76_log_density_spline()(h))])
+
+_STANDARD_US76 = US76Atmosphere()
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,12 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from ..case.atmosphere import STANDARD_GRAVITY, Atmosphere, ExponentialAtmosphere, US76Atmosphere
+from ..case.atmosphere import (
+    STANDARD_GRAVITY,
+    Atmosphere,
+    ExponentialAtmosphere,
+    US76Atmosphere,
+)
 
 __all__ = ["PARAMETERS", "atmosphere_kind", "atmosphere_parameters", "symbolic_density",
            "case_parameters"]

@@ -32,13 +32,18 @@ cached). Time is a state.
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
 
-from .aerodynamics import damping_rate, dynamic_pressure, lift_coefficient_per_sin, pitch_frequency_squared
+from ..caching import built_once
+from .aerodynamics import (
+    damping_rate,
+    dynamic_pressure,
+    lift_coefficient_per_sin,
+    pitch_frequency_squared,
+)
 from .angular_motion import axis_acceleration, euler_angle_accelerations
 from .parameters import PARAMETERS, symbolic_density
 
@@ -176,7 +181,7 @@ def straight_path_sigma_derivatives(time_rhs, x_scaled, p, sigma, scale, entry_a
     return time_rhs(x_phys, p, altitude) * altitude_drop / descent_rate / scale
 
 
-@functools.lru_cache(maxsize=None)
+@built_once(maxsize=None)
 def straight_path_model(formulation: str = "complex", atmosphere: str = "us76") -> StraightPathModel:
     """The CasADi straight-path model of a given structure, built once and cached.
 
@@ -209,7 +214,7 @@ def straight_path_model(formulation: str = "complex", atmosphere: str = "us76") 
     return StraightPathModel(formulation, atmosphere, rhs, time_rhs)
 
 
-@functools.lru_cache(maxsize=32)
+@built_once(maxsize=32)
 def straight_path_integrator(formulation: str, atmosphere: str, output_points: int, rtol: float,
                              atol: float, max_steps: int) -> ca.Function:
     """A CVODES integrator over σ ∈ [0, 1] with ``output_points`` uniform outputs, cached.

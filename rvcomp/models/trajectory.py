@@ -84,7 +84,6 @@ in parallel, and :func:`impact_points` wraps that for an (N, n_p) array.
 
 from __future__ import annotations
 
-import functools
 import math
 import warnings
 from dataclasses import dataclass
@@ -92,10 +91,23 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from ..caching import built_once
 from ..errors import CaseError, SolverError
 from . import aerodynamics, angular_motion, parameters
-from .earth import EARTH_MODELS, Earth, entry_frame, entry_position, ground_point, local_up_and_gravity
-from .integration import DEFAULT_INTEGRATOR, JIT_OPTIONS, IntegratorSettings, cvodes_options
+from .earth import (
+    EARTH_MODELS,
+    Earth,
+    entry_frame,
+    entry_position,
+    ground_point,
+    local_up_and_gravity,
+)
+from .integration import (
+    DEFAULT_INTEGRATOR,
+    JIT_OPTIONS,
+    IntegratorSettings,
+    cvodes_options,
+)
 
 __all__ = ["TRAJECTORY_PARAMETERS", "PARAMETER_UNITS", "STATES", "STATE_SCALE", "state_slice",
            "MINIMUM_DESCENT_RATE", "SENSITIVITY_PARAMETERS", "parameter_index",
@@ -301,7 +313,7 @@ class TrajectoryModel:
     descent_rate: ca.Function
 
 
-@functools.lru_cache(maxsize=None)
+@built_once(maxsize=None)
 def trajectory_model(earth: str = "flat", atmosphere: str = "us76") -> TrajectoryModel:
     """The 3-D entry-to-impact model of a structure, built once and cached.
 
@@ -346,7 +358,7 @@ def trajectory_model(earth: str = "flat", atmosphere: str = "us76") -> Trajector
     return TrajectoryModel(earth, atmosphere, rhs, time_rhs, entry_state, ground, descent_rate)
 
 
-@functools.lru_cache(maxsize=64)
+@built_once(maxsize=64)
 def trajectory_integrator(earth: str, atmosphere: str, settings: IntegratorSettings,
                           output_points: int = 2) -> ca.Function:
     """A CVODES integrator over σ ∈ [0, 1] with ``output_points`` uniform outputs, cached.
@@ -398,7 +410,7 @@ IMPACT_OUTPUTS = ("impact", "time_of_flight", "impact_speed", "impact_descent_ra
                   "ascent", "final_state")
 
 
-@functools.lru_cache(maxsize=64)
+@built_once(maxsize=64)
 def impact_function(earth: str = "flat", atmosphere: str = "us76",
                     settings: IntegratorSettings = DEFAULT_INTEGRATOR) -> ca.Function:
     """The impact point of a parameter vector, as a cached CasADi Function.
@@ -447,7 +459,7 @@ def nominal_parameters(p):
     return ca.vertcat(p[:k], 0, p[k + 1:])
 
 
-@functools.lru_cache(maxsize=64)
+@built_once(maxsize=64)
 def miss_function(earth: str = "flat", atmosphere: str = "us76",
                   settings: IntegratorSettings = DEFAULT_INTEGRATOR) -> ca.Function:
     """``p -> (miss, impact, nominal_impact, ascent)``: the misaligned impact minus the
@@ -484,7 +496,7 @@ def miss_function(earth: str = "flat", atmosphere: str = "us76",
                        {"ad_weight": 0, "ad_weight_sp": 0})
 
 
-@functools.lru_cache(maxsize=64)
+@built_once(maxsize=64)
 def miss_jacobian_function(earth: str, atmosphere: str, settings: IntegratorSettings,
                            wrt: tuple) -> ca.Function:
     """``p -> (miss, d miss / d p[wrt])``, the Jacobian by forward sensitivities, cached.
@@ -518,7 +530,7 @@ def miss_jacobian_function(earth: str, atmosphere: str, settings: IntegratorSett
                        ["miss", "jacobian"])
 
 
-@functools.lru_cache(maxsize=32)
+@built_once(maxsize=32)
 def mapped_impact_function(earth: str, atmosphere: str, settings: IntegratorSettings, count: int,
                            workers: int = 2) -> ca.Function:
     """``impact_function(...).map(count, "thread", workers)``, cached.
@@ -542,7 +554,7 @@ def mapped_impact_function(earth: str, atmosphere: str, settings: IntegratorSett
     return impact_function(earth, atmosphere, settings).map(count, "thread", workers)
 
 
-@functools.lru_cache(maxsize=32)
+@built_once(maxsize=32)
 def mapped_miss_function(earth: str, atmosphere: str, settings: IntegratorSettings, count: int,
                          workers: int = 2) -> ca.Function:
     """``miss_function(...).map(count, "thread", workers)``, cached.

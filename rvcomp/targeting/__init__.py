@@ -34,15 +34,34 @@ compensation and with the deterministic compensation.
 :func:`orientation_sweep` turns the misalignment plane through 360 deg.
 """
 
-from ..case.targeting import (CORRECTION_VARIABLES, DEFAULT_ANGLE_BOUND, DEFAULT_SPEED_FRACTION,
-                              RobustSettings, TargetingSettings, case_targeting_settings,
-                              parse_targeting_section)
-from .compensation import (CORRECTION_UNIT, SUCCESS_STATUSES, CompensationResult, SolverReport,
-                           compensate, compensation_solver, corrected_parameters,
-                           correction_bounds)
+from ..case.targeting import (
+                              CORRECTION_VARIABLES,
+                              DEFAULT_ANGLE_BOUND,
+                              DEFAULT_SPEED_FRACTION,
+                              RobustSettings,
+                              TargetingSettings,
+                              case_targeting_settings,
+                              parse_targeting_section,
+)
+from .compensation import (
+                              CORRECTION_UNIT,
+                              SUCCESS_STATUSES,
+                              CompensationResult,
+                              SolverReport,
+                              compensate,
+                              compensation_solver,
+                              corrected_parameters,
+                              correction_bounds,
+)
 from .orientation import OrientationSweep, orientation_sweep
-from .robust import (ROBUST_REGULARISATION, RobustCompensationResult, StrategyStatistics,
-                     robust_compensate, robust_compensation_solver, sample_scenarios)
+from .robust import (
+                              ROBUST_REGULARISATION,
+                              RobustCompensationResult,
+                              StrategyStatistics,
+                              robust_compensate,
+                              robust_compensation_solver,
+                              sample_scenarios,
+)
 
 __all__ = ["CORRECTION_VARIABLES", "DEFAULT_ANGLE_BOUND", "DEFAULT_SPEED_FRACTION",
            "RobustSettings", "TargetingSettings", "case_targeting_settings",

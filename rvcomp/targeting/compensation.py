@@ -5,7 +5,6 @@ See :mod:`rvcomp.targeting` for the formulation.
 
 from __future__ import annotations
 
-import functools
 import math
 import time
 from dataclasses import dataclass, field
@@ -13,13 +12,24 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from ..case.targeting import (DEFAULT_ANGLE_BOUND, DEFAULT_SPEED_FRACTION,
-                              TargetingSettings, case_targeting_settings)
+from ..caching import built_once
+from ..case.targeting import (
+    DEFAULT_ANGLE_BOUND,
+    DEFAULT_SPEED_FRACTION,
+    TargetingSettings,
+    case_targeting_settings,
+)
 from ..errors import CaseError, SolverError
 from ..models import parameters
 from ..models.integration import IntegratorSettings, call_cvodes
-from ..models.trajectory import (TRAJECTORY_PARAMETERS, check_descent,
-                                 impact_function, nominal_parameters, parameter_index, trajectory_parameters)
+from ..models.trajectory import (
+    TRAJECTORY_PARAMETERS,
+    check_descent,
+    impact_function,
+    nominal_parameters,
+    parameter_index,
+    trajectory_parameters,
+)
 from ..simulation.trajectory import miss
 from ..theory.ground_miss import closed_form_miss
 
@@ -119,7 +129,7 @@ def ipopt_options(warm_start: bool, tol: float) -> dict:
     return options
 
 
-@functools.lru_cache(maxsize=32)
+@built_once(maxsize=32)
 def compensation_solver(earth: str, atmosphere: str, settings: IntegratorSettings,
                         variables: tuple, warm_start: bool = False) -> ca.Function:
     """The deterministic compensation NLP of a structure, built once and cached.

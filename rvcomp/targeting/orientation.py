@@ -7,13 +7,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..case.targeting import (TargetingSettings, case_targeting_settings)
+from ..case.targeting import TargetingSettings, case_targeting_settings
 from ..errors import CaseError
 from ..models import parameters
 from ..models.integration import call_cvodes
-from ..models.trajectory import (mapped_miss_function,
-                                 parameter_index, refuse_ascent,
-                                 trajectory_parameters)
+from ..models.trajectory import (
+    mapped_miss_function,
+    parameter_index,
+    refuse_ascent,
+    trajectory_parameters,
+)
 from ..theory.ground_miss import closed_form_miss
 
 __all__ = ["OrientationSweep", "orientation_sweep"]

@@ -5,7 +5,6 @@ See :mod:`rvcomp.targeting` for the formulation.
 
 from __future__ import annotations
 
-import functools
 import math
 import statistics
 from dataclasses import dataclass, replace
@@ -13,15 +12,31 @@ from dataclasses import dataclass, replace
 import casadi as ca
 import numpy as np
 
-from ..case.targeting import (RobustSettings, TargetingSettings, case_targeting_settings)
+from ..caching import built_once
+from ..case.targeting import RobustSettings, TargetingSettings, case_targeting_settings
 from ..models import parameters
 from ..models.earth import Earth
 from ..models.integration import IntegratorSettings, call_cvodes
-from ..models.trajectory import (TRAJECTORY_PARAMETERS, check_descent,
-                                 mapped_impact_function, parameter_index, trajectory_parameters)
-from .compensation import (CompensationResult, SolverReport, compensate, corrected_parameters,
-                           correction_bounds, correction_matrix, correction_weights,
-                           ipopt_options, physical_correction, run_ipopt, vector_dict)
+from ..models.trajectory import (
+    TRAJECTORY_PARAMETERS,
+    check_descent,
+    mapped_impact_function,
+    parameter_index,
+    trajectory_parameters,
+)
+from .compensation import (
+    CompensationResult,
+    SolverReport,
+    compensate,
+    corrected_parameters,
+    correction_bounds,
+    correction_matrix,
+    correction_weights,
+    ipopt_options,
+    physical_correction,
+    run_ipopt,
+    vector_dict,
+)
 
 __all__ = ["ROBUST_REGULARISATION", "robust_compensation_solver", "sample_scenarios",
            "StrategyStatistics", "RobustCompensationResult", "robust_compensate"]
@@ -31,7 +46,7 @@ __all__ = ["ROBUST_REGULARISATION", "robust_compensation_solver", "sample_scenar
 ROBUST_REGULARISATION = 1e-4
 
 
-@functools.lru_cache(maxsize=16)
+@built_once(maxsize=16)
 def robust_compensation_solver(earth: str, atmosphere: str, settings: IntegratorSettings,
                                variables: tuple, samples: int, workers: int = 2) -> ca.Function:
     """The robust compensation NLP: mean squared miss over ``samples`` scenarios, cached.
