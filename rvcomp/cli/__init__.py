@@ -46,10 +46,32 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):
 
 
 def main(argv=None) -> int:
-    """Entry point of the ``rvcomp`` console script; returns the exit status."""
+    """Entry point of the ``rvcomp`` console script; returns the exit status.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments; by default the process's.
+
+    Returns
+    -------
+    int
+        0 on success, 2 for a user's mistake, 1 for a solver failure, 130
+        when interrupted.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
+    # Warnings print as one line each while the command runs; the caller's hook (a test
+    # runner's, a notebook's) is restored afterwards.
+    previous = warnings.showwarning
     warnings.showwarning = _show_warning
+    try:
+        return _run(args)
+    finally:
+        warnings.showwarning = previous
+
+
+def _run(args) -> int:
     try:
         status = args.func(args)
     except CaseError as exc:

@@ -6,8 +6,14 @@ import math
 
 from ..errors import CaseError
 from ..io import save_figure
-from ..targeting import case_targeting_settings, compensate, orientation_sweep, robust_compensate
 from ..simulation.trajectory import miss_sensitivities
+from ..targeting import (
+    case_targeting_settings,
+    compensate,
+    orientation_sweep,
+    robust_compensate,
+)
+from ..units import FOOT, KILOFOOT
 from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json
 
 EXAMPLES = """\
@@ -95,12 +101,11 @@ def _length_unit(case) -> str:
 
 
 #: Metres per foot.
-_FOOT = 0.3048
 
 
 def _length_scale(unit: str) -> float:
     """Metres in one ``unit`` (``"ft"`` or ``"m"``)."""
-    return _FOOT if unit == "ft" else 1.0
+    return FOOT if unit == "ft" else 1.0
 
 
 def _m(value: float, unit: str = "m") -> str:
@@ -128,7 +133,7 @@ _SENSITIVITY_DENOMINATORS = {
     "m": {"rad": ("deg", math.pi / 180), "rad/s": ("rev/s", 2 * math.pi), "m": ("cm", 0.01),
           "m/s": ("m/s", 1.0)},
     "ft": {"rad": ("deg", math.pi / 180), "rad/s": ("rev/s", 2 * math.pi), "m": ("in", 0.0254),
-           "m/s": ("ft/s", _FOOT)},
+           "m/s": ("ft/s", FOOT)},
 }
 
 
@@ -162,7 +167,7 @@ def summary_text(result, robust=None, plot: str | None = None, sensitivities=Non
     s, cf = result.settings, result.closed_form
     unit = _length_unit(result.case)
     scale = _length_scale(unit)
-    altitude = (f"{cf.deflection_altitude / 304.8:.4g} kft" if unit == "ft"
+    altitude = (f"{cf.deflection_altitude / KILOFOOT:.4g} kft" if unit == "ft"
                 else f"{cf.deflection_altitude / 1e3:.4g} km") if cf is not None else ""
     lines = [
         f"rvcomp compensate: {result.case.name} ({s.earth.model} Earth; may change "
