@@ -1,10 +1,9 @@
 import numpy as np
 import pytest
+import ussa1976
 
 from rvcomp.case.atmosphere import ExponentialAtmosphere, US76Atmosphere, us76_table
 from rvcomp.errors import CaseError
-
-ussa1976 = pytest.importorskip("ussa1976")
 
 
 def test_shipped_table_matches_ussa1976_at_its_nodes():

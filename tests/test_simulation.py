@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import rvcomp
-from rvcomp.models import aerodynamics, parameters, straight_path
 from rvcomp.errors import CaseError
+from rvcomp.models import aerodynamics, parameters, straight_path
 
 from .conftest import FT
 
@@ -26,9 +26,17 @@ def test_paper_case_closed_form_and_k(paper_result):
 
 
 def test_net_dispersion_velocity_is_the_mean_over_complete_cycles(paper_result):
-    d = paper_result.dispersion_velocity
-    assert d == pytest.approx(paper_result.mean_over_cycles(), abs=1e-12)
-    assert d.real / FT == pytest.approx(-2.60, abs=0.08)
+    # Independently: V resampled uniformly in the turned angle |ψ − ψ(0)| (monotone here) and
+    # averaged over all complete cycles, (1/Σ|Δψ|) ∫ V |dψ|, without the per-cycle split.
+    r = paper_result
+    turned = np.abs(r.psi - r.psi[0])
+    assert np.all(np.diff(turned) >= 0)
+    grid = np.linspace(0.0, 2 * np.pi * len(r.cycles), 200_001)
+    mean = complex(np.trapezoid(np.interp(grid, turned, r.v), grid),
+                   np.trapezoid(np.interp(grid, turned, r.w), grid)) / grid[-1]
+    # Measured: 9.5e-6 m/s apart (1.2e-5 of |V̄|, the linear resampling); margin 5x.
+    assert abs(r.dispersion_velocity - mean) < 5e-5
+    assert r.dispersion_velocity.real / FT == pytest.approx(-2.60, abs=0.08)
 
 
 def test_cycle_means_are_the_lift_angle_average(paper_result):
@@ -116,7 +124,8 @@ def test_motion_through_zero_angle_of_attack(paper_case):
 
 
 def test_second_integrator_scipy_dop853_agrees(paper_case, paper_result):
-    solve_ivp = pytest.importorskip("scipy.integrate").solve_ivp
+    from scipy.integrate import solve_ivp
+
     model = straight_path.straight_path_model("complex", "us76")
     p = parameters.case_parameters(paper_case)
     gamma = paper_case.entry.flight_path_angle
@@ -178,7 +187,6 @@ def test_doubtful_but_valid_input_warns(paper_case, change, fragment):
 
 def test_roll_resonance_at_the_deflection_altitude_warns(paper_case):
     from rvcomp import theory
-    from rvcomp.models import aerodynamics, parameters, straight_path
     band = theory.case_deflection_band(paper_case)
     v, e = paper_case.vehicle, paper_case.entry
     rho = float(paper_case.atmosphere.density(band["deflection_altitude_m"]))

@@ -116,7 +116,8 @@ def test_paper_case_compensation(paper_case, paper_compensation):
     # To first order the aim point moves opposite to the miss.
     np.testing.assert_allclose(r.aim_offset, -r.miss.vector, rtol=0.02, atol=0.05)
     assert 15.0 < r.miss.magnitude < 20.0
-    assert r.closed_form.crossrange == pytest.approx(r.miss.crossrange, rel=0.25)
+    # Eq. 27 with the h_1 of Eq. 30 against the exact miss: measured 6.0 % apart; allowed 8 %.
+    assert r.closed_form.crossrange == pytest.approx(r.miss.crossrange, rel=0.08)
     d = r.to_dict()
     assert set(d["entry_correction"]) == {"flight_path_angle_rad", "heading_rad"}
     assert d["solver"]["status"] == "Solve_Succeeded" and d["residual_miss_m"] == r.residual_miss
@@ -226,10 +227,12 @@ def test_scenarios_are_stratified_and_reproducible(paper_case):
 
 def test_orientation_sweep_leads_by_90_deg_like_the_closed_form(paper_case):
     sweep = targeting.orientation_sweep(paper_case, points=12)
-    assert math.degrees(sweep.deflection_lead()) == pytest.approx(-90.0, abs=15.0)
+    # Measured 84.1 deg against the closed form's 90; allowed 7 deg.
+    assert math.degrees(sweep.deflection_lead()) == pytest.approx(-90.0, abs=7.0)
     assert sweep.plane_independent_part[0] < 0  # the extra drag shortens the range
-    # The part that turns with the plane has the closed form's size within 25 % crossrange.
+    # The part that turns with the plane has the closed form's size: measured 5.2 % smaller
+    # in crossrange; allowed 7 %.
     turning = sweep.miss - sweep.plane_independent_part
     assert np.max(np.abs(turning[:, 1])) == pytest.approx(np.max(np.abs(sweep.closed_form[:, 1])),
-                                                          rel=0.25)
+                                                          rel=0.07)
     np.testing.assert_allclose(sweep.miss[0], miss(paper_case).vector, atol=1e-6)

@@ -133,11 +133,14 @@ def test_paper_case_deflection_leads_the_plane_by_90_deg(paper_case, earth):
     # 1/sin γ stretch of its in-plane component on the ground.
     deflection = (m0 - m180) / 2
     direction = math.degrees(math.atan2(deflection[1], deflection[0] * math.sin(gamma)))
-    assert direction == pytest.approx(-90.0, abs=15.0)  # ψ_0 = 0: leads by 90 deg, ψ decreasing
+    # ψ_0 = 0: the closed form's deflection leads by 90 deg, ψ decreasing. Measured: 84.5 deg
+    # (flat), 84.4 deg (spherical), 5.6 deg from it; allowed 7 deg.
+    assert direction == pytest.approx(-90.0, abs=7.0)
     # For p < 0 the precession reverses and so does the lead.
     mirrored = miss(paper_case.with_entry(roll_rate=-paper_case.entry.roll_rate),
                                Earth(earth)).vector
-    assert mirrored[1] == pytest.approx(-m0[1], rel=0.05)
+    # The equations are mirror-symmetric: measured equal to the last bit.
+    assert mirrored[1] == pytest.approx(-m0[1], rel=1e-9)
 
 
 def test_paper_case_crossrange_is_eq27(paper_case, paper_sweep_quarters):
@@ -149,8 +152,9 @@ def test_paper_case_crossrange_is_eq27(paper_case, paper_sweep_quarters):
     eq27 = (v.roll_inertia * e.roll_rate * e.angle_of_attack * h1
             / (v.mass * v.static_margin * e.speed * math.sin(e.flight_path_angle)))
     assert 70e3 < h1 < 77e3  # the paper's 220-300 kft band, Table 1 at K = 1.68
-    assert abs(deflection[1]) == pytest.approx(eq27, rel=0.25)
-    assert abs(m0[1]) == pytest.approx(eq27, rel=0.25)
+    # Measured: 3.1 % (the turning part) and 3.5 % (ψ_0 = 0 alone) below Eq. 27; allowed 4.5 %.
+    assert abs(deflection[1]) == pytest.approx(eq27, rel=0.045)
+    assert abs(m0[1]) == pytest.approx(eq27, rel=0.045)
     assert m0[1] < 0
 
 
@@ -252,7 +256,7 @@ def test_impact_agrees_with_scipy_dop853_on_an_independent_numpy_model(paper_cas
     import pathlib
     import sys
 
-    solve_ivp = pytest.importorskip("scipy.integrate").solve_ivp
+    from scipy.integrate import solve_ivp
     sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "benchmarks"))
     from trajectory_numpy import make_problem
 
