@@ -1,8 +1,26 @@
-"""Shared fixtures: the paper's case and its simulation, computed once per session."""
+"""Shared fixtures (the paper's case and its simulation, once per session) and test profiles.
+
+Hypothesis profiles: ``ci`` (the default) draws the same examples on every run, so a CI
+failure reproduces; ``thorough`` (``HYPOTHESIS_PROFILE=thorough pytest``) draws ten times as
+many, new ones each run, for local hunting.
+"""
+
+import os
 
 import pytest
+from hypothesis import settings
 
 import rvcomp
+
+settings.register_profile("ci", derandomize=True, deadline=None, print_blob=True)
+settings.register_profile("thorough", derandomize=False, deadline=None, print_blob=True)
+PROFILE = os.environ.get("HYPOTHESIS_PROFILE", "ci")
+settings.load_profile(PROFILE)
+
+
+def examples(count: int) -> int:
+    """The number of hypothesis examples for a test that draws ``count`` under ``ci``."""
+    return count * (10 if PROFILE == "thorough" else 1)
 
 FT = 0.3048
 KFT = 304.8

@@ -49,6 +49,7 @@ def test_every_example_is_tested():
     assert {p.name for p in EXAMPLES.glob("*.py")} == TESTED
 
 
+@pytest.mark.slow
 def test_verify_appendix_a(tmp_path):
     out = run_example("verify_appendix_a.py", "--fast", "--plot", "a.png", cwd=tmp_path)
     assert "Appendix A verified" in out
@@ -83,6 +84,7 @@ def test_verify_appendix_a(tmp_path):
     assert rows[1.68][6] == pytest.approx(-1.964, abs=2e-3)
 
 
+@pytest.mark.slow
 def test_targeting_table(tmp_path):
     out = run_example("targeting_table.py", "--fast", "--out", "table.csv", cwd=tmp_path)
     rows = [numbers(line) for line in out.splitlines()
@@ -127,6 +129,7 @@ def test_targeting_table(tmp_path):
                                                        rel=0.2)
 
 
+@pytest.mark.slow
 def test_roll_rate_design(tmp_path):
     out = run_example("roll_rate_design.py", "--fast", "--plot", "design.png", cwd=tmp_path)
     assert (tmp_path / "design.png").stat().st_size > 10_000
@@ -157,6 +160,7 @@ def test_roll_rate_design(tmp_path):
     assert min(v[5] for v in sweep.values()) >= rss_sweep - 1e-3
 
 
+@pytest.mark.slow
 def test_monte_carlo_compensation(tmp_path):
     out = run_example("monte_carlo_compensation.py", "--fast", "--dask", "--plot", "mc.png",
                       cwd=tmp_path)
@@ -210,6 +214,7 @@ def test_getting_started_shows_the_current_output(tmp_path, command, skip):
         f"{' '.join(command)}': paste the new one")
 
 
+@pytest.mark.slow
 def test_verification_report_shows_the_current_output(tmp_path):
     """docs/verification.md quotes rvcomp paper's table and rvcomp verify's output as they are."""
     run = [sys.executable, "-m", "rvcomp.cli"]

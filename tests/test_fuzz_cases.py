@@ -11,9 +11,9 @@ through the CLI and must end with status 0, 1 (a solver error) or 2.
 
 import contextlib
 import io
-import tomllib
 
 import tomli_w
+import tomllib
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -21,7 +21,7 @@ from rvcomp.case import case_from_dict, loads_case, paper_case_path
 from rvcomp.cli import main
 from rvcomp.errors import CaseError
 
-from .conftest import record_bad_input
+from .conftest import examples, record_bad_input
 
 PAPER_TEXT = paper_case_path().read_text()
 PAPER = tomllib.loads(PAPER_TEXT)
@@ -40,7 +40,7 @@ junk_values = st.one_of(
     st.floats(min_value=-1e6, max_value=1e6).map(lambda x: f"{x} " + "ft"),
 )
 
-FUZZ = settings(max_examples=150, deadline=None,
+FUZZ = settings(max_examples=examples(150), deadline=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 
 
@@ -106,7 +106,7 @@ def test_corrupted_toml_never_crashes(position, noise):
     _check_rejection(lambda: loads_case(text, source="fuzz.toml"))
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=examples(40), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.sampled_from(FIELDS), junk_values)
 def test_cli_exits_cleanly_on_any_mutant(tmp_path_factory, field, value):
     section, key = field

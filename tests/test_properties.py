@@ -16,6 +16,8 @@ from hypothesis import strategies as st
 import rvcomp
 from rvcomp.theory import case_deflection_band
 
+from .conftest import examples
+
 BASE = rvcomp.paper_case()
 KFT = 304.8
 
@@ -38,7 +40,7 @@ def small_angle_cases(draw):
     return BASE.with_entry(**entry).with_vehicle(**vehicle)
 
 
-PROPERTY = settings(max_examples=25, deadline=None,
+PROPERTY = settings(max_examples=examples(25), deadline=None,
                     suppress_health_check=[HealthCheck.too_slow])
 
 
