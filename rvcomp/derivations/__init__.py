@@ -40,7 +40,8 @@ The package, by concern:
   :mod:`~rvcomp.derivations.dispersion` (Eqs. 15-26),
   :mod:`~rvcomp.derivations.appendix_a`, :mod:`~rvcomp.derivations.appendix_b`,
   :mod:`~rvcomp.derivations.cross_range` (Eqs. 27-31, Table 1): the derivations;
-* :mod:`~rvcomp.derivations.symbols`: the paper's symbols;
+* :mod:`~rvcomp.derivations.symbols`: the paper's symbols (re-exported here);
+  :mod:`~rvcomp.derivations.rewriting`: two sympy rewritings the derivations share;
 * :mod:`~rvcomp.derivations.numerics`, :mod:`~rvcomp.derivations.quadrature`:
   the independent computations the checks compare with;
 * :mod:`~rvcomp.derivations.latex`: the LaTeX document.

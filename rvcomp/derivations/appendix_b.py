@@ -39,9 +39,11 @@ from .symbols import (
     p,
     pr,
     psi_of_y,
+    psi_t,
     psiddot,
     psidot,
     t,
+    theta_t,
     u,
     x,
     x_st,
@@ -50,9 +52,6 @@ from .symbols import (
 )
 
 __all__ = ["derive_appendix_b_change_of_variable", "derive_appendix_b_damping"]
-
-# --- Appendix B ---------------------------------------------------------------------------
-
 
 @derivation("appendix_b_change_of_variable", "B6 from B5 by y = x − 1",
             ("Eq. A2", "Eq. B5", "Eq. B6"))
@@ -108,7 +107,7 @@ def _complex_angle_equation(r: DerivationRecord):
 
     Returns the imaginary part of that equation over e^{iψ} (the linearised Eq. 3).
     """
-    th_f, ps_f = sp.Function("theta")(t), sp.Function("psi")(t)
+    th_f, ps_f = theta_t, psi_t
     zeta = th_f * sp.exp(sp.I * ps_f)
     linear = sp.diff(zeta, t, 2) + (nu - sp.I * mu * p) * sp.diff(zeta, t) + omega**2 * zeta
     body = sp.expand(linear * sp.exp(-sp.I * ps_f))
@@ -140,7 +139,7 @@ def _damping_rates_on_the_modes(r: DerivationRecord, imag_part) -> dict:
 
     Returns the damping part by mode.
     """
-    th_f, ps_f = sp.Function("theta")(t), sp.Function("psi")(t)
+    th_f, ps_f = theta_t, psi_t
     dlnth = sp.Symbol("dlntheta_dt")
     amplitude_eq = imag_part.subs(th_f.diff(t), dlnth * th_f).subs(
         ps_f.diff(t, 2), psiddot).subs(ps_f.diff(t), psidot)

@@ -44,6 +44,7 @@ from .symbols import (
     omega,
     p,
     pr,
+    psi_t,
     psiddot,
     psidot,
     q,
@@ -51,6 +52,7 @@ from .symbols import (
     t,
     theta,
     theta0,
+    theta_t,
     thetadot,
     u,
     x_st,
@@ -85,14 +87,9 @@ def derive_eq6_first_integral(r: DerivationRecord) -> None:
            "as derived here.")
 
 
-def _euler_angle_functions():
-    """θ(t) and ψ(t) as sympy functions."""
-    return sp.Function("theta")(t), sp.Function("psi")(t)
-
-
 def _eq3_left(rate):
     """The left side of Eq. 3 without yaw damping, with ``rate`` for ψ̇."""
-    th, _ = _euler_angle_functions()
+    th = theta_t
     return sp.diff(rate * sp.sin(th), t) + th.diff(t) * rate * sp.cos(th) - mu * p * th.diff(t)
 
 
@@ -101,7 +98,7 @@ def _eq6_by_dsolve(r: DerivationRecord):
 
     Returns the printed left side of Eq. 6 in the symbols θ, ψ̇ and in θ(t), ψ(t).
     """
-    th, ps = _euler_angle_functions()
+    th, ps = theta_t, psi_t
     eq3 = _eq3_left(ps.diff(t))
     r.step("Eq. 3 without yaw damping (M_ψ̇ = 0): left side = 0", sp.Eq(dot_notation(eq3), 0))
     W = sp.Function("W")
@@ -126,7 +123,7 @@ def _eq6_by_dsolve(r: DerivationRecord):
 
 def _eq6_conserved_by_the_model(r: DerivationRecord, eq6_t) -> None:
     """The CasADi model keeps d/dt(Eq. 6) = 0 at random states (ν = 0)."""
-    th, ps = _euler_angle_functions()
+    th, ps = theta_t, psi_t
     dC = sp.diff(eq6_t, t).subs({ps.diff(t, 2): psiddot}).subs(
         {ps.diff(t): psidot, th.diff(t): thetadot}).subs(th, theta)
     dC_f = lambdify_np(dC, theta, thetadot, psidot, psiddot, mu, p)

@@ -15,7 +15,7 @@ __all__ = [
     "t", "theta", "theta0", "psidot", "psiddot", "thetadot", "mu", "p", "pr", "xi", "omega",
     "nu", "c", "x", "X", "y", "K", "eps", "H", "u", "gamma", "rho0", "rho1", "m", "I", "Ix",
     "x_st", "S", "d", "l", "kx", "C_Na", "C_A", "q", "C_md", "b", "h0", "h1", "x1", "G",
-    "psi_of_y", "MODES", "SIGN",
+    "theta_t", "psi_t", "psi_of_y", "MODES", "SIGN",
 ]
 
 t = sp.Symbol("t", real=True)
@@ -32,6 +32,9 @@ C_md = sp.Symbol("C_md", real=True)         # C_mq + C_mα̇, the pitch-damping 
 b = sp.Symbol("b", positive=True)
 h0, h1, x1 = sp.symbols("h_0 h_1 x_1", positive=True)
 G = sp.Symbol("G")
+
+#: θ(t) and ψ(t): the Euler angles of Eqs. 2-3 as functions of time.
+theta_t, psi_t = sp.Function("theta")(t), sp.Function("psi")(t)
 
 #: ψ(y) = K[ln(1 + y/2) − y]: Δψ− of Eq. 19 in y = x − 1 (A2), the phase of Appendix A.
 psi_of_y = K * (sp.log(1 + y / 2) - y)
