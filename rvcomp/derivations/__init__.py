@@ -90,6 +90,3 @@ __all__ = [
     "derive_appendix_a_large_k", "derive_appendix_b_change_of_variable",
     "derive_appendix_b_damping", "derive_eq27_31_cross_range", *symbols.__all__,
 ]
-
-# The old private name of DerivationRecord, still used by tests/cli/test_verify.py.
-_Record = DerivationRecord

@@ -53,7 +53,7 @@ def test_verify_verbose_lists_every_check(capsys):
 def test_a_failing_derivation_gives_exit_status_1(monkeypatch, capsys):
     def wrong():
         """A deliberately wrong identity."""
-        record = derivations._Record("wrong", "x = x + 1", ("Eq. 0",))
+        record = derivations.DerivationRecord("wrong", "x = x + 1", ("Eq. 0",))
         record.identity("x = x + 1", derivations.x - (derivations.x + 1))
         return record.result()
     wrong.equations = ("Eq. 0",)
