@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from ..errors import CaseError
 from ..models.earth import MEAN_EARTH_RADIUS, Earth
 from ..models.integration import DEFAULT_INTEGRATOR, REFERENCE_INTEGRATOR, IntegratorSettings
-from ..units import Quantity, parse_quantity
+from ..units import parse_quantity, registry
 from .atmosphere import STANDARD_GRAVITY
 
 __all__ = ["CORRECTION_VARIABLES", "DEFAULT_ANGLE_BOUND", "DEFAULT_SPEED_FRACTION",
@@ -302,7 +302,7 @@ def _parse_gravity(mapping, source) -> float:
     field_name = "targeting.surface_gravity"
     # No "acceleration" kind in rvcomp.units: a speed per time is checked by hand.
     try:
-        quantity = Quantity(value) if isinstance(value, str) else None
+        quantity = registry().Quantity(value) if isinstance(value, str) else None
         result = float(quantity.to("m/s**2").magnitude)
     except Exception:
         raise CaseError(field_name, value, "expected an acceleration with units, e.g. "

@@ -6,7 +6,7 @@ import math
 
 from ..io import save_figure
 from ..simulation import simulate
-from ..units import ureg
+from ..units import convert
 from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json, report_written
 
 EXAMPLES = """\
@@ -43,7 +43,7 @@ def _unit(case, field: str, default: str) -> str:
 
 
 def _fmt(value_si: float, si_unit: str, unit: str, digits: int = 4) -> str:
-    return f"{ureg.Quantity(value_si, si_unit).to(unit).magnitude:.{digits}g} {unit}"
+    return f"{convert(value_si, si_unit, unit):.{digits}g} {unit}"
 
 
 def summary_text(result) -> str:
