@@ -39,7 +39,7 @@ nav:
       - Trajectory to impact: api/trajectory.md
       - Targeting compensation: api/targeting.md
       - Studies and statistics: api/studies.md
-      - Trim asymmetry and the roll-rate trade: api/asymmetry.md
+      - Trim asymmetry and the roll-rate trade: api/trade.md
       - Plotting: api/plotting.md
       - Errors, units and files: api/support.md
 plugins:

@@ -32,7 +32,8 @@ import sys
 import numpy as np
 
 import rvcomp
-from rvcomp.studies import trade as asymmetry
+from rvcomp import theory
+from rvcomp.studies.trade import TradeWindow, dispersion_sweep, roll_rate_trade
 
 FT = 0.3048
 REV = 2.0 * math.pi
@@ -74,14 +75,13 @@ def main(argv=None) -> int:
     theta0 = math.radians(args.theta0) if args.theta0 is not None else case.entry.angle_of_attack
     trims = args.trim or ((NOMINAL_TRIM_DEG,) if args.fast else TRIM_DEG)
     rates = np.geomspace(args.rates[0], args.rates[1], 13 if args.fast else 33) * REV
-    window = asymmetry.TradeWindow()
+    window = TradeWindow()
     print(f"roll-rate design for {case.name}: theta0 = {math.degrees(theta0):g} deg, "
           f"dispersion velocities over {window.low / 1e3:g}-{window.high / 1e3:g} km")
 
     sweeps = {}
     for trim in trims:
-        sweeps[trim] = asymmetry.dispersion_sweep(case, theta0, math.radians(trim), rates,
-                                                  window=window)
+        sweeps[trim] = dispersion_sweep(case, theta0, math.radians(trim), rates, window=window)
     first = sweeps[trims[0]]
     print(f"\n1. the two sources against the roll rate (trim {trims[0]:g} deg) [ft/s]")
     print("   p [rev/s]  misalignment   Eq. 26     trim    A/p (closed form)     RSS")
@@ -99,7 +99,9 @@ def main(argv=None) -> int:
     print("\n2. the roll rate of least RSS dispersion, per trim angle")
     print("   trim [deg]   sweep p* [rev/s]  RSS [ft/s]   analytic sqrt(b/a) [rev/s]  "
           "RSS sqrt(2ab) [ft/s]   RSS at the case's p [ft/s]")
-    a = abs(asymmetry.dynamics_eq26(case, theta0, 1.0))
+    # Eq. 26 is linear in p: a = |V̄−| at p = 1 rad/s.
+    a = abs(theory.case_dispersion_velocity_eq26(
+        case.with_entry(angle_of_attack=theta0, roll_rate=1.0)))
     best = {}
     for trim, table in sweeps.items():
         rr = table.index.to_numpy()
@@ -114,8 +116,8 @@ def main(argv=None) -> int:
 
     nominal = NOMINAL_TRIM_DEG if NOMINAL_TRIM_DEG in trims else trims[0]
     print(f"\n3. the design NLP for trim {nominal:g} deg (IPOPT, CVODES inside, exact gradients)")
-    trade = asymmetry.roll_rate_trade(case, theta0, math.radians(nominal),
-                                      bounds=(rates[0], rates[-1]), window=window)
+    trade = roll_rate_trade(case, theta0, math.radians(nominal), bounds=(rates[0], rates[-1]),
+                            window=window)
     print(f"   {trade.solver['status']} in {trade.solver['iterations']} iterations, "
           f"{trade.solver['wall_s']:.2f} s: p* = {trade.roll_rate / REV:.4f} rev/s, "
           f"RSS {trade.rss / FT:.4f} ft/s")

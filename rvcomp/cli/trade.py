@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import math
 
+from ..errors import CaseError
 from ..io import save_figure
+from ..studies import parse_quantity_range
+from ..studies.trade import TradeWindow, roll_rate_trade
 from ..units import parse_quantity
 from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json, report_written
 
@@ -114,24 +117,18 @@ def run(args) -> int:
         Exit status 0 (bad input raises :class:`~rvcomp.errors.CaseError`, exit 2;
         a failed solve :class:`~rvcomp.errors.SolverError`, exit 1).
     """
-    from ..studies import trade
-    from .. import studies
-
     case = case_from_args(args)
     theta0 = (parse_quantity(args.theta0, "angle", "--theta0") if args.theta0
               else case.entry.angle_of_attack)
     trim = parse_quantity(args.trim, "angle", "--trim")
     orientation = parse_quantity(args.trim_orientation, "angle", "--trim-orientation")
-    bounds = (studies.parse_quantity_range(args.bounds, "angular_rate", "--bounds")
+    bounds = (parse_quantity_range(args.bounds, "angular_rate", "--bounds")
               if args.bounds else None)
-    low, high = studies.parse_quantity_range(args.window, "length", "--window")
+    low, high = parse_quantity_range(args.window, "length", "--window")
     if args.points < 3:
-        from ..errors import CaseError
         raise CaseError("--points", args.points, "must be at least 3")
-    result = trade.roll_rate_trade(case, theta0, trim, bounds=bounds,
-                                       trim_orientation=orientation,
-                                       window=trade.TradeWindow(low, high),
-                                       sweep_points=args.points)
+    result = roll_rate_trade(case, theta0, trim, bounds=bounds, trim_orientation=orientation,
+                             window=TradeWindow(low, high), sweep_points=args.points)
     if args.plot:
         from ..plotting import plot_roll_rate_trade
         save_figure(plot_roll_rate_trade(result), args.plot)
