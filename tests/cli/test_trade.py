@@ -1,9 +1,11 @@
 import json
 import math
 
+import numpy as np
 import pytest
 
 from rvcomp.cli import main
+from rvcomp.units import FOOT
 
 
 def test_trade_json_and_plot(tmp_path, capsys):
@@ -12,10 +14,28 @@ def test_trade_json_and_plot(tmp_path, capsys):
                  "--json", "--plot", str(plot)]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["solver"]["status"] == "Solve_Succeeded"
-    p_nlp = data["optimum"]["roll_rate_rad_s"]
     a, b = data["analytic"]["a_m"], data["analytic"]["b_m_s2"]
-    assert data["analytic"]["roll_rate_rad_s"] == pytest.approx(math.sqrt(b / a), rel=1e-12)
-    assert p_nlp == pytest.approx(math.sqrt(b / a), rel=0.05)
+    # a: Eq. 26 per unit roll rate, by hand from the paper's parameter list (slug, ft),
+    # I_x θ_0 (1 − C_A/C_Nα) / (m x_st); measured equal to the last bit.
+    by_hand = 1.15 * math.radians(5) * (1 - 0.1 / 1.9) / (8.703 * 0.2) * FOOT
+    assert a == pytest.approx(by_hand, rel=1e-12)
+    # b: the 1/p law against the simulated trim dispersion at 0.5 rev/s, well below roll
+    # resonance with two roll cycles in the window (measured 0.58 % above b/p).
+    rates = np.array(data["sweep"]["roll_rate_rad_s"])
+    half_rev = int(np.argmin(np.abs(rates - math.pi)))
+    assert rates[half_rev] == pytest.approx(math.pi, rel=1e-12)
+    assert data["sweep"]["trim_m_s"][half_rev] * math.pi == pytest.approx(b, rel=0.01)
+    # The analytic optimum is the least of the model RSS sqrt((a p)² + (b/p)²), and of
+    # a p + b/p, found by brute force on a grid of step 7e-5 in ln p.
+    grid = np.geomspace(*data["roll_rate_bounds_rad_s"], 40001)
+    rss_model = np.hypot(a * grid, b / grid)
+    analytic = data["analytic"]["roll_rate_rad_s"]
+    assert analytic == pytest.approx(grid[np.argmin(rss_model)], rel=1e-4)
+    assert analytic == pytest.approx(grid[np.argmin(a * grid + b / grid)], rel=1e-4)
+    assert data["analytic"]["rss_m_s"] == pytest.approx(rss_model.min(), rel=1e-8)
+    # The NLP's optimum lies measured 2.7 % below it: the simulated trim dispersion rises
+    # above b/p toward roll resonance.
+    assert data["optimum"]["roll_rate_rad_s"] == pytest.approx(analytic, rel=0.04)
     assert data["window_m"] == [15000.0, 30000.0]
     assert len(data["sweep"]["roll_rate_rad_s"]) == 5
     assert plot.stat().st_size > 20_000
@@ -26,6 +46,7 @@ def test_trade_json_and_plot(tmp_path, capsys):
     (["--trim", "45 deg"], "trim_angle"),
     (["--window", "30:15 km"], "--window"),
     (["--theta0", "3 m"], "--theta0"),
+    (["--points", "2"], "--points"),
 ])
 def test_bad_trade_options_exit_2(argv, field, capsys):
     assert main(["trade", *argv]) == 2
