@@ -34,8 +34,8 @@ import numpy as np
 import rvcomp
 from rvcomp import theory
 from rvcomp.studies.trade import TradeWindow, dispersion_sweep, roll_rate_trade
+from rvcomp.units import FOOT as FT
 
-FT = 0.3048
 REV = 2.0 * math.pi
 TRIM_DEG = (0.02, 0.05, 0.1, 0.2)
 NOMINAL_TRIM_DEG = 0.05
@@ -57,7 +57,8 @@ def least_rss(rates, rss) -> tuple[float, float]:
     return float(np.exp(x_min)), float(np.polyval([a, b, c], x_min))
 
 
-def main(argv=None) -> int:
+def parse_args(argv):
+    """The command line of the example."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("case", nargs="?", metavar="CASE.toml",
                         help="case file (default: the paper's case)")
@@ -70,32 +71,27 @@ def main(argv=None) -> int:
     parser.add_argument("--plot", metavar="FILE.png", help="draw the dispersions and the RSS")
     parser.add_argument("--fast", action="store_true",
                         help="one trim angle and a coarser sweep (the test suite)")
-    args = parser.parse_args(argv)
-    case = rvcomp.load_case(args.case) if args.case else rvcomp.paper_case()
-    theta0 = math.radians(args.theta0) if args.theta0 is not None else case.entry.angle_of_attack
-    trims = args.trim or ((NOMINAL_TRIM_DEG,) if args.fast else TRIM_DEG)
-    rates = np.geomspace(args.rates[0], args.rates[1], 13 if args.fast else 33) * REV
-    window = TradeWindow()
-    print(f"roll-rate design for {case.name}: theta0 = {math.degrees(theta0):g} deg, "
-          f"dispersion velocities over {window.low / 1e3:g}-{window.high / 1e3:g} km")
+    return parser.parse_args(argv)
 
-    sweeps = {}
-    for trim in trims:
-        sweeps[trim] = dispersion_sweep(case, theta0, math.radians(trim), rates, window=window)
-    first = sweeps[trims[0]]
-    print(f"\n1. the two sources against the roll rate (trim {trims[0]:g} deg) [ft/s]")
+
+def show_the_two_sources(trim, table) -> None:
+    """Step 1: the simulated dispersions beside their closed forms, and their power laws."""
+    print(f"\n1. the two sources against the roll rate (trim {trim:g} deg) [ft/s]")
     print("   p [rev/s]  misalignment   Eq. 26     trim    A/p (closed form)     RSS")
-    for p, row in first.iloc[::max(1, len(first) // 9)].iterrows():
+    for p, row in table.iloc[::max(1, len(table) // 9)].iterrows():
         print(f"   {p / REV:9.3f}  {row.misalignment_m_s / FT:12.4f} {row.eq26_m_s / FT:8.4f} "
               f"{row.trim_m_s / FT:8.4f} {row.trim_closed_form_m_s / FT:12.4f}"
               f"        {row.rss_m_s / FT:8.4f}")
-    p = first.index.to_numpy()
+    p = table.index.to_numpy()
     below = p <= np.median(p)   # the 1/p law holds below roll resonance
-    alpha = power_law(p, first.misalignment_m_s.to_numpy())
-    beta = power_law(p[below], first.trim_m_s.to_numpy()[below])
+    alpha = power_law(p, table.misalignment_m_s.to_numpy())
+    beta = power_law(p[below], table.trim_m_s.to_numpy()[below])
     print(f"   power laws: misalignment ∝ p^{alpha:.3f} (Eq. 23: p^1); "
           f"trim ∝ p^{beta:.3f} over the lower half of the rates (lift nonaveraging: p^-1)")
 
+
+def show_least_rss(case, theta0, sweeps) -> dict:
+    """Step 2: per trim angle, the sweep's least RSS beside the analytic optimum sqrt(b/a)."""
     print("\n2. the roll rate of least RSS dispersion, per trim angle")
     print("   trim [deg]   sweep p* [rev/s]  RSS [ft/s]   analytic sqrt(b/a) [rev/s]  "
           "RSS sqrt(2ab) [ft/s]   RSS at the case's p [ft/s]")
@@ -113,10 +109,13 @@ def main(argv=None) -> int:
         print(f"   {trim:10.3f}   {p_best / REV:16.3f}  {rss_best / FT:10.4f}   "
               f"{math.sqrt(b / a) / REV:26.3f}  {math.sqrt(2 * a * b) / FT:20.4f}   "
               f"{at_case / FT:24.4f}")
+    return best
 
-    nominal = NOMINAL_TRIM_DEG if NOMINAL_TRIM_DEG in trims else trims[0]
-    print(f"\n3. the design NLP for trim {nominal:g} deg (IPOPT, CVODES inside, exact gradients)")
-    trade = roll_rate_trade(case, theta0, math.radians(nominal), bounds=(rates[0], rates[-1]),
+
+def show_design_nlp(case, theta0, trim, rates, window, sweep_best) -> None:
+    """Step 3: the design NLP for one trim angle, beside the sweep's and the analytic optima."""
+    print(f"\n3. the design NLP for trim {trim:g} deg (IPOPT, CVODES inside, exact gradients)")
+    trade = roll_rate_trade(case, theta0, math.radians(trim), bounds=(rates[0], rates[-1]),
                             window=window)
     print(f"   {trade.solver['status']} in {trade.solver['iterations']} iterations, "
           f"{trade.solver['wall_s']:.2f} s: p* = {trade.roll_rate / REV:.4f} rev/s, "
@@ -124,10 +123,26 @@ def main(argv=None) -> int:
     low, high = (v / REV for v in trade.solver["bracket_rad_s"])
     print(f"   (in the bracket {low:.4f}-{high:.4f} rev/s of its own sweep's least RSS, from "
           f"{trade.solver['start_rad_s'] / REV:.4f} rev/s)")
-    print(f"   sweep minimum {best[nominal] / REV:.4f} rev/s; analytic sqrt(b/a) "
+    print(f"   sweep minimum {sweep_best / REV:.4f} rev/s; analytic sqrt(b/a) "
           f"{trade.analytic_roll_rate / REV:.4f} rev/s (simulated RSS there "
           f"{trade.rss_at_analytic / FT:.4f} ft/s)")
 
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    case = rvcomp.load_case(args.case) if args.case else rvcomp.paper_case()
+    theta0 = math.radians(args.theta0) if args.theta0 is not None else case.entry.angle_of_attack
+    trims = args.trim or ((NOMINAL_TRIM_DEG,) if args.fast else TRIM_DEG)
+    rates = np.geomspace(args.rates[0], args.rates[1], 13 if args.fast else 33) * REV
+    window = TradeWindow()
+    print(f"roll-rate design for {case.name}: theta0 = {math.degrees(theta0):g} deg, "
+          f"dispersion velocities over {window.low / 1e3:g}-{window.high / 1e3:g} km")
+    sweeps = {trim: dispersion_sweep(case, theta0, math.radians(trim), rates, window=window)
+              for trim in trims}
+    show_the_two_sources(trims[0], sweeps[trims[0]])
+    best = show_least_rss(case, theta0, sweeps)
+    nominal = NOMINAL_TRIM_DEG if NOMINAL_TRIM_DEG in trims else trims[0]
+    show_design_nlp(case, theta0, nominal, rates, window, best[nominal])
     if args.plot:
         plot(sweeps, best, args.plot)
     return 0

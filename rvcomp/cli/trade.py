@@ -8,7 +8,7 @@ from ..errors import CaseError
 from ..io import save_figure
 from ..studies import parse_quantity_range
 from ..studies.trade import TradeWindow, roll_rate_trade
-from ..units import parse_quantity
+from ..units import FOOT, parse_quantity
 from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json, report_written
 
 EXAMPLES = """\
@@ -76,7 +76,7 @@ def summary_text(case, r) -> str:
     str
         The lines printed by ``rvcomp trade``.
     """
-    ft, rev = 0.3048, 2 * math.pi
+    ft, rev = FOOT, 2 * math.pi
     lines = [
         f"rvcomp trade: {case.name}, theta0 = {math.degrees(r.theta0):.4g} deg, trim = "
         f"{math.degrees(r.trim_angle):.4g} deg, dispersion velocities over "
