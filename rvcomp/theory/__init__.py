@@ -15,7 +15,9 @@ it. The submodules follow the paper's sections:
 - :mod:`~rvcomp.theory.damping`: b and the damping of the convergence (Appendix B);
 - :mod:`~rvcomp.theory.cross_range`: deflection density and altitude, cross range
   and Table 1 (Eqs. 27-31);
-- :mod:`~rvcomp.theory.case`: the same closed forms evaluated for a case.
+- :mod:`~rvcomp.theory.case`: the same closed forms evaluated for a case;
+- :mod:`~rvcomp.theory.ground_miss`: the ground miss of Eq. 27 with the h_1 of
+  Eq. 30, in the frame of the 3-D trajectory.
 
 :func:`pitch_frequency_squared` (Eq. 5) and :func:`damping_rate` (Eq. B2) live
 in :mod:`rvcomp.models.aerodynamics` and are re-exported here.
@@ -59,6 +61,7 @@ from .dispersion import (
     dispersion_velocity_from_integral,
     lift_curve_factor,
 )
+from .ground_miss import ClosedFormMiss, closed_form_miss
 from .parameters import (
     MODES,
     characteristic_length,
@@ -109,4 +112,5 @@ __all__ = [
     "case_dispersion_velocity_eq26", "case_damping_exponent_b",
     "case_dispersion_integral_average", "case_dispersion_velocity_corrected",
     "case_deflection_altitude", "case_table1",
+    "ClosedFormMiss", "closed_form_miss",
 ]

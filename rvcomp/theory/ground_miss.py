@@ -15,7 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import CaseError
-from . import case_deflection_altitude, case_dispersion_velocity_eq23, cross_range
+from .case import case_deflection_altitude, case_dispersion_velocity_eq23
+from .cross_range import cross_range
 
 __all__ = ["ClosedFormMiss", "closed_form_miss"]
 
