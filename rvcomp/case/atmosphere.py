@@ -80,18 +80,25 @@ class Atmosphere:
         ndarray
             Altitudes [m].
         """
-        functions = self._functions()
         # A constant factor on the density is a constant shift of ln ρ: invert the shape.
         target = np.log(np.asarray(density, dtype=float) / self._scale())
-        grid, log_rho = functions.inverse_grid
+        grid, log_rho = self._inverse_grid()
         # np.interp needs increasing abscissae; ln ρ decreases with altitude.
         h = np.interp(target, log_rho[::-1], grid[::-1])
         for _ in range(4):
-            value, slope = functions.log_density_and_slope(np.reshape(h, (1, -1)))
-            value = np.asarray(value).reshape(np.shape(h))
-            slope = np.asarray(slope).reshape(np.shape(h))
+            value, slope = self._shape_log_density_and_slope(h)
             h = np.clip(h - (value - target) / slope, grid[0], grid[-1])
         return h
+
+    def _inverse_grid(self) -> tuple:
+        """Altitudes [m] and ln ρ of the shape on a grid, where Newton starts from."""
+        return self._functions().inverse_grid
+
+    def _shape_log_density_and_slope(self, altitude) -> tuple:
+        """ln ρ of the shape and d ln ρ/dh [1/m] at ``altitude`` [m]."""
+        value, slope = self._functions().log_density_and_slope(np.reshape(altitude, (1, -1)))
+        return (np.asarray(value).reshape(np.shape(altitude)),
+                np.asarray(slope).reshape(np.shape(altitude)))
 
     def covers(self, altitude: float) -> bool:
         """Whether ``altitude`` [m] is inside the model's range."""
@@ -164,6 +171,106 @@ def _us76_log_density_spline() -> ca.Function:
                           np.log(density).tolist())
 
 
+def not_a_knot_spline(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Coefficients of the not-a-knot cubic spline through (x, y), x uniform.
+
+    The same spline CasADi's ``"bspline"`` interpolant builds through gridded
+    data (they agree to 1e-12 on the US 1976 table), so numpy and the CasADi
+    graph evaluate one function.
+
+    Parameters
+    ----------
+    x : ndarray
+        Uniformly spaced, increasing abscissae, at least 4.
+    y : ndarray
+        The values at ``x``.
+
+    Returns
+    -------
+    ndarray, shape (len(x) - 1, 4)
+        Per interval, the coefficients (a, b, c, d) of
+        a + b s + c s² + d s³ with s = x − x_i.
+    """
+    n = len(x)
+    step = (x[-1] - x[0]) / (n - 1)
+    # Second derivatives m from the tridiagonal system of C² continuity, with the
+    # not-a-knot ends (the third derivative is continuous at x_1 and x_{n-2}), which for a
+    # uniform grid read m_0 - 2 m_1 + m_2 = 0 and m_{n-3} - 2 m_{n-2} + m_{n-1} = 0.
+    rhs = np.zeros(n)
+    rhs[1:-1] = 6.0 * (y[2:] - 2.0 * y[1:-1] + y[:-2]) / step**2
+    lower = np.ones(n)
+    diagonal = np.full(n, 4.0)
+    upper = np.ones(n)
+    # Eliminate m_0 and m_{n-1} with the end conditions: row 1 becomes 6 m_1 + 0 m_2, and
+    # row n-2 likewise; m_0 = 2 m_1 - m_2 and m_{n-1} = 2 m_{n-2} - m_{n-3} afterwards.
+    diagonal[1], upper[1] = 6.0, 0.0
+    diagonal[n - 2], lower[n - 2] = 6.0, 0.0
+    m = np.zeros(n)
+    inner = slice(1, n - 1)
+    m[inner] = _solve_tridiagonal(lower[inner], diagonal[inner], upper[inner], rhs[inner])
+    m[0] = 2.0 * m[1] - m[2]
+    m[-1] = 2.0 * m[-2] - m[-3]
+    a = y[:-1]
+    b = (y[1:] - y[:-1]) / step - step * (2.0 * m[:-1] + m[1:]) / 6.0
+    c = m[:-1] / 2.0
+    d = (m[1:] - m[:-1]) / (6.0 * step)
+    return np.column_stack([a, b, c, d])
+
+
+def _solve_tridiagonal(lower, diagonal, upper, rhs):
+    # The Thomas algorithm; lower[0] and upper[-1] are unused.
+    n = len(diagonal)
+    c = np.zeros(n)
+    d = np.zeros(n)
+    c[0], d[0] = upper[0] / diagonal[0], rhs[0] / diagonal[0]
+    for i in range(1, n):
+        denominator = diagonal[i] - lower[i] * c[i - 1]
+        c[i] = upper[i] / denominator
+        d[i] = (rhs[i] - lower[i] * d[i - 1]) / denominator
+    out = np.zeros(n)
+    out[-1] = d[-1]
+    for i in range(n - 2, -1, -1):
+        out[i] = d[i] - c[i] * out[i + 1]
+    return out
+
+
+@built_once(maxsize=1)
+def _us76_log_density_coefficients() -> tuple[np.ndarray, np.ndarray]:
+    altitude, density = us76_table()
+    return altitude, not_a_knot_spline(altitude, np.log(density))
+
+
+def us76_log_density(altitude, slope: bool = False):
+    """ln ρ [ln(kg/m³)] of the US 1976 table's cubic spline, in numpy.
+
+    The spline :meth:`US76Atmosphere.casadi_density` evaluates in the CasADi
+    graph, evaluated by direct index arithmetic on the uniform table. Outside
+    the table, which a valid case never reaches, the end cubics extrapolate.
+
+    Parameters
+    ----------
+    altitude : array_like
+        h [m].
+    slope : bool
+        Also return d ln ρ/dh.
+
+    Returns
+    -------
+    ndarray, or tuple of ndarray
+        ln ρ(h) of the standard atmosphere, and with ``slope`` its derivative [1/m].
+    """
+    grid, coefficients = _us76_log_density_coefficients()
+    h = np.asarray(altitude, dtype=float)
+    step = (grid[-1] - grid[0]) / (len(grid) - 1)
+    index = np.clip(np.floor((h - grid[0]) / step).astype(int), 0, len(grid) - 2)
+    s = h - grid[index]
+    a, b, c, d = coefficients[index].T if h.ndim else coefficients[index]
+    value = a + s * (b + s * (c + s * d))
+    if not slope:
+        return value
+    return value, b + s * (2.0 * c + 3.0 * s * d)
+
+
 @dataclass(frozen=True)
 class US76Atmosphere(Atmosphere):
     """U.S. Standard Atmosphere 1976 density, scaled by ``density_scale``.
@@ -194,9 +301,31 @@ class US76Atmosphere(Atmosphere):
         """
         return self.density_scale * ca.exp(_us76_log_density_spline()(altitude))
 
+    def density(self, altitude):
+        """Density [kg/m³] at ``altitude`` [m]: the table's spline, evaluated in numpy.
+
+        Parameters
+        ----------
+        altitude : array_like
+            h [m].
+
+        Returns
+        -------
+        ndarray
+            ρ(h) times ``density_scale`` [kg/m³].
+        """
+        return self.density_scale * np.exp(us76_log_density(altitude))
+
     def _shape(self) -> "US76Atmosphere":
         # One cache entry serves every density scale (Monte Carlo studies vary it).
         return _STANDARD_US76
+
+    def _inverse_grid(self) -> tuple:
+        altitude, density = us76_table()
+        return altitude, np.log(density)
+
+    def _shape_log_density_and_slope(self, altitude) -> tuple:
+        return us76_log_density(altitude, slope=True)
 
     def _scale(self) -> float:
         return self.density_scale
