@@ -1,0 +1,114 @@
+"""The targeting drawn: the ground miss as the misalignment plane turns (``compensate --plot``)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._style import in_unit, legend_below, mark_origin, new_figure
+
+__all__ = ["plot_orientation_sweep"]
+
+#: The planes ψ_0 [deg] whose miss vectors are drawn as labelled arrows.
+_ARROW_PLANES = (0, 90, 180, 270)
+
+
+def _closed_loop(values):
+    return np.append(values, values[0])
+
+
+def _draw_arrows(ax, psi, cross, down):
+    """Arrows from the target to the misses of the planes in :data:`_ARROW_PLANES`."""
+    for quarter in _ARROW_PLANES:
+        k = int(np.argmin(np.abs((psi - quarter + 180) % 360 - 180)))
+        ax.annotate("", xy=(cross[k], down[k]), xytext=(0, 0),
+                    arrowprops={"arrowstyle": "->", "color": "0.3", "lw": 1.0})
+        direction = np.array([cross[k], down[k]]) / max(np.hypot(cross[k], down[k]), 1e-300)
+        ax.annotate(f"ψ₀ = {quarter}°", xy=(cross[k], down[k]), xytext=tuple(22 * direction),
+                    textcoords="offset points", fontsize=8, ha="center", va="center",
+                    bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none",
+                          "alpha": 0.8})
+
+
+def _draw_ground(fig, ax, sweep, psi, down, cross, smooth, length_unit):
+    """Left panel: the miss vectors on the ground, seen from above, with the closed form."""
+    ax.plot(_closed_loop(cross), _closed_loop(down), color="C0", lw=1.0, zorder=1)
+    points = ax.scatter(cross, down, c=psi, cmap="twilight", vmin=0, vmax=360, s=28,
+                        edgecolor="k", linewidth=0.4, zorder=3, label="3-D trajectory to impact")
+    if smooth is not None:
+        ax.plot(smooth[:, 1], smooth[:, 0], color="C3", ls="--", lw=1.3, zorder=2,
+                label="closed form: Eq. 27, lead 90°, in-plane × 1/sin γ")
+    _draw_arrows(ax, psi, cross, down)
+    mark_origin(ax, "no misalignment (θ₀ = 0)")
+    mean = in_unit(sweep.plane_independent_part, "m", length_unit)
+    ax.plot([mean[1]], [mean[0]], marker="x", color="C1", ms=8, mew=1.5, ls="none",
+            label=f"mean over the plane (extra drag): {mean[0]:.3g} {length_unit} downrange")
+    ax.set_xlabel(f"crossrange miss, to the right [{length_unit}]")
+    ax.set_ylabel(f"downrange miss [{length_unit}]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.margins(0.16)  # room for the ψ₀ labels outside the loop
+    ax.grid(alpha=0.3)
+    legend_below(ax, fontsize=7.5)
+    ax.set_title("miss on the ground (seen from above)", fontsize=10)
+    fig.colorbar(points, ax=ax, label="misalignment plane ψ₀ [deg]", shrink=0.8)
+
+
+def _draw_components(ax, sweep, psi, down, cross, fine, smooth, length_unit):
+    """Right panel: downrange and crossrange against ψ_0, 3-D and closed form."""
+    turn = np.append(psi, psi[0] + 360.0)
+    ax.plot(turn, _closed_loop(down), color="C0", marker="o", ms=3, lw=1.2,
+            label="downrange, 3-D")
+    ax.plot(turn, _closed_loop(cross), color="C2", marker="o", ms=3, lw=1.2,
+            label="crossrange, 3-D")
+    if smooth is not None:
+        ax.plot(np.degrees(fine), smooth[:, 0], color="C0", ls="--", lw=1.0,
+                label="downrange, closed form")
+        ax.plot(np.degrees(fine), smooth[:, 1], color="C2", ls="--", lw=1.0,
+                label="crossrange, closed form")
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    ax.set_xlim(0, 360)
+    ax.set_xticks(range(0, 361, 45))
+    ax.set_xlabel("misalignment plane ψ₀, from up toward right [deg]")
+    ax.set_ylabel(f"miss [{length_unit}]")
+    ax.grid(alpha=0.3)
+    legend_below(ax, fontsize=7.5, ncol=2)
+    lead = np.degrees(sweep.deflection_lead())
+    sense = "ψ decreasing" if lead < 0 else "ψ increasing"
+    ax.set_title(f"components; the deflection leads the plane by {abs(lead):.1f}° ({sense})",
+                 fontsize=10)
+
+
+def plot_orientation_sweep(sweep, length_unit: str = "m"):
+    """The ground miss as the misalignment plane turns through 360 deg, with the closed form.
+
+    Left: the miss vectors on the ground (downrange up, crossrange to the
+    right, seen from above), one point per plane ψ_0, the arrows for
+    ψ_0 = 0, 90, 180 and 270 deg, and the closed-form loop (Eq. 27 with the
+    deflection leading the plane by 90 deg, the in-plane part stretched by
+    1/sin γ). Right: both components against ψ_0.
+
+    Parameters
+    ----------
+    sweep : rvcomp.targeting.OrientationSweep
+        The 3-D misses of every plane, with the closed form where known.
+    length_unit : str
+        Display unit of the miss.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    psi = np.degrees(sweep.orientations)
+    down = in_unit(sweep.miss[:, 0], "m", length_unit)
+    cross = in_unit(sweep.miss[:, 1], "m", length_unit)
+    fine = np.linspace(0.0, 2 * np.pi, 361)
+    smooth = (None if sweep.closed_form is None
+              else in_unit(sweep.closed_form_at(fine), "m", length_unit))
+    fig, (ax, ax_c) = new_figure((12.5, 5.6), 1, 2, gridspec_kw={"width_ratios": [1.0, 1.25]})
+    _draw_ground(fig, ax, sweep, psi, down, cross, smooth, length_unit)
+    _draw_components(ax_c, sweep, psi, down, cross, fine, smooth, length_unit)
+    e = sweep.case.entry
+    fig.suptitle(f"{sweep.case.name}: orientation sweep, θ₀ = {np.degrees(e.angle_of_attack):.3g}°,"
+                 f" p = {e.roll_rate / (2 * np.pi):.3g} rev/s, γ = "
+                 f"{np.degrees(e.flight_path_angle):.3g}°", fontsize=11)
+    fig.tight_layout()
+    return fig
