@@ -25,7 +25,9 @@ Two points the paper leaves open are settled here:
   CR/θ_0 = I K h_1/(m H x_st)), and each h_1 entry then fixes ρ_0 through
   Eq. 30 solved for ρ_0; the five estimates agree to the rounding of the
   printed h_1, and their geometric mean is the implied ρ_0. Only ρ_0/c is
-  pinned (c = 2 corrected, 1 printed), so both readings are reported.
+  pinned (c = 2 corrected, 1 printed), so both readings are reported. The
+  h_1 column is thus fitted (one parameter for five rows); the spacing of its
+  rows and the CR/θ_0 column are predictions, and the report says so.
 """
 
 from .numbers import (

@@ -30,38 +30,51 @@ __all__ = [
     "PaperNumber",
 ]
 
-#: The paper's Table 1: K, h_1 [kft], CR/θ_0 [ft/rad], as printed.
 PAPER_TABLE1 = ((0.5, 264.0, 56.9), (1.0, 255.0, 110.0), (2.0, 245.0, 212.0),
                 (4.0, 234.0, 403.0), (8.0, 221.0, 763.0))
-#: The scale height the paper uses (Analysis section: 20 kft) [m].
-PAPER_SCALE_HEIGHT = 20.0 * KILOFOOT
-#: K of the paper's case as stated (Eq. 21 with H = 20 kft) [-].
-PAPER_K = 1.68
-#: θ_0 of Fig. 4 (60 deg) [rad].
-FIGURE4_THETA0 = math.radians(60.0)
-#: The K values of Figs. 5 and 6 [-].
-FIGURE56_K = (0.5, 1.0, 2.0, 4.0, 8.0)
-#: C_mq + C_mα̇ of Appendix B's example [1/rad].
-APPENDIX_B_DAMPING_SUM = -5.0
+"""The paper's Table 1: K, h_1 [kft], CR/θ_0 [ft/rad], as printed."""
 
-#: V̄− of Eq. 23 (−2.90 ft/s) [m/s].
+PAPER_SCALE_HEIGHT = 20.0 * KILOFOOT
+"""The scale height the paper uses (Analysis section: 20 kft) [m]."""
+
+PAPER_K = 1.68
+"""K of the paper's case as stated (Eq. 21 with H = 20 kft) [-]."""
+
+FIGURE4_THETA0 = math.radians(60.0)
+"""θ_0 of Fig. 4 (60 deg) [rad]."""
+
+FIGURE56_K = (0.5, 1.0, 2.0, 4.0, 8.0)
+"""The K values of Figs. 5 and 6 [-]."""
+
+APPENDIX_B_DAMPING_SUM = -5.0
+"""C_mq + C_mα̇ of Appendix B's example [1/rad]."""
+
 PAPER_EQ23_VELOCITY = -2.90 * FOOT
-#: The mean v of the exact solution (Fig. 7: −2.60 ft/s) [m/s].
+"""V̄− of Eq. 23 (−2.90 ft/s) [m/s]."""
+
 PAPER_SIMULATED_MEAN_VELOCITY = -2.60 * FOOT
-#: Ḡ of negative precession, Eq. 22 (Figs. 6, A15) [-].
+"""The mean v of the exact solution (Fig. 7: −2.60 ft/s) [m/s]."""
+
 PAPER_NEGATIVE_AVERAGE = -2.0
-#: v at the first inflection point (Eq. A13) [-].
+"""Ḡ of negative precession, Eq. 22 (Figs. 6, A15) [-]."""
+
 PAPER_FIRST_INFLECTION_VALUE = -2.0
-#: Ḡ with the lift-curve factor of Eq. 25 at K = 1.68 [-].
+"""v at the first inflection point (Eq. A13) [-]."""
+
 PAPER_CORRECTED_AVERAGE = -1.78
-#: V̄− from the corrected Ḡ (−2.59 ft/s) [m/s].
+"""Ḡ with the lift-curve factor of Eq. 25 at K = 1.68 [-]."""
+
 PAPER_CORRECTED_VELOCITY = -2.59 * FOOT
-#: V̄− of Eq. 26 (−2.75 ft/s) [m/s].
+"""V̄− from the corrected Ḡ (−2.59 ft/s) [m/s]."""
+
 PAPER_EQ26_VELOCITY = -2.75 * FOOT
-#: b of Eq. B4 with C_mq + C_mα̇ = −5 [-].
+"""V̄− of Eq. 26 (−2.75 ft/s) [m/s]."""
+
 PAPER_DAMPING_EXPONENT = 2.05e-4
-#: The lead of the deflection plane over the misalignment plane ("about 90 deg") [rad].
+"""b of Eq. B4 with C_mq + C_mα̇ = −5 [-]."""
+
 PAPER_DEFLECTION_LEAD = math.pi / 2
+"""The lead of the deflection plane over the misalignment plane ("about 90 deg") [rad]."""
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,8 @@
 """The Markdown report of a :class:`~rvcomp.paper.reproduce.PaperReproduction`.
 
 :func:`report_markdown` joins one section per part of the paper: its stated
-numbers, Table 1, the reference density behind Table 1, the factor of Eq. 28,
+numbers, Table 1 (saying which of its rows were fitted and which are
+predictions), the reference density behind Table 1, the factor of Eq. 28,
 Fig. 4, the average of G, and Figs. 7-8. Numbers are shown in the paper's
 units (ft, kft, ft/s); ``paper.json`` holds them in SI.
 """
@@ -89,7 +90,38 @@ def _table1(rep) -> list:
         "All columns use H = 20 kft and Eqs. 29-31; they differ only in ρ_0 and Eq. 28. "
         "'US76 inverted' solves ρ_US76(h_1) = ρ_1 in the standard atmosphere itself.",
     ]
-    return lines
+    return lines + _table1_fitted_and_predicted(rep)
+
+
+def _table1_fitted_and_predicted(rep) -> list:
+    """Which of Table 1's numbers the implied-ρ_0 reading fits, and which it predicts."""
+    rows = rep.tables["implied"]["rows"]
+    paper_h1 = np.array([h1 for _, h1, _ in PAPER_TABLE1])
+    ours_h1 = np.array([_kft(r["h1_m"]) for r in rows])
+    residuals = ours_h1 - paper_h1
+    last_k = PAPER_TABLE1[-1][0]
+    ours_spacing, paper_spacing = ours_h1[:-1] - ours_h1[-1], paper_h1[:-1] - paper_h1[-1]
+    cr_gap = max(abs(_ft(r["cr_per_theta0_m_per_rad"]) / cr - 1.0)
+                 for (_, _, cr), r in zip(PAPER_TABLE1, rows, strict=True))
+    return [
+        "",
+        "What is fitted and what is predicted:",
+        "",
+        "* **Fitted:** the h_1 of the 'implied ρ_0' column. Its ρ_0 is the one number chosen so "
+        "that Eq. 30 matches the five printed h_1 (below), so their agreement "
+        f"(residuals {residuals.min():+.2f} to {residuals.max():+.2f} kft) is a fit, not a check.",
+        f"* **Predicted:** the spacing of the rows, h_1(K) − h_1({last_k:g}) = "
+        f"H ln[ρ_1({last_k:g})/ρ_1(K)], which no ρ_0 changes (it is the same in every column but "
+        "'US76 inverted'): rvcomp " + _joined(ours_spacing, "{:.1f}") + " kft against the "
+        "paper's " + _joined(paper_spacing, "{:g}") + " kft for K = "
+        + _joined([k for k, _, _ in PAPER_TABLE1[:-1]], "{:g}")
+        + " (the paper's differences carry ±1 kft of rounding).",
+        "* **Predicted:** the CR/θ_0 columns, Eq. 31 with the paper's H = 20 kft. No parameter "
+        "is fitted to them; they depend on the fitted ρ_0 only through h_1, linearly "
+        f"({100 * max(abs(residuals / paper_h1)):.1f}% at most). The 'implied ρ_0' column is "
+        f"within {100 * cr_gap:.1f}% of the printed one. The 'US76' columns take nothing from "
+        "Table 1 but its K.",
+    ]
 
 
 def _reference_density(rep) -> list:

@@ -352,12 +352,16 @@ def _stated_numbers(case, result, averages: dict, deflection_plane: dict, k_case
     ]
 
 
-_TABLE1_H1_NOTE = "Eq. 30 with the implied ρ_0, H = 20 kft"
-_TABLE1_CR_NOTE = "Eq. 31 with the computed h_1"
+#: How each Table 1 number was obtained: the h_1 column is fitted (ρ_0 is chosen to match
+#: it), the CR/θ_0 column is predicted from the paper's H.
+_TABLE1_H1_NOTE = ("fitted: Eq. 30 with the one ρ_0 fitted to the five printed h_1, "
+                  "H = 20 kft")
+_TABLE1_CR_NOTE = ("predicted: Eq. 31 with the computed h_1 and the paper's H = 20 kft "
+                  "(no parameter fitted to this column)")
 
 
 def _table1_numbers(tables: dict) -> list:
-    """Table 1's entries, each beside the implied-ρ_0 reading."""
+    """Table 1's entries, each beside the implied-ρ_0 reading (the h_1 fitted, CR/θ_0 not)."""
     numbers = []
     for (k, h1, cr), row in zip(PAPER_TABLE1, tables["implied"]["rows"], strict=True):
         numbers.append(PaperNumber(f"Table 1 h_1 at K = {k:g}", h1 * KILOFOOT, row["h1_m"], "m",

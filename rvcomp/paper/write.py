@@ -11,8 +11,8 @@ from .reproduce import PaperReproduction, reproduce_paper
 
 __all__ = ["FIGURES", "write_paper"]
 
-#: The figure files :func:`write_paper` writes, in order.
 FIGURES = ("fig4.png", "fig5.png", "fig6.png", "fig7_fig8.png", "figA1.png")
+"""The figure files :func:`write_paper` writes, in order."""
 
 
 def _figure_drawers(rep: PaperReproduction) -> dict:
