@@ -1,0 +1,89 @@
+"""The report: its numbers table agrees with the paper's print and with itself, and it says
+which of Table 1's numbers were fitted and which are predictions."""
+
+import math
+import re
+
+import pytest
+
+from rvcomp import paper
+from rvcomp.units import KILOFOOT
+
+from .printed import SCALE_HEIGHT_KFT, TABLE1, deflection_density
+
+# The paper's values as the report must show them (in the paper's units).
+PRINTED_IN_REPORT = {
+    "K (Eq. 21, H = 20 kft)": 1.68, "V̄− from Eq. 23": -2.90,
+    "average v of the exact solution (Fig. 7)": -2.60, "V̄− from the corrected Ḡ": -2.59,
+    "V̄− from Eq. 26": -2.75, "b (Eq. B4, C_mq + C_mα̇ = −5)": 2.05e-4,
+    "Ḡ, negative precession, Eq. 22 (Figs. 6, A15)": -2.0,
+    "v at the first inflection point (Eq. A13)": -2.0, "Ḡ with the Eq. 25 factor, K = 1.68": -1.78,
+    "lead of the deflection plane over the misalignment plane": 90.0,
+    **{f"Table 1 h_1 at K = {k:g}": h1 for k, h1, _ in TABLE1},
+    **{f"Table 1 CR/θ_0 at K = {k:g}": cr for k, _, cr in TABLE1},
+}
+
+
+@pytest.fixture(scope="module")
+def text(rep):
+    return paper.report_markdown(rep)
+
+
+def _numbers_rows(text):
+    """{quantity: (paper, rvcomp, difference, unit, note)} of the report's first table."""
+    rows = {}
+    for line in text.splitlines():
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if len(cells) == 6 and cells[0] not in ("quantity", "---"):
+            difference = float(cells[3].split(" (")[0])
+            rows[cells[0]] = (float(cells[1]), float(cells[2]), difference, cells[4], cells[5])
+    return rows
+
+
+def test_every_number_is_in_the_table_with_the_printed_value(rep, text):
+    rows = _numbers_rows(text)
+    assert set(rows) == {n.name for n in rep.numbers}
+    for name, printed in PRINTED_IN_REPORT.items():
+        assert rows[name][0] == pytest.approx(printed, rel=1e-9), name
+
+
+def test_difference_column_is_rvcomp_minus_paper(text):
+    # As printed (4 significant digits, difference to 3): the shown columns' difference
+    # agrees with the shown difference to the rounding of the rvcomp column.
+    for name, (ours_paper, ours, difference, _, _) in _numbers_rows(text).items():
+        rounding = 10 ** (math.floor(math.log10(abs(ours))) - 3) if ours else 0
+        assert ours - ours_paper == pytest.approx(difference, abs=rounding + 1e-3 * abs(
+            difference) + 1e-12), name
+
+
+def test_table1_rows_say_fitted_or_predicted(text):
+    rows = _numbers_rows(text)
+    for k, _, _ in TABLE1:
+        assert rows[f"Table 1 h_1 at K = {k:g}"][4].startswith("fitted:")
+        assert rows[f"Table 1 CR/θ_0 at K = {k:g}"][4].startswith("predicted:")
+    assert "What is fitted and what is predicted" in text
+
+
+def test_the_predicted_spacing_quoted_is_eqs_28_29_solved_again(paper_case, text):
+    h = SCALE_HEIGHT_KFT * KILOFOOT
+    rho8 = deflection_density(8.0, paper_case, h)
+    expected = [f"{h * math.log(rho8 / deflection_density(k, paper_case, h)) / KILOFOOT:.1f}"
+                for k, _, _ in TABLE1[:-1]]
+    match = re.search(r"h_1\(K\) − h_1\(8\).*?rvcomp ([\d., ]+) kft against the paper's "
+                      r"([\d., ]+) kft", text)
+    assert match, "the spacing of Table 1's rows is not reported"
+    assert match.group(1).split(", ") == expected
+    assert match.group(2).split(", ") == [f"{h1 - TABLE1[-1][1]:g}" for _, h1, _ in TABLE1[:-1]]
+
+
+def test_table1_markdown_rows(rep, text):
+    # The paper's columns as printed, then the implied-ρ_0 reading, each to 0.1.
+    for (k, h1, cr), row in zip(TABLE1, rep.tables["implied"]["rows"], strict=True):
+        assert (f"| {k:g} | {h1:g} | {cr:g} | {row['h1_m'] / KILOFOOT:.1f} | "
+                f"{row['cr_per_theta0_m_per_rad'] / 0.3048:.1f} |") in text
+
+
+def test_report_lists_the_files_written(rep, text):
+    assert "## Files" not in text     # nothing written yet
+    rep_with_files = paper.PaperReproduction(**{**rep.__dict__, "files": ["/x/fig4.png"]})
+    assert paper.report_markdown(rep_with_files).endswith("## Files\n\n* `fig4.png`\n")

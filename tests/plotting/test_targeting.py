@@ -1,0 +1,50 @@
+"""plot_orientation_sweep: the miss on the ground as the misalignment plane turns."""
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from rvcomp.plotting import plot_orientation_sweep
+
+
+def _sweep(closed_form=True):
+    psi = np.radians(np.arange(0, 360, 30))
+    # A miss of 20 m leading the plane by 90 deg, with 1 m of extra downrange drag.
+    miss = np.column_stack([1.0 + 20 * np.cos(psi + np.pi / 2), 20 * np.sin(psi + np.pi / 2)])
+
+    def closed_form_at(orientations):
+        return np.column_stack([20 * np.cos(orientations + np.pi / 2),
+                                20 * np.sin(orientations + np.pi / 2)])
+
+    entry = SimpleNamespace(angle_of_attack=math.radians(20), roll_rate=4 * math.pi,
+                            flight_path_angle=math.radians(30))
+    return SimpleNamespace(orientations=psi, miss=miss,
+                           closed_form=closed_form_at(psi) if closed_form else None,
+                           closed_form_at=closed_form_at, plane_independent_part=np.array([1.0,
+                                                                                           0.0]),
+                           deflection_lead=lambda: math.pi / 2,
+                           case=SimpleNamespace(name="demo", entry=entry))
+
+
+def test_ground_panel_is_seen_from_above():
+    fig = plot_orientation_sweep(_sweep())
+    ground, components, colorbar = fig.axes
+    loop = ground.get_lines()[0]
+    # Crossrange to the right (x), downrange up (y); the loop closes.
+    assert loop.get_xdata()[0] == pytest.approx(20 * math.sin(math.pi / 2))
+    assert loop.get_ydata()[0] == pytest.approx(1.0 + 20 * math.cos(math.pi / 2))
+    assert loop.get_xdata()[-1] == loop.get_xdata()[0]
+    arrows = [t for t in ground.texts if t.get_text().startswith("ψ₀ = ")]
+    assert [t.get_text() for t in arrows] == ["ψ₀ = 0°", "ψ₀ = 90°", "ψ₀ = 180°", "ψ₀ = 270°"]
+    assert "leads the plane by 90.0° (ψ increasing)" in components.get_title()
+    assert colorbar.get_ylabel() == "misalignment plane ψ₀ [deg]"
+
+
+def test_without_closed_form_and_in_feet():
+    fig = plot_orientation_sweep(_sweep(closed_form=False), length_unit="ft")
+    ground, components = fig.axes[:2]
+    assert len(components.get_lines()) == 3        # downrange, crossrange, the zero line
+    assert ground.get_lines()[0].get_xdata()[0] == pytest.approx(20 / 0.3048)
+    assert ground.get_xlabel() == "crossrange miss, to the right [ft]"
