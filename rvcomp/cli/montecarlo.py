@@ -131,7 +131,7 @@ def display_unit_of(field: str, case=None) -> str:
 
 def _describe(distribution, case=None) -> str:
     from ..case.fields import STUDY_FIELDS
-    from ..units import KINDS, ureg
+    from ..units import KINDS, convert
 
     si_unit = KINDS[STUDY_FIELDS[distribution.field]][0]
     unit = display_unit_of(distribution.field, case)
@@ -139,7 +139,7 @@ def _describe(distribution, case=None) -> str:
     def shown(name, value):
         if name == "sigma" or not unit:   # the log-normal sigma is dimensionless
             return f"{name} = {value:.4g}"
-        return f"{name} = {ureg.Quantity(value, si_unit).to(unit).magnitude:.4g} {unit}"
+        return f"{name} = {convert(value, si_unit, unit):.4g} {unit}"
 
     params = ", ".join(shown(k, v) for k, v in distribution.parameters.items())
     return f"{distribution.field}: {distribution.kind}({params})"

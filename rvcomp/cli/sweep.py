@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from ..io import save_figure
-from ..units import KINDS, ureg
+from ..units import KINDS, convert
 from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json, report_written
 
 EXAMPLES = """\
@@ -63,7 +63,7 @@ def _display(name: str, value: float) -> str:
     unit = DISPLAY_UNITS.get(kind)
     if unit is None:
         return f"{value:.5g}"
-    return f"{ureg.Quantity(value, KINDS[kind][0]).to(unit).magnitude:.5g} {unit}"
+    return f"{convert(value, KINDS[kind][0], unit):.5g} {unit}"
 
 
 def summary_text(case, table, names) -> str:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..units import FOOT, KILOFOOT, ureg
+from ..units import FOOT, KILOFOOT, convert
 
 __all__ = [
     "APPENDIX_B_DAMPING_SUM",
@@ -127,8 +127,7 @@ class PaperNumber:
         """
         if self.unit == self.display_unit:
             return value
-        return ureg.Quantity(value, self.unit or "dimensionless").to(
-            self.display_unit).magnitude
+        return convert(value, self.unit or "dimensionless", self.display_unit)
 
     def to_dict(self) -> dict:
         """The number for JSON: both values, their difference and relative difference (SI)."""

@@ -14,7 +14,7 @@ import pathlib
 
 import numpy as np
 
-from ..units import FOOT, KILOFOOT, ureg
+from ..units import FOOT, KILOFOOT, convert
 from .numbers import PAPER_TABLE1
 
 __all__ = ["report_markdown"]
@@ -34,7 +34,7 @@ def _fmt(value: float, digits: int = 4) -> str:
 
 
 def _q(value, unit_from, unit_to):
-    return ureg.Quantity(value, unit_from).to(unit_to).magnitude
+    return convert(value, unit_from, unit_to)
 
 
 def _joined(values, template: str) -> str:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..units import ureg
+from ..units import convert
 
 __all__ = ["in_unit", "legend_below", "mark_origin", "new_figure"]
 
@@ -54,7 +54,7 @@ def in_unit(values, unit_from: str, unit_to: str):
     numpy.ndarray or float
         The converted magnitudes.
     """
-    return ureg.Quantity(np.asarray(values), unit_from).to(unit_to).magnitude
+    return convert(np.asarray(values, dtype=float), unit_from, unit_to)
 
 
 def legend_below(ax, fontsize: float = 8, ncol: int = 1, offset: float = -0.13):
