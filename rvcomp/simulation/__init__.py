@@ -392,7 +392,7 @@ def simulate(case, *, stop_altitude: float | None = None, output_points: int | N
             position=lambda sigma: f"altitude {case.entry.altitude - sigma * drop:.6g} m",
         ) from None
     wall = time.perf_counter() - started
-    X = np.asarray(out["xf"]) * scale[:, None]
+    X = out["xf"].full() * scale[:, None]
     if not np.all(np.isfinite(X)):
         raise SolverError("cvodes", f"simulate({case.name})", "non-finite state in the solution")
     altitude = output_altitudes(case)
