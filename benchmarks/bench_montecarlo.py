@@ -17,8 +17,6 @@ from __future__ import annotations
 import sys
 import time
 
-import numpy as np
-
 import rvcomp
 from rvcomp import studies
 from rvcomp.cli.montecarlo import default_uncertainty

@@ -10,14 +10,12 @@ Run: ``python benchmarks/bench_simulate.py`` (prints a Markdown table).
 
 from __future__ import annotations
 
-import math
 import time
 
-import numpy as np
 from scipy.integrate import solve_ivp
+from straight_path_numpy import make_rhs
 
 import rvcomp
-from straight_path_numpy import make_rhs
 
 #: Required agreement of the final V = v + i w with the reference [m/s].
 TARGET = 1e-5
@@ -62,12 +60,12 @@ def main():
         return TOLERANCES[-1]
 
     for points in (2, 4001):
-        tol = pick(lambda t: abs(complex(*(lambda r: (r.v[-1], r.w[-1]))(
-            rvcomp_run(case, t, points))) - v_ref))
-        r = rvcomp_run(case, tol, points)
-        err = abs(complex(r.v[-1], r.w[-1]) - v_ref)
-        rows.append((f"rvcomp CVODES ({points} outputs)", tol, err,
-                     best_time(lambda: rvcomp_run(case, tol, points))))
+        def final_error(t, points=points):
+            r = rvcomp_run(case, t, points)
+            return abs(complex(r.v[-1], r.w[-1]) - v_ref)
+        tol = pick(final_error)
+        rows.append((f"rvcomp CVODES ({points} outputs)", tol, final_error(tol),
+                     best_time(lambda tol=tol, points=points: rvcomp_run(case, tol, points))))
     for method in ("DOP853", "LSODA", "RK45"):
         def err_of(t, method=method):
             s = scipy_run(case, method, t)
@@ -75,7 +73,8 @@ def main():
             return abs(complex(y[6], y[7]) - v_ref)
         tol = pick(err_of)
         rows.append((f"scipy solve_ivp {method}", tol, err_of(tol),
-                     best_time(lambda: scipy_run(case, method, tol), repeats=3)))
+                     best_time(lambda method=method, tol=tol: scipy_run(case, method, tol),
+                               repeats=3)))
     base = rows[0][3]
     print(f"paper case to 30 km, final V matched to {TARGET:g} m/s of the reference\n")
     print("| method | tolerance | error of final V [m/s] | time [ms] | time / rvcomp |")

@@ -32,7 +32,7 @@ from scipy.integrate import solve_ivp
 
 import rvcomp
 from rvcomp.models import trajectory as tr
-from rvcomp.models.integration import IntegratorSettings, REFERENCE_INTEGRATOR
+from rvcomp.models.integration import REFERENCE_INTEGRATOR, IntegratorSettings
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
 from trajectory_numpy import make_problem  # noqa: E402

@@ -6,8 +6,8 @@ the report's ratios (``--benchmark-compare`` or the ``ops`` column) are
 meaningful on any machine.
 """
 
-import sys
 import pathlib
+import sys
 
 import numpy as np
 import pytest

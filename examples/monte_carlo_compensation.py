@@ -24,7 +24,7 @@ Run::
     python examples/monte_carlo_compensation.py                 # 1000 samples each, 2 workers
     python examples/monte_carlo_compensation.py --fast          # 48 samples (the test suite)
     python examples/monte_carlo_compensation.py --dask          # (a) again on a local Dask cluster
-    python examples/monte_carlo_compensation.py --plot mc.png   # scatter, 50 % ellipses, CEP circles
+    python examples/monte_carlo_compensation.py --plot mc.png   # scatter, ellipses, CEP circles
 """
 
 from __future__ import annotations

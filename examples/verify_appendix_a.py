@@ -79,14 +79,15 @@ def numerical_checks(k_values, count: int) -> tuple[bool, list[dict]]:
     for k in k_values:
         upper_y = 6.0
         g = theory.dispersion_integral(1.0 + upper_y, k).item()
-        a3 = simpson(lambda y: k * np.sqrt(1.0 + y) * np.sin(psi_of_y(y, k)), 0.0, upper_y,
+        a3 = simpson(lambda y, k=k: k * np.sqrt(1.0 + y) * np.sin(psi_of_y(y, k)), 0.0, upper_y,
                      n=2 * int(np.ceil(2000 * max(1.0, k))))
         error = abs(g.real - a3)
         ok &= error < 1e-8
         print(f"    K = {k:6.2f}: Re G(Y = 6) = {g.real:+.10f}, A3 = {a3:+.10f}, "
               f"difference {error:.1e}")
 
-    print(f"\n  A6-A10: exact inflection points of v (n = 1 … {count}); μ_n = −ψ(y_n) − (2n − 1)π/2")
+    print(f"\n  A6-A10: exact inflection points of v (n = 1 … {count}); "
+          "μ_n = −ψ(y_n) − (2n − 1)π/2")
     print("    K        largest |arctan(A9)/μ_n − 1|   |A9/μ_n − 1| (μ ≈ tan μ)   "
           "|A10 printed/μ_n − 1|")
     for k in k_values:

@@ -22,8 +22,9 @@ import threading
 from . import caching
 from .errors import CaseError
 
+# ``ureg`` and ``Quantity`` are also available, built on first access (see __getattr__).
 __all__ = ["FOOT", "KILOFOOT", "KINDS", "registry", "parse_quantity", "convert",
-           "format_quantity", "display_unit", "ureg", "Quantity"]
+           "format_quantity", "display_unit"]
 
 #: The international foot [m] (exact), and a thousand of them: the paper's units.
 FOOT = 0.3048

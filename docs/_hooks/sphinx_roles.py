@@ -12,7 +12,8 @@ from __future__ import annotations
 import importlib.util
 import re
 
-ROLE = re.compile(r":(?:py:)?(func|class|mod|meth|data|attr|exc|obj):<code>~?([\w.]+)(?:\(\))?</code>")
+ROLE = re.compile(
+    r":(?:py:)?(func|class|mod|meth|data|attr|exc|obj):<code>~?([\w.]+)(?:\(\))?</code>")
 HEADING_ID = re.compile(r'id="(rvcomp(?:\.\w+)*)"')
 
 

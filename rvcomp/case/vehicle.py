@@ -108,7 +108,7 @@ class Vehicle:
 
     @property
     def characteristic_length(self) -> float:
-        """l = I / (m x_st) [m] (Eq. 14)."""
+        """L = I / (m x_st) [m] (Eq. 14)."""
         return self.transverse_inertia / (self.mass * self.static_margin)
 
     @property

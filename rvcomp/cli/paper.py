@@ -5,12 +5,12 @@ from __future__ import annotations
 import pathlib
 
 from ..errors import CaseError
-from ..paper import reproduce_paper, report_markdown, write_paper
+from ..paper import report_markdown, reproduce_paper, write_paper
 from ._common import HelpFormatter, emit_json
 
 EXAMPLES = """\
 examples:
-  rvcomp paper                      # report printed; figures, report.md, paper.json in ./rvcomp-paper
+  rvcomp paper                      # report; figures, report.md, paper.json in ./rvcomp-paper
   rvcomp paper --out build/paper    # another folder
   rvcomp paper --json > paper.json  # the same numbers in SI, unit-suffixed keys
 

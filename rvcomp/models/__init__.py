@@ -6,7 +6,9 @@ aerodynamics
     Dynamic pressure, the pitch frequency (Eq. 5), the damping rate (Eq. B2), lift and drag.
 angular_motion
     The spinning axis: Eqs. 2-4 in Euler angles and in vector form.
-parameters
+
+Parameters
+----------
     The parameter vector every model takes, and the density inside the graph.
 straight_path
     The paper's model: the angular motion along a straight path, and Eq. 1.

@@ -47,8 +47,8 @@ from .aerodynamics import (
 from .angular_motion import axis_acceleration, euler_angle_accelerations
 from .parameters import PARAMETERS, symbolic_density
 
-__all__ = ["STATES", "state_index", "StraightPathModel", "straight_path_model", "straight_path_sigma_derivatives",
-           "straight_path_integrator"]
+__all__ = ["STATES", "state_index", "StraightPathModel", "straight_path_model",
+           "straight_path_sigma_derivatives", "straight_path_integrator"]
 
 
 #: State names and scales (physical = scale × scaled) of each formulation.
@@ -113,7 +113,7 @@ class StraightPathModel:
 
 def _straight_path_time_derivatives(formulation, atmosphere, x, p, altitude):
     """dx/dt of the straight-path model in physical states ``x`` at ``altitude``."""
-    P = dict(zip(PARAMETERS, ca.vertsplit(p)))
+    P = dict(zip(PARAMETERS, ca.vertsplit(p), strict=True))
     atm = [P["atmosphere_0"], P["atmosphere_1"], P["atmosphere_2"]]
     rho = symbolic_density(atmosphere, altitude, atm)
     speed = x[1]
@@ -133,8 +133,9 @@ def _straight_path_time_derivatives(formulation, atmosphere, x, p, altitude):
         accel = axis_acceleration(axis, axis_rate, ca.DM([1, 0, 0]), omega2, nu, mu_p)
         angular = [zr_dot, zi_dot, accel[1], accel[2]]
         # L e^{iψ} = (C_L / sin θ) q S ζ: regular at θ = 0.
-        lift_over_sin = lift_coefficient_per_sin(cos_theta, P["normal_force_slope"],
-                                                 P["axial_force_coefficient"]) * q * P["reference_area"]
+        lift_over_sin = (lift_coefficient_per_sin(cos_theta, P["normal_force_slope"],
+                                                  P["axial_force_coefficient"])
+                         * q * P["reference_area"])
         lift_re, lift_im = lift_over_sin * zr, lift_over_sin * zi
         sin_theta_sq = sin2
     else:
@@ -182,7 +183,8 @@ def straight_path_sigma_derivatives(time_rhs, x_scaled, p, sigma, scale, entry_a
 
 
 @built_once(maxsize=None)
-def straight_path_model(formulation: str = "complex", atmosphere: str = "us76") -> StraightPathModel:
+def straight_path_model(formulation: str = "complex",
+                        atmosphere: str = "us76") -> StraightPathModel:
     """The CasADi straight-path model of a given structure, built once and cached.
 
     Parameters
@@ -205,7 +207,7 @@ def straight_path_model(formulation: str = "complex", atmosphere: str = "us76") 
         "straight_path_dxdt", [xp, p, h],
         [_straight_path_time_derivatives(formulation, atmosphere, xp, p, h)],
         ["x", "p", "h"], ["xdot"])
-    P = dict(zip(PARAMETERS, ca.vertsplit(p)))
+    P = dict(zip(PARAMETERS, ca.vertsplit(p), strict=True))
     dxdsigma = straight_path_sigma_derivatives(time_rhs, xs, p, sigma, scale,
                                                P["entry_altitude"], P["altitude_drop"],
                                                P["flight_path_angle"])

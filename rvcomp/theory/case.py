@@ -107,7 +107,7 @@ def case_reduced_roll_rate(case) -> float:
 
 
 def case_entry_x(case) -> float:
-    """x = sqrt(1 + ξ) at the case's entry altitude [-] (ξ from the case's atmosphere).
+    """X = sqrt(1 + ξ) at the case's entry altitude [-] (ξ from the case's atmosphere).
 
     The theory starts at x = 1 (ξ = 0, no air); a real entry altitude has
     ξ_0 > 0 (0.26 for the paper case at 300 kft).
@@ -248,7 +248,7 @@ def case_dispersion_velocity_eq26(case) -> float:
 
 def case_damping_exponent_b(case, pitch_damping_sum: float | None = None,
                             scale_height: float | None = None) -> float:
-    """b of Eq. B4 for a case [-] (C_mq + C_mα̇ and H from the case unless given).
+    """B of Eq. B4 for a case [-] (C_mq + C_mα̇ and H from the case unless given).
 
     Parameters
     ----------
@@ -274,9 +274,11 @@ def case_damping_exponent_b(case, pitch_damping_sum: float | None = None,
 
 def case_dispersion_integral_average(case, method: str = "limit", lift_curve: bool = True,
                                      scale_height: float | None = None, **kwargs) -> complex:
-    """Ḡ for a case's negative precession [-]: K from the case, the Eq. 25 factor with its θ_0
-    and C_A/C_Nα (``lift_curve=False``: Eq. 22 as printed), and the Eq. B5 factor when the
-    vehicle has pitch damping.
+    """Ḡ for a case's negative precession [-], with the Eq. 25 and B5 factors.
+
+    K comes from the case, the Eq. 25 factor from its θ_0 and C_A/C_Nα
+    (``lift_curve=False``: Eq. 22 as printed), and the Eq. B5 factor applies
+    when the vehicle has pitch damping.
 
     Parameters
     ----------
@@ -347,8 +349,10 @@ def case_dispersion_velocity_corrected(case, method: str = "limit", **kwargs) ->
 def case_deflection_altitude(case, reference_density: float | None = None,
                              scale_height: float | None = None,
                              eq28: str = "corrected") -> float:
-    """h_1 of Eq. 30 for a case [m]: ρ_0 is the case atmosphere's density at h_0 and H the
-    scale height fitted over the deflection band, unless given.
+    """h_1 of Eq. 30 for a case [m].
+
+    ρ_0 is the case atmosphere's density at h_0 and H the scale height fitted
+    over the deflection band, unless given.
 
     Parameters
     ----------

@@ -18,7 +18,7 @@ __all__ = ["damping_exponent_b", "damping_exponent", "damping_factor"]
 def damping_exponent_b(reduced_roll_rate_, transverse_inertia, scale_height, speed, mass,
                        static_margin, flight_path_angle, reference_diameter, pitch_damping_sum,
                        normal_force_slope):
-    """b of the damped convergence θ/θ_0 = x^(-1/2) exp(−b(x² − 1)) [-] (Eq. B4).
+    """B of the damped convergence θ/θ_0 = x^(-1/2) exp(−b(x² − 1)) [-] (Eq. B4).
 
     b ≈ (p_r² I H / (2 u² m x_st sin γ)) [1 − (m d²/2I)(C_mq + C_mα̇)/C_Nα].
     The paper's case with C_mq + C_mα̇ = −5 gives b = 2.05e-4.

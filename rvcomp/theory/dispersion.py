@@ -150,7 +150,7 @@ def lift_curve_factor(x, theta0=None, axial_over_normal=None):
 
 
 def _lift_curve_factor_log_derivative(x, theta0, axial_over_normal):
-    """d ln(lift_curve_factor)/dx."""
+    """D ln(lift_curve_factor)/dx."""
     if theta0 is None:
         return np.zeros(np.shape(x))
     a = 0.0 if axial_over_normal is None else float(axial_over_normal)

@@ -75,7 +75,7 @@ def xi_parameter(omega_squared, reduced_roll_rate_):
 
 
 def x_variable(xi):
-    """x = sqrt(1 + ξ) [-] (Eq. 16)."""
+    """X = sqrt(1 + ξ) [-] (Eq. 16)."""
     return np.sqrt(1.0 + np.asarray(xi))
 
 

@@ -102,7 +102,7 @@ def precession_angle(x, k, mode: str = "negative", epsilon: float = DEFAULT_EPSI
 
 
 def _x_negative_mode(c):
-    """x ≥ 1 with x − 1 − ln((1 + x)/2) = c (Eq. 19 with |Δψ−| = cK), by Newton's method."""
+    """X ≥ 1 with x − 1 − ln((1 + x)/2) = c (Eq. 19 with |Δψ−| = cK), by Newton's method."""
     # The left side is convex and increasing on x ≥ 1: Newton from the right
     # of the root converges monotonically.
     x = 3.0 + 2.0 * c
@@ -115,7 +115,7 @@ def _x_negative_mode(c):
 
 
 def _x_positive_mode(c, epsilon: float):
-    """x > 1 with Δψ+(x) = cK (Eq. 20), by Newton's method in u = ln(x − 1)."""
+    """X > 1 with Δψ+(x) = cK (Eq. 20), by Newton's method in u = ln(x − 1)."""
     # e^u + u = ε + ln ε + c is convex and increasing in u.
     target = epsilon + math.log(epsilon) + c
     u = np.where(target > 1.0, np.log(np.maximum(target, 1.0)), 1.0)

@@ -8,8 +8,7 @@ import pytest
 import rvcomp
 from rvcomp.errors import CaseError
 from rvcomp.models import aerodynamics, parameters, straight_path
-
-from .conftest import FT
+from rvcomp.units import FOOT as FT
 
 
 def test_paper_case_mean_of_v_over_first_three_cycles(paper_result):

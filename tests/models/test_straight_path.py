@@ -28,8 +28,8 @@ def test_vector_form_equals_euler_angle_form(seed):
         th, thd, psd, omega2, nu, mu_p))
     n, nd, ndd = (np.array(v).ravel() for v in _euler_second_derivative_of_axis()(
         th, ps, thd, psd, thdd, psdd))
-    vector = np.array(angular_motion.axis_acceleration(ca.DM(n), ca.DM(nd), ca.DM([1, 0, 0]), omega2,
-                                                 nu, mu_p)).ravel()
+    vector = np.array(angular_motion.axis_acceleration(ca.DM(n), ca.DM(nd), ca.DM([1, 0, 0]),
+                                                       omega2, nu, mu_p)).ravel()
     np.testing.assert_allclose(vector, ndd, rtol=1e-10, atol=1e-10)
 
 
@@ -45,8 +45,8 @@ def test_quasi_steady_coning_of_eq8_has_no_pitch_acceleration(sign):
 
 
 def test_models_are_built_once():
-    assert straight_path.straight_path_model("complex", "us76") is straight_path.straight_path_model(
-        "complex", "us76")
+    first = straight_path.straight_path_model("complex", "us76")
+    assert straight_path.straight_path_model("complex", "us76") is first
 
 
 def test_lift_vanishes_with_the_angle_of_attack(paper_case):
