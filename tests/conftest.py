@@ -36,6 +36,14 @@ def paper_result(paper_case):
     return rvcomp.simulate(paper_case)
 
 
+@pytest.fixture(scope="session")
+def derivation_results():
+    """Every registered derivation's result, by name (``verify_all`` once, about 8 s)."""
+    from rvcomp import derivations
+
+    return {result.name: result for result in derivations.verify_all()}
+
+
 #: Counts of bad inputs tried by the robustness tests, reported at the end of the run.
 BAD_INPUTS = {"tried": 0, "rejected_cleanly": 0}
 

@@ -1,3 +1,5 @@
+import contextlib
+import io
 import json
 import subprocess
 import sys
@@ -14,24 +16,41 @@ def _case_with(tmp_path, section: str):
     return str(path)
 
 
-def test_compensate_prints_a_summary(capsys):
-    assert main(["compensate", "--sensitivities"]) == 0
-    out = capsys.readouterr().out
+def _run(argv) -> str:
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        assert main(argv) == 0
+    return out.getvalue()
+
+
+@pytest.fixture(scope="module")
+def paper_summary():
+    """``rvcomp compensate --sensitivities`` on the paper's case, run once for these tests."""
+    return _run(["compensate", "--sensitivities"])
+
+
+@pytest.fixture(scope="module")
+def paper_json():
+    """``rvcomp compensate --json --sensitivities`` on the paper's case, run once."""
+    return json.loads(_run(["compensate", "--json", "--sensitivities"]))
+
+
+def test_compensate_prints_a_summary(paper_summary):
+    out = paper_summary
     for text in ("uncompensated miss", "closed form", "entry correction", "aim-point offset",
                  "residual miss", "Solve_Succeeded", "sensitivities of the miss",
                  "misalignment_orientation", "ft/deg", "ft/(rev/s)", "ft/in"):
         assert text in out
 
 
-def test_compensate_summary_lengths_follow_the_case_unit(capsys, tmp_path):
+def test_compensate_summary_lengths_follow_the_case_unit(paper_summary, paper_json, capsys,
+                                                        tmp_path):
     """The paper's case is in feet: the residual and the sensitivities too; SI cases in metres."""
-    assert main(["compensate", "--sensitivities"]) == 0
-    feet = capsys.readouterr().out
+    feet = paper_summary
     residual = next(line for line in feet.splitlines() if "residual miss" in line)
     assert residual.split()[3] == "ft"
     assert " m/" not in feet and " m " not in feet.split("sensitivities")[1]
-    assert main(["compensate", "--json", "--sensitivities"]) == 0
-    data = json.loads(capsys.readouterr().out)
+    data = paper_json
     shown = {line.split()[0]: [float(v) for v in line.split()[1:3]]
              for line in feet.split("unit\n")[1].splitlines() if line.strip()}
     jac = data["miss_sensitivities"]
@@ -65,9 +84,8 @@ def test_compensate_help_lists_every_targeting_key(capsys):
     assert "[targeting.robust]" in help_text
 
 
-def test_compensate_json_in_si(capsys):
-    assert main(["compensate", "--json"]) == 0
-    data = json.loads(capsys.readouterr().out)
+def test_compensate_json_in_si(paper_json):
+    data = paper_json
     for key in ("miss_m", "closed_form_miss_m", "aim_offset_m"):
         assert set(data[key]) == {"downrange", "crossrange"}
     assert set(data["entry_correction"]) == {"flight_path_angle_rad", "heading_rad"}

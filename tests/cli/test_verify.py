@@ -8,7 +8,14 @@ from rvcomp import derivations
 from rvcomp.cli import main
 
 
-def test_verify_prints_one_line_per_derivation_and_the_misprints(capsys):
+def test_verify_prints_one_line_per_derivation_and_the_misprints(capsys, monkeypatch,
+                                                                 derivation_results):
+    # The derivations themselves are checked in tests/derivations; this checks what the
+    # command prints of their results, computed once for the session.
+    def verify_all(names=None):
+        return [derivation_results[n] for n in (names or derivations.derivation_names())]
+
+    monkeypatch.setattr(derivations, "verify_all", verify_all)
     assert main(["verify"]) == 0
     out = capsys.readouterr().out
     lines = out.splitlines()

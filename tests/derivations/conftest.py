@@ -1,14 +1,4 @@
-"""The derivations run once per test session; the tests of tests/derivations share the results."""
-
-import pytest
-
-from rvcomp import derivations
-
-
-@pytest.fixture(scope="session")
-def derivation_results():
-    """Every registered derivation's result, by name (``verify_all`` once, about 8 s)."""
-    return {result.name: result for result in derivations.verify_all()}
+"""Helpers of the derivation tests; the results come from tests/conftest.py, once a session."""
 
 
 def discrepancies(results, name, equation):
