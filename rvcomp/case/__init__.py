@@ -277,7 +277,7 @@ SIMULATION_FIELDS = {
 #: Each function takes (mapping, source) and returns the parsed section.
 OPTIONAL_SECTIONS = {
     "targeting": "rvcomp.case.targeting:parse_targeting_section",
-    "uncertainty": "rvcomp.studies:parse_uncertainty_section",
+    "uncertainty": "rvcomp.case.uncertainty:parse_uncertainty_section",
 }
 
 

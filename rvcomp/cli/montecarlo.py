@@ -68,7 +68,7 @@ def register(subparsers) -> None:
 
 def default_uncertainty(case):
     """θ_0 Rayleigh with the case's θ_0 as mean, plane uniform over 360 deg."""
-    from ..studies import Distribution, Uncertainty
+    from ..case.uncertainty import Distribution, Uncertainty
 
     theta0 = case.entry.angle_of_attack
     if theta0 == 0:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from ..io import save_figure
-from ..units import KINDS, convert
+from ..units import FOOT, KILOFOOT, KINDS, convert
 from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json, report_written
 
 EXAMPLES = """\
@@ -83,7 +83,6 @@ def summary_text(case, table, names) -> str:
     str
         The lines printed by ``rvcomp sweep``.
     """
-    ft = 0.3048
     has_miss = "miss_m" in table.columns
     header = "".join(f"{n.split('.', 1)[1]:>22}" for n in names) + (
         f"{'V-bar [ft/s]':>14}{'Eq. 23':>9}{'Eq. 26':>9}{'h1 [kft]':>10}{'Eq. 30':>9}")
@@ -93,10 +92,10 @@ def summary_text(case, table, names) -> str:
     for _, row in table.iterrows():
         line = "".join(f"{_display(n, row[n]):>22}" for n in names)
         h1 = row["deflection_altitude_m"]
-        line += (f"{row['v_bar_m_s'] / ft:>14.4g}{row['eq23_m_s'] / ft:>9.4g}"
-                 f"{row['eq26_m_s'] / ft:>9.4g}"
-                 f"{(h1 / 304.8 if math.isfinite(h1) else float('nan')):>10.4g}"
-                 f"{row['eq30_deflection_altitude_m'] / 304.8:>9.4g}")
+        line += (f"{row['v_bar_m_s'] / FOOT:>14.4g}{row['eq23_m_s'] / FOOT:>9.4g}"
+                 f"{row['eq26_m_s'] / FOOT:>9.4g}"
+                 f"{(h1 / KILOFOOT if math.isfinite(h1) else float('nan')):>10.4g}"
+                 f"{row['eq30_deflection_altitude_m'] / KILOFOOT:>9.4g}")
         if has_miss:
             closed = row.get("closed_form_miss_m", float("nan"))
             line += f"{row['miss_m']:>10.4g}{closed:>9.4g}"

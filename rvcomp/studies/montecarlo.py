@@ -1,0 +1,429 @@
+"""Monte Carlo to impact: sampled entries, with and without targeting compensation.
+
+The samples of the case's ``[uncertainty]`` section
+(:func:`rvcomp.studies.sampling.draw_samples`) are integrated to impact with
+the 3-D trajectory of :mod:`rvcomp.models.trajectory`, chunk by chunk
+(:func:`rvcomp.studies.runner.run_chunks`), three times each: as aimed, with
+the deterministic compensation of each vehicle's own misalignment, and with
+the fixed compensation of the nominal vehicle (:func:`rvcomp.targeting.compensate`).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+import casadi as ca
+import numpy as np
+
+from ..caching import built_once
+from ..case import Case
+from ..case.fields import apply_values
+from ..case.targeting import case_targeting_settings
+from ..case.uncertainty import Uncertainty
+from ..errors import CaseError, SolverError
+from ..models import trajectory
+from ..models.integration import IntegratorSettings, cvodes_error
+from ..models.parameters import atmosphere_kind
+from ..targeting.compensation import compensate
+from .batch import impact_batch
+from .runner import run_chunks
+from .sampling import draw_samples
+from .statistics import impact_statistics
+
+__all__ = ["KNOWN_MISALIGNMENT", "CORRECTION_PARAMETERS", "MonteCarloStudy",
+           "monte_carlo_study", "monte_carlo_integrator", "monte_carlo", "MonteCarloResult"]
+
+#: The fields a targeting model knows for each vehicle when it compensates deterministically.
+KNOWN_MISALIGNMENT = ("entry.angle_of_attack", "entry.misalignment_orientation")
+
+#: Trajectory parameters of the entry correction: flight-path angle and heading at entry.
+CORRECTION_PARAMETERS = ("flight_path_angle", "heading")
+
+
+@built_once(maxsize=16)
+def _impact_jacobian_function(earth: str, atmosphere: str, settings):
+    """``(p, Δ) -> (impact, ∂impact/∂Δ)``, Δ = (Δγ, Δχ) added to the entry angles of ``p``.
+
+    The Jacobian of the impact point itself, by CVODES forward sensitivities.
+    :func:`rvcomp.models.trajectory.miss_jacobian_function` differentiates the
+    *miss* (misaligned minus θ_0 = 0 impact) instead, which leaves out the
+    nominal path's own dependence on the entry angles: the part the aim
+    equations need.
+    """
+    impact = trajectory.impact_function(earth, atmosphere, settings)
+    selector = np.zeros((len(trajectory.TRAJECTORY_PARAMETERS), len(CORRECTION_PARAMETERS)))
+    for j, name in enumerate(CORRECTION_PARAMETERS):
+        selector[trajectory.parameter_index(name), j] = 1.0
+    p = ca.MX.sym("p", len(trajectory.TRAJECTORY_PARAMETERS))
+    delta = ca.MX.sym("delta", len(CORRECTION_PARAMETERS))
+    point = impact(p=p + ca.mtimes(ca.DM(selector), delta))["impact"]
+    return ca.Function("impact_jacobian", [p, delta], [point, ca.jacobian(point, delta)],
+                       ["p", "delta"], ["impact", "jacobian"])
+
+
+def _correction_rows() -> list[int]:
+    return [trajectory.parameter_index(name) for name in CORRECTION_PARAMETERS]
+
+
+@dataclass(frozen=True)
+class MonteCarloStudy:
+    """Impact points of sampled entries, with and without compensation (picklable).
+
+    For each sample (a row of study fields) it computes, with the 3-D
+    trajectory of :mod:`rvcomp.models.trajectory` integrated to impact by CVODES:
+
+    * the uncompensated impact: the sample's entry as aimed for the nominal case;
+    * the deterministically compensated impact: the entry flight-path angle
+      and heading corrected so that a vehicle with the sample's known θ_0 and
+      misalignment plane (and otherwise the nominal case) lands on the
+      target, applied to the sample's true entry;
+    * the impact with the fixed compensation Δ_f a targeting model would
+      apply for the case's nominal θ_0 and plane.
+
+    Every impact is relative to the target: where the nominal case lands with
+    θ_0 = 0, unless the case's ``[targeting]`` section gives one. Δ_f is the
+    solution of the compensation NLP of :func:`rvcomp.targeting.compensate`
+    for the nominal case. The aim equations (impact = target, two equations
+    in Δγ, Δχ) are that NLP's equality constraints; with two unknowns they
+    have one solution, found here for a whole chunk at once by chord-Newton
+    steps Δ ← Δ − J_f⁻¹ (impact(Δ) − target) from Δ_f, J_f the exact
+    Jacobian (CVODES forward sensitivities) of the impact with respect to
+    (γ, χ) at the nominal entry corrected by Δ_f. A sample's correction
+    differs from Δ_f only by the effect of its own θ_0 and plane, however far
+    the target lies from the nominal impact. Each step is one mapped
+    integration; ``iterations`` = 2 leaves a residual under a millimetre up to
+    θ_0 ≈ 45 deg (the ``aim_residual_m`` column reports it per sample). On
+    much longer paths the residual is bounded by the integrator instead: a
+    few millimetres with :func:`monte_carlo_integrator` aimed 150 km beyond
+    the paper case's nominal impact (1e-9 tolerances bring it under 1 mm).
+
+    Parameters
+    ----------
+    case : Case
+        The nominal case; rows override its fields.
+    earth : rvcomp.models.earth.Earth
+        Earth model.
+    settings : rvcomp.models.integration.IntegratorSettings
+        CVODES settings of every impact.
+    target : tuple of float
+        (downrange, crossrange) of the target [m].
+    aim_inverse : tuple of tuple
+        J_f⁻¹ [rad/m], 2×2.
+    fixed_correction : tuple of float
+        Δ_f = (Δγ, Δχ) [rad].
+    iterations : int
+        Chord-Newton steps of each sample's compensation.
+    impact_altitude : float
+        Ground altitude at the target [m].
+    """
+
+    case: Case
+    earth: object
+    settings: object
+    target: tuple
+    aim_inverse: tuple
+    fixed_correction: tuple
+    iterations: int = 2
+    impact_altitude: float = 0.0
+
+    @property
+    def label(self) -> str:
+        """Short name of the study kind, ``"monte-carlo"``."""
+        return "monte-carlo"
+
+    def fingerprint(self) -> str:
+        """Text that identifies what the study computes (case, Earth, integrator, target, ...).
+
+        Part of :func:`rvcomp.studies.runner.study_fingerprint`, so that
+        resumed chunks come from the same study.
+        """
+        return (f"monte-carlo:{self.case!r}:{self.earth!r}:{self.settings!r}:"
+                f"{self.iterations}:{self.target!r}:{self.impact_altitude!r}:"
+                f"{self.fixed_correction!r}")
+
+    def _impacts(self, params: np.ndarray, threads: int, labels) -> np.ndarray:
+        """Impact points relative to the target (2, N) of parameter columns, one mapped call."""
+        function = trajectory.impact_function(self.earth.model,
+                                              atmosphere_kind(self.case.atmosphere),
+                                              self.settings)
+        impact = impact_batch(function, params, threads, labels, "Monte Carlo to impact")
+        return impact - np.asarray(self.target)[:, None]
+
+    def _entries(self, records) -> np.ndarray:
+        """Trajectory parameters (n_p, N) of the nominal case with each record's fields."""
+        return np.column_stack([trajectory.trajectory_parameters(
+            apply_values(self.case, r), self.earth, impact_altitude=self.impact_altitude)
+            for r in records])
+
+    def _corrected(self, params: np.ndarray, delta) -> np.ndarray:
+        """``params`` with the entry corrections ``delta`` (2, N) or (2,) added [rad]."""
+        corrected = params.copy()
+        corrected[_correction_rows()] += np.asarray(delta, dtype=float).reshape(2, -1)
+        return corrected
+
+    def compensate(self, params: np.ndarray, threads: int, labels):
+        """Chord-Newton entry corrections (2, N) from the fixed one, and the misses of each step.
+
+        Parameters
+        ----------
+        params : ndarray, shape (len(TRAJECTORY_PARAMETERS), N)
+            The entries to correct, SI (:func:`rvcomp.models.trajectory.trajectory_parameters`).
+        threads : int
+            CasADi threads of each mapped integration.
+        labels : sequence
+            Sample labels, named in errors.
+
+        Returns
+        -------
+        delta : ndarray, shape (2, N)
+            The corrections Δγ, Δχ [rad].
+        misses : list of ndarray
+            The impacts relative to the target (2, N) [m] with the fixed
+            correction (before the first step) and after each of the
+            ``iterations`` steps.
+        """
+        inverse = np.asarray(self.aim_inverse)
+        delta = np.repeat(np.asarray(self.fixed_correction, dtype=float)[:, None],
+                          params.shape[1], axis=1)
+        misses = []
+        for step in range(self.iterations + 1):
+            if step:
+                # Element by element, not a matrix product: BLAS rounds a column differently
+                # with the chunk's width, and the same seed must give the same table bit for
+                # bit whatever the chunking.
+                miss = misses[-1]
+                delta = delta - (inverse[:, :1] * miss[:1] + inverse[:, 1:] * miss[1:])
+            misses.append(self._impacts(self._corrected(params, delta), threads, labels))
+        return delta, misses
+
+    def __call__(self, inputs, threads: int = 1):
+        import pandas as pd
+
+        labels = list(inputs.index)
+        records = inputs.to_dict("records")
+        true = self._entries(records)
+        known = self._entries([{k: v for k, v in r.items() if k in KNOWN_MISALIGNMENT}
+                               for r in records])
+        delta, known_misses = self.compensate(known, threads, labels)
+        uncompensated = self._impacts(true, threads, labels)
+        if np.array_equal(known, true):
+            # Only θ_0 and the plane are uncertain, so the known entry is the true one: the
+            # chord steps' first impact (at the fixed correction) and last are the fixed and
+            # compensated impacts.
+            compensated, fixed = known_misses[-1], known_misses[0]
+        else:
+            compensated = self._impacts(self._corrected(true, delta), threads, labels)
+            fixed = self._impacts(self._corrected(true, self.fixed_correction), threads, labels)
+        result = pd.DataFrame({
+            "uncompensated_downrange_m": uncompensated[0],
+            "uncompensated_crossrange_m": uncompensated[1],
+            "compensated_downrange_m": compensated[0],
+            "compensated_crossrange_m": compensated[1],
+            "fixed_downrange_m": fixed[0],
+            "fixed_crossrange_m": fixed[1],
+            "correction_flight_path_angle_rad": delta[0],
+            "correction_heading_rad": delta[1],
+            "aim_residual_m": np.hypot(*known_misses[-1]),
+        }, index=inputs.index)
+        return pd.concat([inputs, result], axis=1)
+
+
+def monte_carlo_study(case: Case, *, earth=None, settings=None,
+                      iterations: int = 2) -> MonteCarloStudy:
+    """Prepare a :class:`MonteCarloStudy`: the target, the fixed compensation and J_f.
+
+    Parameters
+    ----------
+    case : Case
+        The nominal case (its θ_0 and plane give the fixed compensation). Its
+        ``[targeting]`` section, if any, gives the Earth model, the impact
+        altitude, the target and the bounds of the fixed compensation;
+        without a target, the target is where the nominal entry lands with
+        θ_0 = 0 (the point it was aimed at).
+    earth : rvcomp.models.earth.Earth, optional
+        Overrides the section's Earth.
+    settings : rvcomp.models.integration.IntegratorSettings, optional
+        Default :func:`monte_carlo_integrator`.
+    iterations : int
+        Chord-Newton steps of each sample's compensation (from the fixed one).
+
+    Returns
+    -------
+    MonteCarloStudy
+
+    Notes
+    -----
+    The fixed compensation Δ_f is :func:`rvcomp.targeting.compensate` of the
+    nominal case toward the study's target, correcting the flight-path angle
+    and heading within the section's bounds (±5 deg by default: a target
+    150 km from the nominal impact needs wider ones). Its residual, measured
+    by an independent re-simulation, is under a micrometre for the paper
+    case. J_f is the impact's Jacobian at the entry corrected by Δ_f, with
+    ``settings``.
+
+    Raises
+    ------
+    SolverError
+        If the target cannot be computed, the compensation NLP fails (an
+        unreachable target, or bounds that exclude it), or the impact does
+        not depend on the entry angles.
+    CaseError
+        For a bad ``iterations``.
+    """
+    section = case_targeting_settings(case)
+    earth = earth if earth is not None else section.earth
+    settings = settings if settings is not None else monte_carlo_integrator()
+    if not (isinstance(iterations, int) and iterations >= 1):
+        raise CaseError("--iterations", iterations, "must be a positive integer")
+    entry = trajectory.trajectory_parameters(case, earth, impact_altitude=section.impact_altitude)
+    target = (_aimed_point(case, earth, settings, entry) if section.target is None
+              else np.asarray(section.target, dtype=float))
+    nlp = compensate(case, replace(section, earth=earth, target=tuple(target),
+                                             variables=CORRECTION_PARAMETERS))
+    delta = np.array([nlp.correction[name] for name in CORRECTION_PARAMETERS])
+    jacobian = _aim_jacobian(case, earth, settings, entry, delta)
+    return MonteCarloStudy(case, earth, settings, tuple(target),
+                           tuple(map(tuple, np.linalg.inv(jacobian))), tuple(delta), iterations,
+                           section.impact_altitude)
+
+
+def _aimed_point(case: Case, earth, settings, entry: np.ndarray) -> np.ndarray:
+    """Where the nominal entry lands with θ_0 = 0 (the point it was aimed at) [m]."""
+    function = trajectory.impact_function(earth.model, atmosphere_kind(case.atmosphere), settings)
+    nominal = trajectory.nominal_parameters(entry)[:, None]
+    return impact_batch(function, nominal, 1, ["(θ_0 = 0)"],
+                        f"Monte Carlo target of {case.name}")[:, 0]
+
+
+def _aim_jacobian(case: Case, earth, settings, entry: np.ndarray, delta: np.ndarray):
+    """J_f: ∂impact/∂(γ, χ) at the entry corrected by Δ_f, refused if singular."""
+    aim = _impact_jacobian_function(earth.model, atmosphere_kind(case.atmosphere), settings)
+    where = f"Monte Carlo compensation of {case.name}"
+    try:
+        jacobian = np.asarray(aim(entry, delta)[1], dtype=float)
+    except RuntimeError as exc:
+        raise cvodes_error(aim, exc, where) from None
+    if not (np.all(np.isfinite(jacobian))
+            and abs(np.linalg.det(jacobian)) > 1e-12 * np.abs(jacobian).max() ** 2):
+        raise SolverError("cvodes", where, "the impact does not depend on the entry angles",
+                          "check the entry state")
+    return jacobian
+
+
+def monte_carlo_integrator():
+    """CVODES settings of Monte Carlo impacts: Adams, rtol = atol = 1e-7.
+
+    Against rtol = atol = 1e-11 they move the impact points of the paper case
+    with θ_0 up to 10 deg by at most 1.3 mm (the 1e-10 default of
+    :mod:`rvcomp.models.trajectory`: 3 µm), and take half the time (measured, 64
+    samples: 6.5 against 13.7 ms per impact). ``IntegratorSettings(jit=True)``
+    passed as ``settings`` compiles the model with the system C compiler, about
+    20 % faster here.
+    """
+    return IntegratorSettings(method="adams", rtol=1e-7, atol=1e-7)
+
+
+def monte_carlo(case: Case, samples: int | None = None, seed: int | None = None, *,
+                uncertainty: Uncertainty | None = None, out=None, workers: int = 1,
+                threads: int = 1, client=None, chunk_size: int | None = None,
+                progress: bool = True, earth=None, settings=None, iterations: int = 2,
+                mp_context=None):
+    """A Monte Carlo study of the impact points, with and without compensation.
+
+    Parameters
+    ----------
+    case : Case
+        Nominal case with an ``[uncertainty]`` section (or pass ``uncertainty``).
+    samples, seed : int, optional
+        Default from the section (seed 0 if none).
+    uncertainty : Uncertainty, optional
+        The distributions (:mod:`rvcomp.case.uncertainty`).
+    out, workers, threads, client, chunk_size, progress, mp_context
+        See :func:`rvcomp.studies.runner.run_chunks`.
+    earth, settings, iterations
+        See :func:`monte_carlo_study`.
+
+    Returns
+    -------
+    MonteCarloResult
+    """
+    started = time.perf_counter()
+    inputs = draw_samples(case, uncertainty, samples, seed)
+    study = monte_carlo_study(case, earth=earth, settings=settings, iterations=iterations)
+    table = run_chunks(study, inputs, chunk_size=chunk_size, workers=workers, threads=threads,
+                       client=client, out=out, progress=progress, label="monte carlo",
+                       mp_context=mp_context)
+    return MonteCarloResult(table=table, study=study,
+                            seed=seed if seed is not None else _section_seed(case, uncertainty),
+                            wall_time=time.perf_counter() - started)
+
+
+def _section_seed(case, uncertainty) -> int:
+    u = uncertainty if uncertainty is not None else case.sections.get("uncertainty")
+    return u.seed if u is not None and u.seed is not None else 0
+
+
+@dataclass
+class MonteCarloResult:
+    """A Monte Carlo table and its statistics (SI).
+
+    Attributes
+    ----------
+    table : pandas.DataFrame
+        One row per sample: the sampled fields, then the misses relative to
+        the target (``uncompensated_*``, ``compensated_*``, ``fixed_*``
+        downrange and crossrange [m]), the entry correction and the aim residual.
+    study : MonteCarloStudy
+    seed : int
+    wall_time : float
+        [s], sampling, preparation and integration.
+    """
+
+    table: object
+    study: MonteCarloStudy
+    seed: int
+    wall_time: float = 0.0
+
+    def statistics(self, which: str = "uncompensated", probability: float = 0.5) -> dict:
+        """:func:`~rvcomp.studies.statistics.impact_statistics` of one set of impacts.
+
+        Parameters
+        ----------
+        which : {"uncompensated", "compensated", "fixed"}
+            The impacts: as aimed, compensated for each sample's known
+            misalignment, or with the nominal case's fixed compensation.
+        probability : float
+            Fraction held by the covariance ellipse.
+
+        Returns
+        -------
+        dict
+            As :func:`~rvcomp.studies.statistics.impact_statistics` [m, m²].
+        """
+        return impact_statistics(self.table[f"{which}_downrange_m"],
+                                 self.table[f"{which}_crossrange_m"], probability)
+
+    def to_dict(self) -> dict:
+        """The summary ``rvcomp montecarlo --json`` prints (SI)."""
+        stats = {k: self.statistics(k) for k in ("uncompensated", "compensated", "fixed")}
+        un = stats["uncompensated"]
+        return {
+            "samples": int(len(self.table)),
+            "seed": int(self.seed),
+            "cep_m": {k: s["cep_m"] for k, s in stats.items()},
+            "mean_miss_m": un["mean_miss_m"],
+            "covariance_m2": un["covariance_m2"],
+            "ellipse_50": {k: {"center_m": s["ellipse"]["center_m"],
+                               "semi_axes_m": s["ellipse"]["semi_axes_m"],
+                               "angle_rad": s["ellipse"]["angle_rad"]}
+                           for k, s in stats.items()},
+            "statistics": {k: {"cep_m": s["cep_m"], "cep_about_mean_m": s["cep_about_mean_m"],
+                               "mean_miss_m": s["mean_miss_m"],
+                               "covariance_m2": s["covariance_m2"]} for k, s in stats.items()},
+            "target_m": {"downrange": self.study.target[0], "crossrange": self.study.target[1]},
+            "fixed_correction": {"flight_path_angle_rad": self.study.fixed_correction[0],
+                                 "heading_rad": self.study.fixed_correction[1]},
+            "max_aim_residual_m": float(self.table["aim_residual_m"].max()),
+            "wall_s": self.wall_time,
+        }

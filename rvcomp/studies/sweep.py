@@ -1,0 +1,332 @@
+"""Sweeps: V̄, the deflection altitude and the ground miss against one or two case fields.
+
+Each grid point is integrated exactly (the straight-path model of
+:mod:`rvcomp.models.straight_path`, all points of a chunk in one batched
+CVODES call, :mod:`rvcomp.studies.batch`), optionally with the 3-D
+trajectory to impact, and set beside the paper's closed forms.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import simulation, theory
+from ..case import Case
+from ..case.fields import STUDY_FIELDS, apply_values, resolve_field
+from ..errors import CaseError
+from ..models import straight_path
+from ..models.parameters import atmosphere_kind, case_parameters
+from ..simulation import cycles
+from ..units import parse_quantity
+from .batch import ground_misses, integrate_batch
+from .runner import run_chunks
+from .sampling import check_rows
+
+__all__ = ["parse_sweep_parameter", "parse_quantity_range", "sweep_grid",
+           "summarise_straight_path", "closed_form_summary", "StraightPathStudy", "sweep"]
+
+
+# --- sweep specifications ----------------------------------------------------------------
+
+
+def _unit_from(low: str, high: str, kind: str) -> str:
+    """``low`` with the unit written on ``high`` when ``low`` is a bare number."""
+    try:
+        float(low)
+    except ValueError:
+        return low
+    unit = high.lstrip("+-0123456789.eE ")
+    return f"{low} {unit}" if unit and kind != "dimensionless" else low
+
+
+def parse_sweep_parameter(text: str, source: str = "--param") -> tuple[str, np.ndarray]:
+    """Parse ``NAME=START:STOP:N``, e.g. ``roll_rate=0.5 rev/s:4 rev/s:8``.
+
+    The unit may be written once, on STOP (``roll_rate=0.5:4 rev/s:8``).
+
+    Parameters
+    ----------
+    text : str
+        The specification.
+    source : str
+        The option named in errors.
+
+    Returns
+    -------
+    (str, ndarray)
+        The dotted field and its N values [SI], evenly spaced.
+
+    Raises
+    ------
+    CaseError
+        Naming ``--param`` and the bad part.
+    """
+    form = "must be NAME=START:STOP:N, e.g. roll_rate=1 rev/s:4 rev/s:7"
+    if "=" not in text:
+        raise CaseError(source, text, form)
+    name, _, spec = text.partition("=")
+    name = resolve_field(name.strip(), source)
+    parts = spec.split(":")
+    if len(parts) != 3:
+        raise CaseError(source, text, form)
+    start, stop, count = (p.strip() for p in parts)
+    try:
+        n = int(count)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise CaseError(source, text, "N must be a positive integer")
+    kind = STUDY_FIELDS[name]
+    lo = parse_quantity(_unit_from(start, stop, kind), kind, f"{source} {name} START", None)
+    hi = parse_quantity(stop, kind, f"{source} {name} STOP", None)
+    if n == 1 and lo != hi:
+        raise CaseError(source, text, "with N = 1, START and STOP must be equal")
+    return name, np.linspace(lo, hi, n)
+
+
+def parse_quantity_range(text: str, kind: str, field: str) -> tuple[float, float]:
+    """Parse ``LOW:HIGH`` with units, the unit possibly only on HIGH (``0.25:4 rev/s``).
+
+    Parameters
+    ----------
+    text : str
+        The range.
+    kind : str
+        Unit kind of both ends (:data:`rvcomp.units.KINDS`).
+    field : str
+        The option named in errors.
+
+    Returns
+    -------
+    (float, float)
+        [SI], low < high.
+
+    Raises
+    ------
+    CaseError
+        Naming ``field``.
+    """
+    parts = [part.strip() for part in str(text).split(":")]
+    if len(parts) != 2 or not all(parts):
+        raise CaseError(field, text, "must be LOW:HIGH, e.g. '0.25:4 rev/s'")
+    low, high = parts
+    lo = parse_quantity(_unit_from(low, high, kind), kind, field)
+    hi = parse_quantity(high, kind, field)
+    if not lo < hi:
+        raise CaseError(field, text, "LOW must be below HIGH")
+    return lo, hi
+
+
+def sweep_grid(parameters: dict):
+    """The full grid of one or two swept fields, as a table (index ``point``).
+
+    Parameters
+    ----------
+    parameters : dict
+        ``{dotted field: values}`` [SI], one or two fields.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per grid point, the first field varying slowest.
+
+    Raises
+    ------
+    CaseError
+        For no field or more than two.
+    """
+    import pandas as pd
+
+    if not 1 <= len(parameters) <= 2:
+        raise CaseError("--param", len(parameters), "sweep one or two parameters")
+    names = list(parameters)
+    mesh = np.meshgrid(*[np.asarray(parameters[n], dtype=float) for n in names], indexing="ij")
+    return pd.DataFrame({n: m.ravel() for n, m in zip(names, mesh, strict=True)},
+                        index=pd.RangeIndex(mesh[0].size, name="point"))
+
+
+# --- the exact solution and the closed forms of one grid point ----------------------------
+
+
+def summarise_straight_path(case: Case, states: np.ndarray) -> dict:
+    """The dispersion summary of one straight-path solution (SI).
+
+    Parameters
+    ----------
+    case : Case
+        The grid point's case.
+    states : ndarray
+        Physical states of :mod:`rvcomp.models.straight_path` on the case's output grid,
+        one column per output point.
+
+    Returns
+    -------
+    dict
+        ``v_bar_m_s``, ``w_bar_m_s`` (the net dispersion velocity, mean of V
+        over all complete cycles, as :func:`rvcomp.simulate` defines it),
+        ``cycles``, ``deflection_altitude_m`` (exact quarter-cycle altitude).
+    """
+    altitude = cycles.output_altitudes(case)
+    time_, v, w = (states[straight_path.state_index(case.simulation.formulation, name)]
+                   for name in ("time", "v", "w"))
+    psi = cycles.precession_angle(states, case.simulation.formulation,
+                                  case.entry.misalignment_orientation)
+    complete = cycles.precession_cycles(time_, altitude, psi, v, w)
+    dispersion = cycles.net_dispersion_velocity(complete, v, w)
+    return {"v_bar_m_s": dispersion.real, "w_bar_m_s": dispersion.imag,
+            "cycles": len(complete),
+            "deflection_altitude_m": cycles.turn_altitude(altitude, psi)}
+
+
+def closed_form_summary(case: Case) -> dict:
+    """The closed forms beside the exact solution: Eqs. 23, 26, 21, 30 and 27.
+
+    Parameters
+    ----------
+    case : Case
+        The grid point's case.
+
+    Returns
+    -------
+    dict
+        ``eq23_m_s`` (V̄− of Eq. 23, signed [m/s]), ``eq26_m_s`` [m/s], ``K``
+        (Eq. 21 with the scale height H fitted over the deflection band,
+        :func:`rvcomp.theory.case_deflection_band`),
+        ``eq30_deflection_altitude_m`` (h_1 of Eq. 30 with that H and ρ_0 at
+        the entry altitude [m]; NaN without roll, which has no quarter cycle)
+        and ``eq27_crossrange_m`` (Eq. 27, CR = V̄− h_1 / (u sin γ)
+        [m], :func:`rvcomp.theory.cross_range`, signed as V̄−: the crossrange
+        of the misalignment plane ψ_0 = 0, −18.43 m for the paper's case as
+        ``rvcomp compensate`` prints it).
+    """
+    band = theory.case_deflection_band(case)
+    e = case.entry
+    eq23 = theory.case_dispersion_velocity_eq23(case)
+    h1 = (theory.case_deflection_altitude(case, scale_height=band["scale_height_m"])
+          if band["K"] > 0 else math.nan)
+    return {
+        "eq23_m_s": eq23,
+        "eq26_m_s": theory.case_dispersion_velocity_eq26(case),
+        "K": band["K"],
+        "eq30_deflection_altitude_m": h1,
+        "eq27_crossrange_m": float(theory.cross_range(eq23, h1, e.speed, e.flight_path_angle)),
+    }
+
+
+# --- the study of a chunk of grid points --------------------------------------------------
+
+
+@dataclass(frozen=True)
+class StraightPathStudy:
+    """Evaluates rows of study fields with the straight-path model, one batched call a chunk.
+
+    Calling it with a table of study fields (one row per variation) integrates
+    every row with one ``Function.map`` call of the cached CVODES integrator
+    of :mod:`rvcomp.models.straight_path` and returns, per row, the exact net
+    dispersion velocity and deflection altitude beside their closed forms
+    (:func:`closed_form_summary`).
+    Instances are plain data, so they can be sent to worker processes and
+    Dask workers, which build (and cache) the integrator themselves.
+
+    Parameters
+    ----------
+    case : Case
+        The nominal case; rows override its fields.
+    miss : bool
+        Also the ground miss of each row with the 3-D trajectory of
+        :mod:`rvcomp.models.trajectory` (misaligned impact minus θ_0 = 0 impact, one
+        mapped call of its miss function), beside the closed form of Eq. 27
+        with the h_1 of Eq. 30 (:func:`rvcomp.theory.ground_miss.closed_form_miss`).
+    """
+
+    case: Case
+    miss: bool = False
+
+    @property
+    def label(self) -> str:
+        """Short name of the study kind, ``"straight-path"``."""
+        return "straight-path"
+
+    def fingerprint(self) -> str:
+        """Text that identifies what the study computes (the case and ``miss``).
+
+        Part of :func:`rvcomp.studies.runner.study_fingerprint`, so that
+        resumed chunks come from the same study.
+        """
+        return f"straight-path:{self.case!r}:miss={self.miss}"
+
+    def __call__(self, inputs, threads: int = 1):
+        import pandas as pd
+
+        cases = [apply_values(self.case, row) for row in inputs.to_dict("records")]
+        for c in cases:
+            simulation.check_tractable(c)
+        states = self._states(cases, threads, inputs.index)
+        rows = []
+        for c, X in zip(cases, np.moveaxis(states, 1, 0), strict=True):
+            summary = summarise_straight_path(c, X)
+            summary["dispersion_speed_m_s"] = math.hypot(summary["v_bar_m_s"],
+                                                         summary["w_bar_m_s"])
+            summary.update(closed_form_summary(c))
+            rows.append(summary)
+        table = pd.DataFrame(rows, index=inputs.index)
+        if self.miss:
+            table = pd.concat([table, ground_misses(cases, threads, inputs.index)], axis=1)
+        return pd.concat([inputs, table], axis=1)
+
+    def _states(self, cases, threads: int, labels) -> np.ndarray:
+        """Physical states of every case, shape (n_states, n_cases, n_outputs)."""
+        opts = self.case.simulation
+        kind = atmosphere_kind(self.case.atmosphere)
+        integrator = straight_path.straight_path_integrator(
+            opts.formulation, kind, opts.output_points, opts.rtol, opts.atol, opts.max_steps)
+        scale = straight_path.straight_path_model(opts.formulation, kind).state_scale
+        x0 = np.column_stack([simulation.initial_state(c, opts.formulation) / scale
+                              for c in cases])
+        params = np.column_stack([case_parameters(c) for c in cases])
+        states = integrate_batch(integrator, x0, params, threads, labels,
+                                 "straight-path study")
+        return states * scale[:, None, None]
+
+
+def sweep(case: Case, parameters: dict, *, miss: bool = True, out=None, workers: int = 1,
+          threads: int = 1, client=None, chunk_size: int | None = None, progress: bool = True,
+          mp_context=None):
+    """V̄ and the deflection altitude against one or two fields, exact beside closed form.
+
+    Parameters
+    ----------
+    case : Case
+        The nominal case.
+    parameters : dict
+        ``{field: values}`` [SI] for one or two study fields (see
+        :data:`rvcomp.case.fields.STUDY_FIELDS`; the section may be omitted),
+        e.g. ``{"roll_rate": np.linspace(2, 25, 6)}``. Two fields give their grid.
+    miss : bool
+        Also the ground miss of the 3-D trajectory to impact.
+    out, workers, threads, client, chunk_size, progress, mp_context
+        See :func:`rvcomp.studies.runner.run_chunks`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index ``point``; the swept fields, then ``v_bar_m_s``, ``w_bar_m_s``,
+        ``dispersion_speed_m_s`` (exact net dispersion velocity, the mean of V
+        over all complete precession cycles, and its magnitude), ``cycles``,
+        ``deflection_altitude_m`` (exact: the lift vector's first quarter
+        cycle), and the closed forms of :func:`closed_form_summary`
+        (``eq23_m_s``, ``eq26_m_s``, ``K``, ``eq30_deflection_altitude_m``,
+        ``eq27_crossrange_m``); with ``miss``, ``miss_downrange_m``,
+        ``miss_crossrange_m``, ``miss_m`` (3-D trajectory to impact) and, for
+        zero-coning entries, the closed form ``closed_form_miss_*`` (see
+        :func:`rvcomp.studies.batch.ground_misses`).
+    """
+    resolved = {resolve_field(name, "--param"): values for name, values in parameters.items()}
+    grid = sweep_grid(resolved)
+    check_rows(case, grid, "--param")
+    return run_chunks(StraightPathStudy(case, miss), grid, chunk_size=chunk_size, workers=workers,
+                      threads=threads, client=client, out=out, progress=progress, label="sweep",
+                      mp_context=mp_context)
