@@ -1,5 +1,6 @@
+import contextlib
+import io
 import json
-import math
 
 import numpy as np
 import pytest
@@ -26,16 +27,18 @@ def case_file(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def run_with_table(case_file, tmp_path_factory):
+    """One ``rvcomp montecarlo --json --out --plot`` run: its JSON, table and figure."""
     folder = tmp_path_factory.mktemp("out")
     out, plot = folder / "mc.csv", folder / "mc.png"
-    return out, plot, [str(case_file), "--json", "--quiet", "--out", str(out), "--plot",
-                       str(plot)]
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        assert main(["montecarlo", str(case_file), "--json", "--quiet", "--out", str(out),
+                     "--plot", str(plot)]) == 0
+    return json.loads(printed.getvalue()), out, plot
 
 
-def test_montecarlo_json_fields_against_the_table(run_with_table, capsys):
-    out, plot, argv = run_with_table
-    assert main(["montecarlo", *argv]) == 0
-    data = json.loads(capsys.readouterr().out)
+def test_montecarlo_json_fields_against_the_table(run_with_table):
+    data, out, plot = run_with_table
     assert data["samples"] == 10 and data["seed"] == 5
     assert set(data["cep_m"]) >= {"uncompensated", "compensated"}
     assert set(data["mean_miss_m"]) == {"downrange", "crossrange"}
@@ -50,10 +53,12 @@ def test_montecarlo_json_fields_against_the_table(run_with_table, capsys):
     assert plot.stat().st_size > 20_000
 
 
+@pytest.mark.slow
 def test_montecarlo_on_a_dask_scheduler_matches_the_local_run(run_with_table, case_file, capsys,
                                                               tmp_path):
-    distributed = pytest.importorskip("distributed")
-    out, _, _ = run_with_table
+    import distributed
+
+    _, out, _ = run_with_table
     local = studies.read_table(out)
     remote_out = tmp_path / "remote.csv"
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
@@ -68,8 +73,7 @@ def test_montecarlo_on_a_dask_scheduler_matches_the_local_run(run_with_table, ca
 def test_montecarlo_default_uncertainty_has_the_case_theta0_as_mean(capsys):
     assert main(["montecarlo", "--samples", "6", "--quiet"]) == 0
     out = capsys.readouterr().out
-    assert "rayleigh(scale = 15.96 deg)" in out  # 20 deg × sqrt(2/π)
-    assert math.isclose(20 * math.sqrt(2 / math.pi), 15.96, abs_tol=0.005)
+    assert "rayleigh(scale = 15.96 deg)" in out  # 20 deg × sqrt(2/π) = 15.958 deg
     assert "compensated (known theta0, plane)" in out
 
 

@@ -5,7 +5,7 @@ import pytest
 from rvcomp import studies
 from rvcomp.cli import main
 
-FT = 0.3048
+from ..conftest import FT
 
 
 def test_sweep_json_beside_the_closed_forms(capsys):
@@ -16,10 +16,15 @@ def test_sweep_json_beside_the_closed_forms(capsys):
     assert [r["point"] for r in rows] == [0, 1]
     paper = rows[1]
     assert paper["eq23_m_s"] / FT == pytest.approx(-2.90, abs=0.005)
-    assert paper["v_bar_m_s"] / FT == pytest.approx(-2.6, abs=0.1)
-    # The 3-D miss beside Eq. 27 with Eq. 30 (the targeting issue asks for 25 %).
-    assert paper["miss_m"] == pytest.approx(paper["closed_form_miss_m"], rel=0.25)
-    assert rows[1]["miss_m"] / rows[0]["miss_m"] == pytest.approx(2, rel=0.1)
+    assert paper["v_bar_m_s"] / FT == pytest.approx(-2.60, abs=0.01)  # Fig. 7; measured -2.599
+    # The 3-D miss beside Eq. 27 with Eq. 30: measured 4.9 % below it (margin 1.1 %).
+    assert paper["miss_m"] == pytest.approx(paper["closed_form_miss_m"], rel=0.06)
+    # From 1 to 2 rev/s the miss grows as the closed form does (by 1.920; the 3-D
+    # trajectory's by 1.921, measured).
+    closed_ratio = rows[1]["closed_form_miss_m"] / rows[0]["closed_form_miss_m"]
+    assert rows[1]["miss_m"] / rows[0]["miss_m"] == pytest.approx(closed_ratio, rel=0.005)
+    # Eq. 27 alone is signed: the crossrange rvcomp compensate prints, -60.47 ft.
+    assert paper["eq27_crossrange_m"] / FT == pytest.approx(-60.47, abs=0.005)
 
 
 def test_two_parameter_sweep_table_and_plot(tmp_path, capsys):
