@@ -7,12 +7,14 @@ fails (slower, but only on the way to an error).
 
 Threads
     ``threads`` > 1 maps with ``Function.map(count, "thread", threads)``.
-    Measured on a 2-core machine with the CasADi 3.8.2 wheel, it gives no
-    speed-up over the serial map (0.92-0.97× on 64 trajectories to impact,
-    0.88× on the robust compensation's 16 mapped trajectories with their
-    sensitivities): the threads do not run concurrently (the process's CPU
-    time equals the wall time). Parallelism across cores comes from worker
-    processes (:func:`rvcomp.studies.runner.run_chunks`).
+    Measured on a 2-core machine (CasADi 3.8.2 wheel, medians of 5
+    interleaved runs), the two threads run at once (1.6-1.8 CPUs busy) but
+    finish no sooner than the serial map: 1.29 against 1.24 s for 64
+    trajectories to impact, 1.71 against 1.72 s for the robust compensation's
+    16 mapped trajectories with their sensitivities. A 128-sample Monte
+    Carlo takes 4.8 s with ``threads=2``, 4.5 s serial and 2.4 s on two
+    worker processes: parallelism across cores comes from worker processes
+    (:func:`rvcomp.studies.runner.run_chunks`).
 """
 
 from __future__ import annotations
