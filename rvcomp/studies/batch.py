@@ -7,14 +7,14 @@ fails (slower, but only on the way to an error).
 
 Threads
     ``threads`` > 1 maps with ``Function.map(count, "thread", threads)``.
-    Measured on a 2-core machine (CasADi 3.8.2 wheel, medians of 5
-    interleaved runs), the two threads run at once (1.6-1.8 CPUs busy) but
-    finish no sooner than the serial map: 1.29 against 1.24 s for 64
-    trajectories to impact, 1.71 against 1.72 s for the robust compensation's
-    16 mapped trajectories with their sensitivities. A 128-sample Monte
-    Carlo takes 4.8 s with ``threads=2``, 4.5 s serial and 2.4 s on two
-    worker processes: parallelism across cores comes from worker processes
-    (:func:`rvcomp.studies.runner.run_chunks`).
+    Measured on a 2-core machine (CasADi 3.8.2 wheel, load about 2, medians
+    of 5 interleaved runs in each of two sessions), it runs 0.97-1.05 times
+    as fast as the serial map on 64 trajectories to impact and 1.0-1.13
+    times on the robust compensation's 16 mapped trajectories with their
+    sensitivities, though its threads keep up to 1.8 CPUs busy; a 128-sample
+    Monte Carlo runs 0.93-1.03 times as fast with ``threads=2``, and 1.65-1.9
+    times as fast on two worker processes. Parallelism across cores comes
+    from worker processes (:func:`rvcomp.studies.runner.run_chunks`).
 """
 
 from __future__ import annotations
