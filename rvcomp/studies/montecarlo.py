@@ -198,6 +198,29 @@ class MonteCarloStudy:
         return delta, misses
 
     def __call__(self, inputs, threads: int = 1):
+        """The table of a chunk: the samples with their impacts, corrections and residuals.
+
+        Parameters
+        ----------
+        inputs : pandas.DataFrame
+            One row per sample, columns the study fields [SI].
+        threads : int
+            CasADi threads of the mapped calls.
+
+        Returns
+        -------
+        pandas.DataFrame
+            ``inputs`` then ``uncompensated_*``, ``compensated_*`` and
+            ``fixed_*`` downrange and crossrange relative to the target [m],
+            ``correction_flight_path_angle_rad``, ``correction_heading_rad``
+            and ``aim_residual_m`` [m].
+
+        Raises
+        ------
+        SolverError
+            Naming the first sample whose integration fails or whose path does
+            not descend all the way to impact.
+        """
         import pandas as pd
 
         labels = list(inputs.index)
@@ -252,6 +275,15 @@ def monte_carlo_study(case: Case, *, earth=None, settings=None,
     -------
     MonteCarloStudy
 
+    Raises
+    ------
+    SolverError
+        If the target cannot be computed, the compensation NLP fails (an
+        unreachable target, or bounds that exclude it), or the impact does
+        not depend on the entry angles.
+    CaseError
+        For a bad ``iterations``.
+
     Notes
     -----
     The fixed compensation Δ_f is :func:`rvcomp.targeting.compensate` of the
@@ -261,15 +293,6 @@ def monte_carlo_study(case: Case, *, earth=None, settings=None,
     by an independent re-simulation, is under a micrometre for the paper
     case. J_f is the impact's Jacobian at the entry corrected by Δ_f, with
     ``settings``.
-
-    Raises
-    ------
-    SolverError
-        If the target cannot be computed, the compensation NLP fails (an
-        unreachable target, or bounds that exclude it), or the impact does
-        not depend on the entry angles.
-    CaseError
-        For a bad ``iterations``.
     """
     section = case_targeting_settings(case)
     earth = earth if earth is not None else section.earth
@@ -279,13 +302,18 @@ def monte_carlo_study(case: Case, *, earth=None, settings=None,
     entry = trajectory.trajectory_parameters(case, earth, impact_altitude=section.impact_altitude)
     target = (_aimed_point(case, earth, settings, entry) if section.target is None
               else np.asarray(section.target, dtype=float))
-    nlp = compensate(case, replace(section, earth=earth, target=tuple(target),
-                                             variables=CORRECTION_PARAMETERS))
-    delta = np.array([nlp.correction[name] for name in CORRECTION_PARAMETERS])
+    delta = _fixed_correction(case, replace(section, earth=earth, target=tuple(target),
+                                            variables=CORRECTION_PARAMETERS))
     jacobian = _aim_jacobian(case, earth, settings, entry, delta)
     return MonteCarloStudy(case, earth, settings, tuple(target),
                            tuple(map(tuple, np.linalg.inv(jacobian))), tuple(delta), iterations,
                            section.impact_altitude)
+
+
+def _fixed_correction(case: Case, settings) -> np.ndarray:
+    """Δ_f = (Δγ, Δχ) [rad]: the compensation NLP's solution for the nominal vehicle."""
+    nlp = compensate(case, settings)
+    return np.array([nlp.correction[name] for name in CORRECTION_PARAMETERS])
 
 
 def _aimed_point(case: Case, earth, settings, entry: np.ndarray) -> np.ndarray:

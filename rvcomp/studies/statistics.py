@@ -33,7 +33,7 @@ def circular_error_probable(downrange, crossrange, center=(0.0, 0.0)) -> float:
 
 
 def chi2_2dof_radius(probability: float) -> float:
-    """k with P(χ²₂ ≤ k²) = probability: the Mahalanobis radius of a 2-D normal [-].
+    """The Mahalanobis radius k of a 2-D normal holding ``probability``: P(χ²₂ ≤ k²) [-].
 
     χ² with two degrees of freedom is exponential, P = 1 − exp(−k²/2), so
     k = sqrt(−2 ln(1 − P)).

@@ -259,6 +259,25 @@ class StraightPathStudy:
         return f"straight-path:{self.case!r}:miss={self.miss}"
 
     def __call__(self, inputs, threads: int = 1):
+        """The table of a chunk: ``inputs`` with the exact and closed-form columns beside them.
+
+        Parameters
+        ----------
+        inputs : pandas.DataFrame
+            One row per variation, columns the study fields [SI].
+        threads : int
+            CasADi threads of the mapped calls.
+
+        Returns
+        -------
+        pandas.DataFrame
+            ``inputs`` then the columns of :func:`sweep`, same index.
+
+        Raises
+        ------
+        SolverError
+            Naming the first row whose integration fails.
+        """
         import pandas as pd
 
         cases = [apply_values(self.case, row) for row in inputs.to_dict("records")]
