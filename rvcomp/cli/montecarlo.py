@@ -50,7 +50,8 @@ def register(subparsers) -> None:
     parser.add_argument("--workers", type=int, default=1, metavar="W",
                         help="local worker processes")
     parser.add_argument("--threads", type=int, default=1, metavar="T",
-                        help="threads of CasADi's Function.map inside each batch")
+                        help="threads of CasADi's Function.map inside each batch (measured no faster "
+                             "than 1 on two cores; use --workers)")
     parser.add_argument("--scheduler", metavar="ADDRESS",
                         help="submit the batches to this Dask scheduler, e.g. tcp://host:8786")
     parser.add_argument("--chunk-size", type=int, metavar="N",
