@@ -73,8 +73,12 @@ PAPER_EQ26_VELOCITY = -2.75 * FOOT
 PAPER_DAMPING_EXPONENT = 2.05e-4
 """b of Eq. B4 with C_mq + C_mα̇ = −5 [-]."""
 
-PAPER_DEFLECTION_LEAD = math.pi / 2
-"""The lead of the deflection plane over the misalignment plane ("about 90 deg") [rad]."""
+PAPER_DEFLECTION_LEAD = -math.pi / 2
+"""The lead angle λ of the deflection over the misalignment plane [rad] (docs/frames.md).
+
+The paper's "about 90 deg" ahead in the sense of the negative precession, which for its
+p > 0 is that of decreasing ψ: λ = −90 deg.
+"""
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,7 @@ import pathlib
 import numpy as np
 
 from ..units import FOOT, KILOFOOT, convert
-from .numbers import PAPER_TABLE1
+from .numbers import PAPER_DEFLECTION_LEAD, PAPER_TABLE1
 
 __all__ = ["report_markdown"]
 
@@ -47,6 +47,11 @@ def _kft(value: float) -> float:
 
 def _ft(value: float) -> float:
     return value / FOOT
+
+
+def _deg(angle: float) -> str:
+    """An angle [rad] in degrees with one decimal and its sign: the lead angle's form."""
+    return f"{math.degrees(angle):+.1f}"
 
 
 # --- the sections -----------------------------------------------------------------------
@@ -308,11 +313,13 @@ def _figures_7_8(rep) -> list:
         "* The imaginary part differs most (w̄ is the small difference of large oscillations): "
         "the closed form's w̄ is the Im Ḡ that Eq. A15 neglects.",
         "",
-        f"Deflection plane: it leads the plane of the initial misalignment by "
-        f"{math.degrees(rep.deflection_plane['lead_simulation_rad']):.1f} deg in the "
-        "simulation and "
-        f"{math.degrees(rep.deflection_plane['lead_closed_form_rad']):.1f} deg by the closed "
-        "form (paper: about 90 deg).",
+        "Lead angle λ of the deflection over the misalignment plane (from the plane ψ_0 to the "
+        "deflection i V̄, positive toward increasing ψ, see docs/frames.md): "
+        f"{_deg(rep.deflection_plane['lead_simulation_rad'])} deg in the simulation, "
+        f"{_deg(rep.deflection_plane['lead_closed_form_rad'])} deg from the corrected "
+        f"closed-form Ḡ, {_deg(rep.deflection_plane['lead_eq23_rad'])} deg from Eq. 23 (the "
+        "paper: \"about 90 deg\" ahead in the sense of the negative precession, i.e. "
+        f"{_deg(PAPER_DEFLECTION_LEAD)} deg).",
     ]
 
 

@@ -21,6 +21,7 @@ from .. import theory
 from ..case import paper_case
 from ..simulation import simulate
 from ..simulation.cycles import turn_altitude
+from ..targeting.orientation import deflection_lead_angle
 from ..units import FOOT, KILOFOOT
 from .numbers import (
     APPENDIX_B_DAMPING_SUM,
@@ -239,19 +240,17 @@ def _eq28_check(case, result, band: dict) -> dict:
     }
 
 
-def _lead_angle(velocity: complex, psi0: float) -> float:
-    """Angle [rad] by which V̄ leads the initial lift direction −i e^{iψ0}, in the direction
-    of negative precession (ψ decreasing)."""
-    lift0 = psi0 - math.pi / 2
-    return float((lift0 - math.atan2(velocity.imag, velocity.real) + math.pi) % (2 * math.pi)
-                 - math.pi)
-
-
 def _deflection_plane(case, result, closed_form: complex) -> dict:
-    """The lead of V̄ over the misalignment plane (Eq. 23 discussion, conclusion 1)."""
+    """The lead angle λ of V̄ over the misalignment plane (Eq. 23 discussion, conclusion 1).
+
+    λ as defined in docs/frames.md (:func:`rvcomp.targeting.orientation.deflection_lead_angle`),
+    of the physical deflection i V̄ (the paper's V is it turned by −90 deg).
+    """
     psi0 = case.entry.misalignment_orientation
-    return {"lead_simulation_rad": _lead_angle(result.dispersion_velocity, psi0),
-            "lead_closed_form_rad": _lead_angle(closed_form, psi0)}
+    eq23 = complex(theory.case_dispersion_velocity_eq23(case)) * np.exp(1j * psi0)
+    return {"lead_simulation_rad": deflection_lead_angle(1j * result.dispersion_velocity, psi0),
+            "lead_closed_form_rad": deflection_lead_angle(1j * closed_form, psi0),
+            "lead_eq23_rad": deflection_lead_angle(1j * eq23, psi0)}
 
 
 def _closed_form_from_entry(case, band: dict) -> complex:
@@ -344,11 +343,13 @@ def _stated_numbers(case, result, averages: dict, deflection_plane: dict, k_case
         PaperNumber("b (Eq. B4, C_mq + C_mα̇ = −5)", PAPER_DAMPING_EXPONENT,
                     averages["damping_b"], "", "",
                     f"with H = 20 kft; with the fitted H: {b_case:.4g}"),
-        PaperNumber("lead of the deflection plane over the misalignment plane",
+        PaperNumber("lead angle λ of the deflection over the misalignment plane",
                     PAPER_DEFLECTION_LEAD, deflection_plane["lead_simulation_rad"], "rad", "deg",
-                    f"from the simulation's net V̄; from the closed-form Ḡ: "
+                    "λ from the plane ψ_0 to the deflection i V̄, + toward increasing ψ "
+                    "(frames); of the simulation's net V̄; of the corrected closed-form Ḡ: "
                     f"{math.degrees(deflection_plane['lead_closed_form_rad']):.1f} deg "
-                    "(Ḡ has an imaginary part)"),
+                    "(Ḡ has an imaginary part); of Eq. 23 (real V̄): "
+                    f"{math.degrees(deflection_plane['lead_eq23_rad']):.1f} deg"),
     ]
 
 

@@ -19,7 +19,67 @@ from ..models.trajectory import (
 )
 from ..theory.ground_miss import closed_form_miss
 
-__all__ = ["OrientationSweep", "orientation_sweep"]
+__all__ = ["OrientationSweep", "deflection_lead_angle", "miss_lead_angle", "orientation_sweep"]
+
+
+def deflection_lead_angle(deflection: complex, orientation: float) -> float:
+    """The lead angle λ [rad] of a deflection over the misalignment plane (docs/frames.md).
+
+    λ is the angle in the cross plane from the misalignment plane ψ_0 to the
+    direction of the deflection, the net physical change of the transverse
+    velocity ΔV_phys = Δv·e_2 + i Δv·e_3, measured like ψ from e_2 (up)
+    toward e_3 (right) and wrapped into (−π, π]. The paper's V is
+    ΔV_phys turned by −90 deg: pass ``1j * V``. For the paper's case (p > 0,
+    negative precession) the closed form of Eq. 23 gives λ = −π/2: the
+    deflection lies 90 deg from the plane in the sense of decreasing ψ, the
+    sense of the negative precession; a negative roll rate gives +π/2.
+
+    Parameters
+    ----------
+    deflection : complex
+        ΔV_phys in (e_2, e_3), or anything proportional to it with a
+        positive factor (a ground miss mapped back to the cross plane) [any].
+    orientation : float
+        ψ_0, the misalignment plane [rad].
+
+    Returns
+    -------
+    float
+        λ in (−π, π] [rad].
+    """
+    turned = complex(deflection) * complex(math.cos(orientation), -math.sin(orientation))
+    if turned == 0:
+        raise ValueError("a zero deflection has no direction")
+    return float(math.atan2(turned.imag, turned.real))
+
+
+def miss_lead_angle(miss, orientations, flight_path_angle: float) -> float:
+    """The lead angle λ [rad] of ground misses over their planes, from a turn of the plane.
+
+    The miss mapped back to the cross plane (downrange × sin γ, crossrange:
+    the closed form's ground miss is then i V̄ e^{iψ_0} times a positive
+    factor) has a first harmonic c e^{iψ_0} in ψ_0; λ is the lead of
+    c e^{iψ_0} over ψ_0 (:func:`deflection_lead_angle`), whatever ψ_0. A
+    plane-independent part (the extra drag) drops out of the harmonic.
+
+    Parameters
+    ----------
+    miss : array_like, shape (N, 2)
+        (downrange, crossrange) of each plane [m].
+    orientations : array_like, shape (N,)
+        ψ_0 of each plane, evenly spread over 360 deg [rad].
+    flight_path_angle : float
+        γ [rad].
+
+    Returns
+    -------
+    float
+        λ in (−π, π] [rad].
+    """
+    miss = np.asarray(miss, dtype=float)
+    cross_plane = miss[:, 0] * math.sin(flight_path_angle) + 1j * miss[:, 1]
+    harmonic = complex(np.mean(cross_plane * np.exp(-1j * np.asarray(orientations))))
+    return deflection_lead_angle(harmonic, 0.0)
 
 
 @dataclass(frozen=True)
@@ -55,17 +115,12 @@ class OrientationSweep:
                          for psi in np.atleast_1d(orientations)])
 
     def deflection_lead(self) -> float:
-        """By how much the deflection leads the misalignment plane [rad], from the sweep.
+        """The lead angle λ [rad] of the 3-D deflection over the plane (docs/frames.md).
 
-        The first harmonic of the miss in ψ_0, mapped back to the cross plane
-        (downrange × sin γ, crossrange), has a phase φ − ψ_0 that is the lead;
-        the negative value means leading in the sense of decreasing ψ (the
-        negative precession for p > 0).
+        :func:`miss_lead_angle` of the simulated misses: −84 deg for the
+        paper's case, against the closed form's −90 deg.
         """
-        gamma = self.case.entry.flight_path_angle
-        cross_plane = self.miss[:, 0] * math.sin(gamma) + 1j * self.miss[:, 1]
-        harmonic = np.mean(cross_plane * np.exp(-1j * self.orientations))
-        return float(np.angle(harmonic))
+        return miss_lead_angle(self.miss, self.orientations, self.case.entry.flight_path_angle)
 
 
 def orientation_sweep(case, settings: TargetingSettings | None = None, points: int = 36,

@@ -18,7 +18,7 @@ PRINTED_IN_REPORT = {
     "V̄− from Eq. 26": -2.75, "b (Eq. B4, C_mq + C_mα̇ = −5)": 2.05e-4,
     "Ḡ, negative precession, Eq. 22 (Figs. 6, A15)": -2.0,
     "v at the first inflection point (Eq. A13)": -2.0, "Ḡ with the Eq. 25 factor, K = 1.68": -1.78,
-    "lead of the deflection plane over the misalignment plane": 90.0,
+    "lead angle λ of the deflection over the misalignment plane": -90.0,
     **{f"Table 1 h_1 at K = {k:g}": h1 for k, h1, _ in TABLE1},
     **{f"Table 1 CR/θ_0 at K = {k:g}": cr for k, _, cr in TABLE1},
 }

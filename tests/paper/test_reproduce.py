@@ -30,8 +30,9 @@ PRINTED = [
     ("V̄− from Eq. 26", -2.75 * FOOT, 0.005 * FOOT),
     # measured +4.7e-7 (0.23 %); print rounding ±5e-7
     ("b (Eq. B4", 2.05e-4, 5e-7),
-    # measured +2.86 deg against "about 90 deg"; margin 0.64 deg
-    ("lead of the deflection plane", math.pi / 2, math.radians(3.5)),
+    # λ (docs/frames.md): measured −92.86 deg against the paper's "about 90 deg" ahead in the
+    # sense of the negative precession, λ = −90 deg; margin 0.64 deg
+    ("lead angle λ of the deflection", -math.pi / 2, math.radians(3.5)),
 ]
 
 
@@ -141,7 +142,7 @@ def test_to_dict_is_si_with_the_tables(rep):
 
 
 def test_closed_form_deflection_plane_leads_by_about_90_deg(rep):
-    # The closed-form Ḡ has an imaginary part: measured lead 96.0 deg against the paper's
-    # "about 90"; allowed 6.5 deg.
-    assert math.degrees(rep.deflection_plane["lead_closed_form_rad"]) == pytest.approx(90,
+    # The corrected closed-form Ḡ has an imaginary part: measured λ = −96.0 deg against the
+    # paper's "about 90" ahead in the sense of the negative precession (λ = −90); allowed 6.5.
+    assert math.degrees(rep.deflection_plane["lead_closed_form_rad"]) == pytest.approx(-90,
                                                                                       abs=6.5)
