@@ -6,6 +6,12 @@ from ._style import in_unit, legend_below, new_figure
 
 __all__ = ["plot_transverse_velocity"]
 
+#: Where the zoom on the levels of v sits in the Fig. 7 axes (axes fractions x0, y0, w, h):
+#: the upper left, which the exact v leaves empty (it starts at 0 and swings later).
+_LEVELS_INSET = (0.03, 0.56, 0.40, 0.36)
+#: Margin of the zoom on each side of the levels, as a fraction of their spread.
+_LEVELS_MARGIN = 0.22
+
 
 def _velocity_levels(result, corrected_velocity):
     """The closed-form and simulated levels of v [m/s]: (value, label, colour, line style)."""
@@ -17,19 +23,58 @@ def _velocity_levels(result, corrected_velocity):
     return levels
 
 
+def _short_label(label: str) -> str:
+    """A level's label short enough for the zoom: "Eq. 23", "Eq. 25 factor", "exact mean"."""
+    return {"averaged G with Eq. 25 factor": "Eq. 25 factor",
+            "mean over complete cycles": "exact mean"}.get(label, label)
+
+
+def _zoom_on_levels(ax, levels, velocity_unit):
+    """An inset that spreads the levels of v (often within 0.3 ft/s) so each can be read.
+
+    Each level is a segment in its own row, labelled with its value: two
+    levels 0.01 ft/s apart (the corrected closed form and the exact mean of
+    the paper's case) can neither hide each other nor share a label.
+    """
+    values = [in_unit(value, "m/s", velocity_unit) for value, *_ in levels]
+    low, high = min(values), max(values)
+    margin = _LEVELS_MARGIN * max(high - low, 1e-3 * max(abs(high), 1.0))
+    inset = ax.inset_axes(_LEVELS_INSET)
+    rows = len(levels)
+    for row, (shown, (_, label, color, style)) in enumerate(zip(values, levels, strict=True)):
+        top = 1.0 - row / rows
+        inset.axvline(shown, ymin=top - 0.95 / rows, ymax=top - 0.05 / rows, color=color, ls=style,
+                      lw=1.6)
+        right_half = shown > 0.5 * (low + high)
+        inset.annotate(f"{_short_label(label)}: {shown:.2f}", xy=(shown, top - 0.5 / rows),
+                       xycoords=("data", "axes fraction"), xytext=(-4 if right_half else 4, 0),
+                       textcoords="offset points", fontsize=7, color=color, va="center",
+                       ha="right" if right_half else "left")
+    inset.set_xlim(low - margin, high + margin)
+    inset.set_ylim(0.0, 1.0)
+    inset.set_yticks([])
+    inset.tick_params(labelsize=7)
+    inset.set_title(f"the levels of v, zoomed [{velocity_unit}]", fontsize=7.5, pad=2)
+    inset.grid(alpha=0.3, axis="x")
+    return inset
+
+
 def _draw_v(ax, result, h, velocity_unit, altitude_unit, corrected_velocity):
-    """Fig. 7: v against altitude with its levels."""
+    """Fig. 7: v against altitude with its levels, and a zoom on the levels."""
     ax.plot(in_unit(result.v, "m/s", velocity_unit), h, color="C0", lw=1.0,
             label="exact solution, v")
-    for value, label, color, style in _velocity_levels(result, corrected_velocity):
+    levels = _velocity_levels(result, corrected_velocity)
+    for value, label, color, style in levels:
         shown = in_unit(value, "m/s", velocity_unit)
-        ax.axvline(shown, color=color, ls=style, lw=1.2,
+        # The exact mean under the closed forms, which can lie 0.01 ft/s from it.
+        ax.axvline(shown, color=color, ls=style, lw=1.2, zorder=1.5 if color == "k" else 2.5,
                    label=f"{label}: {shown:.2f} {velocity_unit}")
     ax.set_xlabel(f"v, real part of dispersion velocity [{velocity_unit}]")
     ax.set_ylabel(f"altitude [{altitude_unit}]")
     ax.set_title("Fig. 7: v against altitude")
     # Below the axes: inside, the legend would cover the levels and the start of v.
     legend_below(ax, ncol=2)
+    _zoom_on_levels(ax, levels, velocity_unit)
 
 
 def _draw_w(ax, result, h, velocity_unit):
@@ -49,6 +94,10 @@ def plot_transverse_velocity(result, altitude_unit: str = "kft", velocity_unit: 
                              corrected_velocity: float | None = None):
     """Figs. 7 and 8: v and w of the exact solution against altitude.
 
+    The closed-form levels of v (Eqs. 23 and 26, and the corrected one) lie
+    within a few tenths of a ft/s of the exact mean: an inset of the Fig. 7
+    axes zooms on them.
+
     Parameters
     ----------
     result : SimulationResult
@@ -62,6 +111,7 @@ def plot_transverse_velocity(result, altitude_unit: str = "kft", velocity_unit: 
     Returns
     -------
     matplotlib.figure.Figure
+        Its axes: Fig. 7, Fig. 8, then the inset of Fig. 7.
     """
     h = in_unit(result.altitude, "m", altitude_unit)
     fig, (ax_v, ax_w) = new_figure((11, 5.2), 1, 2, sharey=True)

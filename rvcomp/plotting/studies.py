@@ -7,20 +7,31 @@ only their attributes, tables and methods; nothing here imports the studies.
 from __future__ import annotations
 
 import numpy as np
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
 from ..case.fields import STUDY_FIELDS
+from ..models import aerodynamics
 from ..units import KINDS
 from ._style import in_unit, legend_below, mark_origin, new_figure
 
-__all__ = ["plot_monte_carlo", "plot_roll_rate_trade", "plot_sweep"]
+__all__ = ["plain_log_ticks", "plot_monte_carlo", "plot_roll_rate_trade", "plot_sweep",
+           "roll_resonance_rate"]
 
 
 # --- Monte Carlo ------------------------------------------------------------------------
 
 #: Impact sets of a Monte Carlo: colour and legend label.
 _IMPACT_STYLES = {"uncompensated": ("C0", "no compensation"),
-                  "fixed": ("C1", "fixed compensation (nominal θ0, plane)"),
-                  "compensated": ("C2", "compensated (known θ0, plane)")}
+                  "fixed": ("C1", "fixed compensation (nominal θ₀, plane)"),
+                  "compensated": ("C2", "compensated (known θ₀, plane)")}
+#: Half-width of the compensated panel's frame, in units of its ellipse's half-extent.
+_FRAME_PER_ELLIPSE = 1.35
+#: A CEP circle smaller than this fraction of its frame gets a zoom of its own.
+_SMALL_CEP = 0.04
+#: Half-width of that zoom, in CEPs.
+_FRAME_PER_CEP = 3.0
+#: Display units of the compensated panel, largest first: (unit, metres).
+_SMALL_UNITS = (("mm", 1e-3), ("µm", 1e-6), ("nm", 1e-9))
 
 
 def _ellipse_outline(ellipse: dict, points: int = 181) -> np.ndarray:
@@ -38,27 +49,37 @@ def _ellipse_outline(ellipse: dict, points: int = 181) -> np.ndarray:
     return np.vstack([cx + c * x - s * y, cy + s * x + c * y])
 
 
-def _compensated_unit(table, length_unit: str) -> str:
-    """A unit in which the compensated impacts (often µm apart) are readable."""
-    spread = np.max(np.hypot(table["compensated_downrange_m"], table["compensated_crossrange_m"]))
-    return length_unit if spread > 1e-2 else ("mm" if spread > 1e-5 else "µm")
+def _compensated_frame(stats: dict) -> float:
+    """Half-width [m] of a square frame about the target that holds the ellipse and CEP circle."""
+    outline = _ellipse_outline(stats["ellipse"])
+    reach = max(float(np.max(np.abs(outline))), stats["cep_m"])
+    return _FRAME_PER_ELLIPSE * reach
+
+
+def _compensated_unit(half_width: float, length_unit: str) -> str:
+    """The unit in which a frame of ``half_width`` [m] reads as 1 to 1000 (the compensated
+    impacts are often µm apart); ``length_unit`` if that is already fine."""
+    if in_unit(half_width, "m", length_unit) >= 1e-2:
+        return length_unit
+    for unit, metres in _SMALL_UNITS:
+        if half_width >= metres:
+            return unit
+    return _SMALL_UNITS[-1][0]
 
 
 def _draw_impacts(axis, result, kind: str, unit: str):
     """One impact set: its points, 50 % covariance ellipse and CEP circle about the target."""
     t = result.table
-    color, label = _IMPACT_STYLES[kind]
+    color, _ = _IMPACT_STYLES[kind]
     stats = result.statistics(kind)
     x = in_unit(t[f"{kind}_downrange_m"], "m", unit)
     y = in_unit(t[f"{kind}_crossrange_m"], "m", unit)
-    axis.scatter(x, y, s=8, color=color, alpha=0.5, lw=0,
-                 label=f"{label}: CEP {in_unit(stats['cep_m'], 'm', unit):.3g} {unit}")
+    axis.scatter(x, y, s=8, color=color, alpha=0.5, lw=0)
     outline = in_unit(_ellipse_outline(stats["ellipse"]), "m", unit)
-    axis.plot(outline[0], outline[1], color=color, lw=1.4, label=f"{label}: 50 % ellipse")
+    axis.plot(outline[0], outline[1], color=color, lw=1.4)
     circle = np.linspace(0.0, 2 * np.pi, 181)
     r = in_unit(stats["cep_m"], "m", unit)
-    axis.plot(r * np.cos(circle), r * np.sin(circle), color=color, lw=1.0, ls="--",
-              label=f"{label}: CEP circle about the target")
+    axis.plot(r * np.cos(circle), r * np.sin(circle), color=color, lw=1.0, ls="--")
 
 
 def _draw_miss_panel(axis, result, kinds, unit: str, title: str):
@@ -67,20 +88,72 @@ def _draw_miss_panel(axis, result, kinds, unit: str, title: str):
         _draw_impacts(axis, result, kind, unit)
     mark_origin(axis, "target")
     axis.set_xlabel(f"downrange miss [{unit}]")
-    axis.set_ylabel(f"crossrange miss [{unit}]")
-    axis.set_aspect("equal", adjustable="datalim")
+    axis.set_ylabel(f"crossrange miss, + to the right [{unit}]")
     axis.grid(alpha=0.3)
-    legend_below(axis, fontsize=7.5, offset=-0.12)
-    axis.set_title(title)
+    axis.set_title(title, fontsize=10)
+
+
+def _frame_compensated(axis, result, half_width: float, unit: str):
+    """Frame the compensated panel on its ellipse and say how many impacts lie outside."""
+    limit = in_unit(half_width, "m", unit)
+    axis.set_xlim(-limit, limit)
+    axis.set_ylim(-limit, limit)
+    axis.set_aspect("equal", adjustable="box")
+    t = result.table
+    outside = int(np.sum(np.maximum(np.abs(t["compensated_downrange_m"]),
+                                    np.abs(t["compensated_crossrange_m"])) > half_width))
+    if outside:
+        farthest = in_unit(np.max(np.hypot(t["compensated_downrange_m"],
+                                           t["compensated_crossrange_m"])), "m", unit)
+        axis.text(0.02, 0.02, f"{outside} of {len(t)} impacts outside the frame (farthest "
+                  f"{farthest:.3g} {unit})", transform=axis.transAxes, fontsize=7.5,
+                  va="bottom", bbox={"fc": "white", "ec": "none", "alpha": 0.8})
+
+
+def _zoom_on_cep(axis, result, unit: str):
+    """An inset about the target, at the CEP's scale, when the circle is too small to see."""
+    stats = result.statistics("compensated")
+    radius = in_unit(stats["cep_m"], "m", unit)
+    if radius >= _SMALL_CEP * axis.get_xlim()[1]:
+        return None
+    inset = axis.inset_axes((0.62, 0.58, 0.34, 0.34))
+    _draw_impacts(inset, result, "compensated", unit)
+    mark_origin(inset, "target")
+    inset.set_xlim(-_FRAME_PER_CEP * radius, _FRAME_PER_CEP * radius)
+    inset.set_ylim(-_FRAME_PER_CEP * radius, _FRAME_PER_CEP * radius)
+    inset.set_aspect("equal", adjustable="box")
+    inset.tick_params(labelsize=6.5)
+    inset.set_title(f"about the target, ±{_FRAME_PER_CEP * radius:.2g} {unit}", fontsize=7,
+                    pad=2)
+    axis.indicate_inset_zoom(inset, edgecolor="0.4")
+    return inset
+
+
+def _monte_carlo_legend(fig, result, unit_c: str, length_unit: str):
+    """One short legend under both panels: the impact sets with their CEP, then the key."""
+    from matplotlib.lines import Line2D
+
+    handles = []
+    for kind, (color, label) in _IMPACT_STYLES.items():
+        unit = unit_c if kind == "compensated" else length_unit
+        cep = in_unit(result.statistics(kind)["cep_m"], "m", unit)
+        handles.append(Line2D([], [], ls="none", marker="o", ms=5, color=color, alpha=0.7,
+                              label=f"{label}: CEP {cep:.3g} {unit}"))
+    handles += [Line2D([], [], color="0.3", lw=1.4, label="50 % covariance ellipse"),
+                Line2D([], [], color="0.3", lw=1.0, ls="--", label="CEP circle about the target"),
+                Line2D([], [], color="k", marker="+", ms=10, mew=2, ls="none", label="target")]
+    return fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=8, frameon=False,
+                      bbox_to_anchor=(0.5, 0.0))
 
 
 def plot_monte_carlo(result, length_unit: str = "m"):
     """Monte Carlo impact points, their 50 % covariance ellipses and CEP circles.
 
     Left: the uncompensated impacts and those with the fixed (nominal)
-    compensation, relative to the target, crossrange against downrange.
-    Right: the deterministically compensated impacts, on their own (much
-    smaller) scale.
+    compensation, relative to the target, downrange against crossrange.
+    Right: the deterministically compensated impacts, framed on their own
+    (much smaller) ellipse in a unit that the panel's title states, with a
+    zoom about the target when their CEP circle is too small for that frame.
 
     Parameters
     ----------
@@ -88,20 +161,28 @@ def plot_monte_carlo(result, length_unit: str = "m"):
         The Monte Carlo: its ``table`` of impacts, ``statistics(kind)``,
         ``study.case`` and ``seed`` are used.
     length_unit : str
-        Display unit of both axes.
+        Display unit of the left panel (and of the right one if its spread is
+        readable in it).
 
     Returns
     -------
     matplotlib.figure.Figure
+        Its axes: the two panels, then the zoom if drawn.
     """
-    fig, (ax, ax_c) = new_figure((12, 5.6), 1, 2)
+    fig, (ax, ax_c) = new_figure((12, 6.0), 1, 2)
     _draw_miss_panel(ax, result, ("uncompensated", "fixed"), length_unit,
                      "impact points relative to the target")
-    _draw_miss_panel(ax_c, result, ("compensated",), _compensated_unit(result.table, length_unit),
-                     "with deterministic compensation")
+    ax.set_aspect("equal", adjustable="datalim")
+    half_width = _compensated_frame(result.statistics("compensated"))
+    unit_c = _compensated_unit(half_width, length_unit)
+    _draw_miss_panel(ax_c, result, ("compensated",), unit_c,
+                     f"with deterministic compensation: its own scale, in {unit_c}")
+    _frame_compensated(ax_c, result, half_width, unit_c)
+    _zoom_on_cep(ax_c, result, unit_c)
     fig.suptitle(f"{result.study.case.name}: Monte Carlo of {len(result.table)} samples (seed "
                  f"{result.seed})", fontsize=11)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.09, 1, 1))
+    _monte_carlo_legend(fig, result, unit_c, length_unit)
     return fig
 
 
@@ -110,13 +191,17 @@ def plot_monte_carlo(result, length_unit: str = "m"):
 #: Sweep outputs drawn by :func:`plot_sweep`: (exact column, closed-form column, label, kind).
 _SWEEP_PANELS = (
     ("dispersion_speed_m_s", "eq23_m_s", "|V̄|, net dispersion velocity", "speed"),
-    ("miss_m", "closed_form_miss_m", "ground miss", "length"),
+    ("miss_m", "closed_form_miss_m", "|ground miss|", "length"),
     ("deflection_altitude_m", "eq30_deflection_altitude_m", "deflection altitude h₁", "altitude"),
 )
 #: Display unit of each kind of sweep output.
 _SWEEP_OUTPUT_UNITS = {"speed": "ft/s", "length": "m", "altitude": "kft"}
 #: The closed form each kind of sweep output is compared with.
 _SWEEP_CLOSED_FORMS = {"speed": "Eq. 23", "length": "Eq. 27 with Eq. 30", "altitude": "Eq. 30"}
+#: What the exact value of each kind of sweep output is.
+_SWEEP_EXACT = {"speed": "exact: mean of v over complete cycles",
+                "length": "exact: 3-D trajectory to impact",
+                "altitude": "exact: the first quarter cycle"}
 #: Default display unit of a swept field, by its kind.
 _SWEPT_FIELD_UNITS = {"angle": "deg", "angular_rate": "rev/s", "length": "ft", "speed": "ft/s"}
 
@@ -133,46 +218,69 @@ def _swept_values(values, name: str, units: dict):
     return in_unit(values, KINDS[kind][0] or "dimensionless", unit) if unit else values
 
 
-def _group_suffix(value, parameters, units: dict) -> str:
-    """Legend suffix naming the second swept field's value of a line ('' for one field)."""
-    if value is None:
-        return ""
+def _group_label(value, parameters, units: dict) -> str:
+    """The colour key's entry naming the second swept field's value of a line."""
     _, unit = _swept_field_unit(parameters[1], units)
     shown = _swept_values(value, parameters[1], units)
-    return f", {parameters[1].split('.', 1)[1]} = {shown:.4g} {unit}"
+    return f"{parameters[1].split('.', 1)[1]} = {shown:.4g} {unit}"
+
+
+def _sweep_styles(what: str, group) -> list:
+    """(column, line style, label) of each curve of a panel: the exact value, its closed forms."""
+    exact, closed = next((p[0], p[1]) for p in _SWEEP_PANELS if p[3] == what)
+    styles = [(exact, "o-", _SWEEP_EXACT[what]), (closed, "--", _SWEEP_CLOSED_FORMS[what])]
+    if what == "speed" and "eq26_m_s" in group:
+        styles.append(("eq26_m_s", ":", "Eq. 26"))
+    return styles
 
 
 def _draw_sweep_panel(ax, panel, groups, parameters, units: dict):
-    """One output against the first swept field: exact (dots), closed form (dashed)."""
-    exact, closed, label, what = panel
+    """One output against the first swept field: exact (dots), closed forms (dashed, dotted).
+
+    Colours tell the second field's values apart (a key under the figure);
+    the legend under the panel says which line style is which.
+    """
+    from matplotlib.lines import Line2D
+
+    _, _, label, what = panel
     first = parameters[0]
     unit = _SWEEP_OUTPUT_UNITS[what]
     si_unit = "m/s" if what == "speed" else "m"
-    for j, (value, group) in enumerate(groups):
-        color = f"C{j % 10}"
-        suffix = _group_suffix(value, parameters, units)
+    styles = _sweep_styles(what, groups[0][1])
+    for j, (_, group) in enumerate(groups):
         x = _swept_values(group[first], first, units)
-        y_exact = np.abs(group[exact]) if what != "altitude" else group[exact]
-        ax.plot(x, in_unit(y_exact, si_unit, unit), "o-", color=color, ms=4,
-                label=f"exact{suffix}")
-        ax.plot(x, in_unit(np.abs(group[closed]), si_unit, unit), "--", color=color,
-                label=f"closed form{suffix}")
-        if what == "speed" and "eq26_m_s" in group:
-            ax.plot(x, in_unit(np.abs(group["eq26_m_s"]), "m/s", unit), ":", color=color,
-                    label=f"Eq. 26{suffix}")
+        for column, style, _ in styles:
+            y = group[column] if what == "altitude" else np.abs(group[column])
+            ax.plot(x, in_unit(y, si_unit, unit), style, color=f"C{j % 10}", ms=4)
+    key_color = "C0" if len(groups) == 1 else "0.3"
+    ax.legend(handles=[Line2D([], [], ls=style[1:] if style.startswith("o") else style,
+                              marker="o" if style.startswith("o") else None, ms=4,
+                              color=key_color, label=name) for _, style, name in styles],
+              fontsize=7.5, loc="upper center", bbox_to_anchor=(0.5, -0.16), frameon=False)
     ax.set_xlabel(f"{first} [{_swept_field_unit(first, units)[1]}]")
     ax.set_ylabel(f"{label} [{unit}]")
     ax.set_title(f"{label}: exact and {_SWEEP_CLOSED_FORMS[what]}", fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7.5)
+
+
+def _colour_key(fig, groups, parameters, units: dict):
+    """The figure's key of the second swept field's values, one colour each."""
+    from matplotlib.lines import Line2D
+
+    handles = [Line2D([], [], color=f"C{j % 10}", lw=2.5,
+                      label=_group_label(value, parameters, units))
+               for j, (value, _) in enumerate(groups)]
+    return fig.legend(handles=handles, loc="lower center", ncol=min(len(handles), 6),
+                      fontsize=8, frameon=False, bbox_to_anchor=(0.5, 0.0))
 
 
 def plot_sweep(table, parameters, units: dict | None = None):
-    """Sweep results against the first swept field, one line per value of the second.
+    """Sweep results against the first swept field, one colour per value of the second.
 
     Exact simulation (solid, dots) beside the closed form (dashed): |V̄| with
     Eqs. 23 and 26, the ground miss with Eq. 27, the deflection altitude with
-    Eq. 30.
+    Eq. 30. Each panel's legend, under it, names its line styles; a key under
+    the figure names the colours. No legend lies on the curves.
 
     Parameters
     ----------
@@ -189,22 +297,80 @@ def plot_sweep(table, parameters, units: dict | None = None):
     """
     units = units or {}
     panels = [p for p in _SWEEP_PANELS if p[0] in table.columns]
-    fig, axes = new_figure((5 * len(panels), 4.6), 1, len(panels))
-    groups = [(None, table)] if len(parameters) == 1 else list(table.groupby(parameters[1]))
+    two = len(parameters) > 1
+    fig, axes = new_figure((5 * len(panels), 5.4 if two else 5.0), 1, len(panels))
+    groups = list(table.groupby(parameters[1])) if two else [(None, table)]
     for ax, panel in zip(np.atleast_1d(axes), panels, strict=True):
         _draw_sweep_panel(ax, panel, groups, parameters, units)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.07 if two else 0.0, 1, 1))
+    if two:
+        _colour_key(fig, groups, parameters, units)
     return fig
 
 
 # --- the roll-rate trade ----------------------------------------------------------------
 
 
-def plot_roll_rate_trade(result, rate_unit: str = "rev/s", velocity_unit: str = "ft/s"):
+def roll_resonance_rate(case, altitude: float) -> float:
+    """The roll rate [rad/s] of roll resonance at an altitude, ω² = (1 − μ) p², at entry speed.
+
+    ω² of Eq. 5 is taken at the case atmosphere's density there and the entry
+    speed: a ballistic entry has lost little speed above the trade's window
+    (the paper's case 0.5 % at 30 km), and p at resonance scales as the speed.
+
+    Parameters
+    ----------
+    case : Case
+        Vehicle, entry and atmosphere.
+    altitude : float
+        h [m].
+
+    Returns
+    -------
+    float
+        p [rad/s] with ω² = (1 − μ) p².
+    """
+    v = case.vehicle
+    omega_squared = aerodynamics.pitch_frequency_squared(
+        case.atmosphere.density(altitude), case.entry.speed, v.normal_force_slope,
+        v.reference_area, v.static_margin, v.transverse_inertia)
+    return float(np.sqrt(omega_squared / (1.0 - v.inertia_ratio)))
+
+
+def plain_log_ticks(axis):
+    """Plain numbers (0.3, 1, 2, 5) on a log axis instead of 3×10⁻¹ and its kin.
+
+    Parameters
+    ----------
+    axis : matplotlib.axis.Axis
+        ``ax.xaxis`` or ``ax.yaxis`` of a log-scaled axes.
+    """
+    axis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 3.0, 5.0)))
+    axis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+    axis.set_minor_locator(LogLocator(base=10.0, subs=np.arange(1.0, 10.0)))
+    axis.set_minor_formatter(NullFormatter())
+
+
+def _mark_resonance(ax, case, result, rate_unit: str):
+    """The roll rate of resonance at the top of the window, and the rates beyond it shaded."""
+    resonance = in_unit(roll_resonance_rate(case, result.window.high), "rad/s", rate_unit)
+    right = in_unit(result.bounds[1], "rad/s", rate_unit)
+    ax.axvline(resonance, color="0.35", ls="-.", lw=1.2,
+               label=f"roll resonance at {result.window.high / 1e3:.0f} km, ω² = (1 − μ)p²: "
+                     f"{resonance:.3g} {rate_unit}")
+    if resonance < right:
+        ax.axvspan(resonance, right * 1.2, color="0.5", alpha=0.12, lw=0,
+                   label="resonance inside the window")
+
+
+def plot_roll_rate_trade(result, rate_unit: str = "rev/s", velocity_unit: str = "ft/s",
+                         case=None):
     """The roll-rate trade: both dispersion velocities and their RSS against p (log-log).
 
     Simulated (solid, dots) beside the analytic model a p and b/p (dashed),
-    with the NLP's optimum and the analytic sqrt(b/a).
+    with the NLP's optimum, the analytic sqrt(b/a) and, given the case, the
+    roll resonance at the top of the window (:func:`roll_resonance_rate`),
+    where the trim stops falling as 1/p. Tick labels are plain numbers.
 
     Parameters
     ----------
@@ -213,6 +379,8 @@ def plot_roll_rate_trade(result, rate_unit: str = "rev/s", velocity_unit: str = 
         optimum and the window are used.
     rate_unit, velocity_unit : str
         Display units of the roll rate and of the dispersion velocities.
+    case : Case, optional
+        The case traded, for the roll resonance; without it none is drawn.
 
     Returns
     -------
@@ -222,7 +390,7 @@ def plot_roll_rate_trade(result, rate_unit: str = "rev/s", velocity_unit: str = 
     p = s.index.to_numpy()
     fine = np.geomspace(result.bounds[0], result.bounds[1], 200)
     x, xf = in_unit(p, "rad/s", rate_unit), in_unit(fine, "rad/s", rate_unit)
-    fig, ax = new_figure((8.5, 5.6))
+    fig, ax = new_figure((8.5, 6.0))
 
     def v(values):
         return in_unit(values, "m/s", velocity_unit)
@@ -243,6 +411,11 @@ def plot_roll_rate_trade(result, rate_unit: str = "rev/s", velocity_unit: str = 
     ax.axvline(analytic, color="C3", ls=":", label=f"sqrt(b/a) = {analytic:.3g} {rate_unit}")
     ax.set_xscale("log")
     ax.set_yscale("log")
+    if case is not None:
+        _mark_resonance(ax, case, result, rate_unit)
+    ax.set_xlim(x.min() / 1.1, x.max() * 1.1)
+    for axis in (ax.xaxis, ax.yaxis):
+        plain_log_ticks(axis)
     ax.set_xlabel(f"roll rate p [{rate_unit}]")
     ax.set_ylabel(f"dispersion velocity over {result.window.low / 1e3:.0f}-"
                   f"{result.window.high / 1e3:.0f} km [{velocity_unit}]")

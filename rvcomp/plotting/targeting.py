@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..targeting.orientation import miss_lead_angle
 from ._style import in_unit, legend_below, mark_origin, new_figure
 
 __all__ = ["plot_orientation_sweep"]
@@ -16,39 +17,41 @@ def _closed_loop(values):
     return np.append(values, values[0])
 
 
-def _draw_arrows(ax, psi, cross, down):
+def _draw_arrows(ax, psi, down, cross):
     """Arrows from the target to the misses of the planes in :data:`_ARROW_PLANES`."""
     for quarter in _ARROW_PLANES:
         k = int(np.argmin(np.abs((psi - quarter + 180) % 360 - 180)))
-        ax.annotate("", xy=(cross[k], down[k]), xytext=(0, 0),
+        ax.annotate("", xy=(down[k], cross[k]), xytext=(0, 0),
                     arrowprops={"arrowstyle": "->", "color": "0.3", "lw": 1.0})
-        direction = np.array([cross[k], down[k]]) / max(np.hypot(cross[k], down[k]), 1e-300)
-        ax.annotate(f"ψ₀ = {quarter}°", xy=(cross[k], down[k]), xytext=tuple(22 * direction),
+        direction = np.array([down[k], cross[k]]) / max(np.hypot(down[k], cross[k]), 1e-300)
+        ax.annotate(f"ψ₀ = {quarter}°", xy=(down[k], cross[k]), xytext=tuple(22 * direction),
                     textcoords="offset points", fontsize=8, ha="center", va="center",
                     bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none",
                           "alpha": 0.8})
 
 
 def _draw_ground(fig, ax, sweep, psi, down, cross, smooth, length_unit):
-    """Left panel: the miss vectors on the ground, seen from above, with the closed form."""
-    ax.plot(_closed_loop(cross), _closed_loop(down), color="C0", lw=1.0, zorder=1)
-    points = ax.scatter(cross, down, c=psi, cmap="twilight", vmin=0, vmax=360, s=28,
+    """Left panel: the miss vectors on the ground, downrange on x as in every miss plot."""
+    ax.plot(_closed_loop(down), _closed_loop(cross), color="C0", lw=1.0, zorder=1)
+    points = ax.scatter(down, cross, c=psi, cmap="twilight", vmin=0, vmax=360, s=28,
                         edgecolor="k", linewidth=0.4, zorder=3, label="3-D trajectory to impact")
     if smooth is not None:
-        ax.plot(smooth[:, 1], smooth[:, 0], color="C3", ls="--", lw=1.3, zorder=2,
-                label="closed form: Eq. 27, lead 90°, in-plane × 1/sin γ")
-    _draw_arrows(ax, psi, cross, down)
+        lead = np.degrees(miss_lead_angle(sweep.closed_form, sweep.orientations,
+                                          sweep.case.entry.flight_path_angle))
+        ax.plot(smooth[:, 0], smooth[:, 1], color="C3", ls="--", lw=1.3, zorder=2,
+                label=f"closed form: Eq. 27, λ = {lead:+.1f}°, in-plane × 1/sin γ")
+    _draw_arrows(ax, psi, down, cross)
     mark_origin(ax, "no misalignment (θ₀ = 0)")
     mean = in_unit(sweep.plane_independent_part, "m", length_unit)
-    ax.plot([mean[1]], [mean[0]], marker="x", color="C1", ms=8, mew=1.5, ls="none",
+    ax.plot([mean[0]], [mean[1]], marker="x", color="C1", ms=8, mew=1.5, ls="none",
             label=f"mean over the plane (extra drag): {mean[0]:.3g} {length_unit} downrange")
-    ax.set_xlabel(f"crossrange miss, to the right [{length_unit}]")
-    ax.set_ylabel(f"downrange miss [{length_unit}]")
+    ax.set_xlabel(f"downrange miss [{length_unit}]")
+    ax.set_ylabel(f"crossrange miss, + to the right [{length_unit}]")
     ax.set_aspect("equal", adjustable="datalim")
     ax.margins(0.16)  # room for the ψ₀ labels outside the loop
     ax.grid(alpha=0.3)
     legend_below(ax, fontsize=7.5)
-    ax.set_title("miss on the ground (seen from above)", fontsize=10)
+    ax.set_title("miss on the ground, relative to θ₀ = 0", fontsize=10)
     fig.colorbar(points, ax=ax, label="misalignment plane ψ₀ [deg]", shrink=0.8)
 
 
@@ -72,19 +75,21 @@ def _draw_components(ax, sweep, psi, down, cross, fine, smooth, length_unit):
     ax.grid(alpha=0.3)
     legend_below(ax, fontsize=7.5, ncol=2)
     lead = np.degrees(sweep.deflection_lead())
-    sense = "ψ decreasing" if lead < 0 else "ψ increasing"
-    ax.set_title(f"components; the deflection leads the plane by {abs(lead):.1f}° ({sense})",
-                 fontsize=10)
+    ax.set_title(f"components; lead angle of the deflection λ = {lead:+.1f}° (from ψ₀, + "
+                 "toward increasing ψ)", fontsize=10)
 
 
 def plot_orientation_sweep(sweep, length_unit: str = "m"):
     """The ground miss as the misalignment plane turns through 360 deg, with the closed form.
 
-    Left: the miss vectors on the ground (downrange up, crossrange to the
-    right, seen from above), one point per plane ψ_0, the arrows for
-    ψ_0 = 0, 90, 180 and 270 deg, and the closed-form loop (Eq. 27 with the
-    deflection leading the plane by 90 deg, the in-plane part stretched by
-    1/sin γ). Right: both components against ψ_0.
+    Left: the miss vectors on the ground (downrange on x, crossrange, + to the
+    right of the track, on y: as :func:`~rvcomp.plotting.plot_monte_carlo`
+    draws them), one point per plane ψ_0, the arrows for ψ_0 = 0, 90, 180 and
+    270 deg, and the closed-form loop (Eq. 27 with the lead angle λ of
+    Eq. 23, −90 deg for p > 0, the in-plane part stretched by 1/sin γ).
+    Right: both components against ψ_0, titled with the lead angle λ of the
+    3-D misses (:meth:`~rvcomp.targeting.OrientationSweep.deflection_lead`,
+    defined in docs/frames.md).
 
     Parameters
     ----------

@@ -6,7 +6,10 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from rvcomp.plotting import plot_orientation_sweep
+from rvcomp.plotting import plot_monte_carlo, plot_orientation_sweep
+
+from .display import covered_points
+from .test_studies import _monte_carlo
 
 
 def _sweep(closed_form=True):
@@ -28,23 +31,40 @@ def _sweep(closed_form=True):
                            case=SimpleNamespace(name="demo", entry=entry))
 
 
-def test_ground_panel_is_seen_from_above():
+def test_ground_panel_has_downrange_on_x_like_the_monte_carlo():
     fig = plot_orientation_sweep(_sweep())
     ground, components, colorbar = fig.axes
     loop = ground.get_lines()[0]
-    # Crossrange to the right (x), downrange up (y); the loop closes.
-    assert loop.get_xdata()[0] == pytest.approx(20 * math.sin(math.pi / 2))
-    assert loop.get_ydata()[0] == pytest.approx(1.0 + 20 * math.cos(math.pi / 2))
+    # Downrange on x, crossrange on y; the loop closes.
+    assert loop.get_xdata()[0] == pytest.approx(1.0 + 20 * math.cos(math.pi / 2))
+    assert loop.get_ydata()[0] == pytest.approx(20 * math.sin(math.pi / 2))
     assert loop.get_xdata()[-1] == loop.get_xdata()[0]
+    monte_carlo = plot_monte_carlo(_monte_carlo())
+    for ax in (ground, *monte_carlo.axes):
+        assert ax.get_xlabel().startswith("downrange miss [")
+        assert ax.get_ylabel().startswith("crossrange miss, + to the right [")
     arrows = [t for t in ground.texts if t.get_text().startswith("ψ₀ = ")]
     assert [t.get_text() for t in arrows] == ["ψ₀ = 0°", "ψ₀ = 90°", "ψ₀ = 180°", "ψ₀ = 270°"]
-    assert "leads the plane by 90.0° (ψ increasing)" in components.get_title()
+    # The ψ_0 = 90 deg arrow points at the miss of that plane, (downrange, crossrange).
+    tip = [t for t in ground.texts if t.get_text() == ""][1].xy
+    assert tip == pytest.approx((1.0 + 20 * math.cos(math.pi), 20 * math.sin(math.pi)))
     assert colorbar.get_ylabel() == "misalignment plane ψ₀ [deg]"
+
+
+def test_lead_angles_are_printed_as_defined():
+    # λ from the plane to the deflection, + toward increasing ψ (docs/frames.md): the sweep's
+    # method gives +90 deg here, and the closed form's misses lead by +90 deg too.
+    fig = plot_orientation_sweep(_sweep())
+    ground, components = fig.axes[:2]
+    assert "λ = +90.0° (from ψ₀, + toward increasing ψ)" in components.get_title()
+    labels = [t.get_text() for t in ground.get_legend().get_texts()]
+    assert "closed form: Eq. 27, λ = +90.0°, in-plane × 1/sin γ" in labels
+    assert covered_points(fig) == {}
 
 
 def test_without_closed_form_and_in_feet():
     fig = plot_orientation_sweep(_sweep(closed_form=False), length_unit="ft")
     ground, components = fig.axes[:2]
     assert len(components.get_lines()) == 3        # downrange, crossrange, the zero line
-    assert ground.get_lines()[0].get_xdata()[0] == pytest.approx(20 / 0.3048)
-    assert ground.get_xlabel() == "crossrange miss, to the right [ft]"
+    assert ground.get_lines()[0].get_ydata()[0] == pytest.approx(20 / 0.3048)
+    assert ground.get_xlabel() == "downrange miss [ft]"
