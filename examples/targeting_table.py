@@ -40,6 +40,7 @@ import rvcomp
 from rvcomp import targeting
 from rvcomp.io import atomic_write
 from rvcomp.simulation.trajectory import miss_sensitivities
+from rvcomp.targeting.orientation import miss_lead_angle
 
 THETA0_DEG = (1.0, 2.0, 5.0, 10.0, 20.0, 30.0, 45.0)
 THETA0_DEG_FAST = (5.0, 20.0)
@@ -76,7 +77,8 @@ def print_table(rows) -> None:
     for r in rows:
         print(f"  {r['theta0_deg']:6.1f} {r['plane_deg']:6.1f} | {r['miss_downrange_m']:9.3f} "
               f"{r['miss_crossrange_m']:9.3f} | {r['closed_form_downrange_m']:12.3f} "
-              f"{r['closed_form_crossrange_m']:12.3f} | {r['flight_path_angle_correction_urad']:9.3f}"
+              f"{r['closed_form_crossrange_m']:12.3f} | "
+              f"{r['flight_path_angle_correction_urad']:9.3f}"
               f" {r['heading_correction_urad']:9.3f}     | {r['aim_offset_downrange_m']:11.3f}"
               f" {r['aim_offset_crossrange_m']:11.3f}  | {r['residual_miss_m']:10.2e}"
               f"  {r['ipopt_iterations']:5d}")
@@ -87,7 +89,7 @@ def harmonics(case, rows) -> None:
     gamma = case.entry.flight_path_angle
     print("\n  per theta0, over the planes: miss = plane-independent part + first harmonic in psi0")
     print("  theta0 | plane-independent down cross [m] | harmonic |deflection| [m] "
-          "(cross plane)   Eq. 27 [m] | lead over the plane [deg]")
+          "(cross plane)   Eq. 27 [m] | lead angle λ [deg]")
     for theta0 in sorted({r["theta0_deg"] for r in rows}):
         group = [r for r in rows if r["theta0_deg"] == theta0]
         psi = np.radians([r["plane_deg"] for r in group])
@@ -99,7 +101,8 @@ def harmonics(case, rows) -> None:
         cross_plane = miss[:, 0] * math.sin(gamma) + 1j * miss[:, 1]
         harmonic = np.mean(cross_plane * np.exp(-1j * psi))
         eq27 = float(np.max(np.abs(closed[:, 1])))
-        lead = math.degrees(np.angle(harmonic))
+        # λ from the plane to the deflection, + toward increasing psi (docs/frames.md).
+        lead = math.degrees(miss_lead_angle(miss, psi, gamma))
         print(f"  {theta0:6.1f} | {mean[0]:14.3f} {mean[1]:14.3f}   | {abs(harmonic):28.3f}"
               f"   {eq27:10.3f} | {lead:8.1f}")
 
@@ -110,7 +113,7 @@ def sensitivities(case) -> None:
           f"{math.degrees(case.entry.angle_of_attack):g} deg, plane = "
           f"{math.degrees(case.entry.misalignment_orientation):g} deg), AD through CVODES:")
     print("    parameter                 d(downrange)   d(crossrange)   per")
-    for j, (name, unit) in enumerate(zip(s.parameters, s.units)):
+    for j, (name, unit) in enumerate(zip(s.parameters, s.units, strict=True)):
         print(f"    {name:24s} {s.jacobian[0, j]:14.5g}  {s.jacobian[1, j]:14.5g}   {unit}")
 
 

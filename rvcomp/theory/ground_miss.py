@@ -59,8 +59,10 @@ def closed_form_miss(case, orientation: float | None = None) -> ClosedFormMiss:
 
     The net transverse velocity is Eq. 23, V̄− = −I_x p θ_0 / (m x_st),
     turned by the misalignment plane: V = V̄− e^{iψ_0}, and physically
-    ΔV_phys = i V (the −i of Eq. 1), i.e. the deflection leads the plane of
-    θ_0 by 90 deg in the sense of the negative precession. It acts at h_1
+    ΔV_phys = i V (the −i of Eq. 1), i.e. the deflection lies at the lead
+    angle λ = −90 deg from the plane of θ_0 for p > 0 (docs/frames.md: from
+    the plane to the deflection, positive toward increasing ψ; +90 deg for
+    p < 0). It acts at h_1
     (Eq. 30, the end of the first quarter cycle); from there to the ground the
     path is a straight line of length h_1 / sin γ, so a horizontal velocity
     change Δv gives the crossrange Δv h_1/(u sin γ) of Eq. 27, and a change
