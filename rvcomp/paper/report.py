@@ -183,13 +183,15 @@ def _rows_outside_rounding(outside: list) -> str:
 
 
 def _verdict(q28) -> str:
+    """How far the simulated quarter cycle lies from Eq. 30 in each form, and which is right."""
     sim = q28["simulated_quarter_cycle_altitude_m"]
-    corrected = abs(q28["h1_corrected_us76_m"] - sim)
+    corrected = abs(q28["h1_corrected_m"] - sim)
     printed = abs(q28["h1_printed_m"] - sim)
+    us76 = abs(q28["h1_corrected_us76_m"] - sim)
     better = "corrected" if corrected < printed else "printed"
-    return (f"{_kft(min(corrected, printed)):.1f} kft from the {better} form and "
-            f"{_kft(max(corrected, printed)):.1f} kft from the other: the {better} form is "
-            "right")
+    return (f"{_kft(corrected):.2f} kft from the corrected Eq. 30 ({_kft(us76):.2f} kft from "
+            f"the US76 altitude of the corrected ρ_1) and {_kft(printed):.2f} kft from the "
+            f"printed one: the {better} form is right")
 
 
 def _eq28(rep) -> list:

@@ -87,3 +87,15 @@ def test_report_lists_the_files_written(rep, text):
     assert "## Files" not in text     # nothing written yet
     rep_with_files = paper.PaperReproduction(**{**rep.__dict__, "files": ["/x/fig4.png"]})
     assert paper.report_markdown(rep_with_files).endswith("## Files\n\n* `fig4.png`\n")
+
+
+def test_eq28_verdict_measures_from_the_form_it_names(rep, text):
+    # The simulated quarter cycle (237.56 kft) against Eq. 30 corrected (239.93 kft) is
+    # 2.37 kft; 2.50 kft is the distance to the US76 altitude of the corrected ρ_1 (240.06).
+    q28 = rep.eq28
+    sim = q28["simulated_quarter_cycle_altitude_m"]
+    to_eq30 = (q28["h1_corrected_m"] - sim) / KILOFOOT
+    to_us76 = (q28["h1_corrected_us76_m"] - sim) / KILOFOOT
+    assert to_eq30 == pytest.approx(2.37, abs=0.005)
+    assert f"{to_eq30:.2f} kft from the corrected Eq. 30 ({to_us76:.2f} kft from the US76 " \
+        "altitude of the corrected ρ_1)" in text
