@@ -9,6 +9,8 @@ exclude_docs: |
   snippets/
 theme:
   name: material
+  # The system fonts: the default fetches Roboto from a font CDN at view time.
+  font: false
   features:
     - navigation.sections
     - content.code.copy
@@ -63,5 +65,15 @@ markdown_extensions:
   - pymdownx.snippets:
       base_path: ["."]
       check_paths: true
+  # $...$ and $$...$$ in the pages, rendered in the browser by the KaTeX served from
+  # docs/javascripts/katex/ (no CDN; see its SOURCE.txt).
+  - pymdownx.arithmatex:
+      generic: true
+extra_javascript:
+  - javascripts/katex/katex.min.js
+  - javascripts/katex/contrib/auto-render.min.js
+  - javascripts/katex-init.js
+extra_css:
+  - javascripts/katex/katex.min.css
 validation:
   anchors: warn
