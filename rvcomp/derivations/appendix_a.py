@@ -116,12 +116,22 @@ def derive_appendix_a_inflection_points(r: DerivationRecord) -> None:
     printed_error = max(abs(a10_f(K_, v_) / m_ - 1) for v_, m_ in zip(ys, mus, strict=True))
     r.condition("the printed A10 form misses the exact μ_n by over 25 %", printed_error > 0.25,
                 f"largest relative error of the printed form {printed_error:.3f}")
+    # The printed term is A9's over sqrt(2 + y_n) (the identity above), so relative to the
+    # exact μ_n it errs by −(1 − 1/sqrt(2 + y_n)), up to A9's own z²/3.
+    errors = np.array([a10_f(K_, v_) / m_ - 1 for v_, m_ in zip(ys, mus, strict=True)])
+    predicted = np.array([-(1 - 1 / math.sqrt(2 + float(v_))) for v_ in ys])
+    r.close("the printed A10 misses the exact μ_n (mpmath, K = 20) by 1 − 1/sqrt(2 + y_n)",
+            errors, predicted, atol=float(np.max(zs**2)))
     r.discrepancy(
         "Eq. A10", "printed A10 has sqrt(2 + y_n) where A9 gives (2 + y_n)",
         -((2 * n_ - 1) * sp.pi / 2 + a10_printed.subs(y, sp.Symbol("y_n", positive=True))),
         -((2 * n_ - 1) * sp.pi / 2 + a9.subs(y, sp.Symbol("y_n", positive=True))), "derived",
         "A10 only substitutes A9 in A7; the exact inflection points of v (mpmath) give μ_n to "
-        "1e-9 with A9's arctan and miss it by ~30 % with the square root.")
+        "1e-9 with A9's arctan; the square root divides A9's term by sqrt(2 + y_n), so the "
+        "printed form misses μ_n by 1 − 1/sqrt(2 + y_n): "
+        f"{100 * np.min(-predicted):.0f}-{100 * np.max(-predicted):.0f} % at the first "
+        f"{len(ys)} inflection points for K = {K_:g}, {100 * (1 - 1 / math.sqrt(2)):.1f} % "
+        "as y_n → 0 and more as y_n grows.")
 
 
 @derivation("appendix_a_first_average", "A11-A14: y_1 = π/K, v(y_1) = −2, later half-cycles add 0",

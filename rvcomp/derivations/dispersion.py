@@ -142,8 +142,8 @@ def derive_eq18_precession_slope(r: DerivationRecord) -> None:
 
     ψ̇± = p_r(1 ± x) (Eq. 11 with Eq. 16), dt = H dξ/(u sin γ ξ) (Eq. 13) and
     dξ = 2x dx: the factor (1 ± x)/(x² − 1) cancels to 1/(x − 1) or
-    −1/(x + 1). The printed Eq. 18 is unreadable in the scan and, read with
-    one overall minus sign, wrong for the positive mode.
+    −1/(x + 1). The printed Eq. 18 is unreadable in the scan; its plausible
+    reading, with one overall minus sign, would be wrong for the positive mode.
     """
     derived = _eq18_derived()
     for mode in MODES:
@@ -172,13 +172,15 @@ def derive_eq18_precession_slope(r: DerivationRecord) -> None:
                 theory.precession_angle_derivative(ramp["x"][keep], 1.68, mode),
                 slope_f(1.68, ramp["x"][keep]), rtol=1e-14)
     r.discrepancy(
-        "Eq. 18", "printed Eq. 18 unreadable; one minus sign cannot fit both modes: "
-        "dψ±/dx = ±K x/(x ∓ 1)",
+        "Eq. 18", "printed Eq. 18 unreadable in the scan, so whether it is wrong is not known; "
+        "derived: dψ±/dx = ±K x/(x ∓ 1)",
         "−(2Hp_r/(u sin γ)) x/(x ≠ l)  [scan; plausibly −K x/(x ∓ 1)]",
         (derived["positive"]["slope"], derived["negative"]["slope"]), "derived",
-        "Eq. 11 gives ψ̇+ = p_r(1 + x) > 0 and ψ̇− = p_r(1 − x) < 0 while x increases, so the "
-        "two slopes have opposite signs; the paper's own Eqs. 19 and 20 differentiate to "
-        "−K x/(x + 1) and +K x/(x − 1), and the exact CasADi motion agrees.")
+        "what is known: Eq. 11 gives ψ̇+ = p_r(1 + x) > 0 and ψ̇− = p_r(1 − x) < 0 while x "
+        "increases, so the two slopes have opposite signs, and the plausible reading "
+        "−K x/(x ∓ 1), with one overall minus sign, holds for the negative mode only; the "
+        "paper's own Eqs. 19 and 20 differentiate to the derived −K x/(x + 1) and "
+        "+K x/(x − 1), which the paper uses from there on, and the exact CasADi motion agrees.")
 
 
 # --- Eqs. 19 and 20 -------------------------------------------------------------------
