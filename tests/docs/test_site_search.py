@@ -45,14 +45,14 @@ def _free_port() -> int:
 
 @pytest.fixture(scope="module")
 def site(tmp_path_factory):
-    """The built site's folder."""
-    pytest.importorskip("mkdocs", reason="the docs extra (pip install '.[docs]') builds the site")
+    """The built site's folder (mkdocs comes with the docs extra: pip install '.[docs]')."""
     out = tmp_path_factory.mktemp("site")
     env = {**os.environ, "PYTHONPATH": str(ROOT), "NO_MKDOCS_2_WARNING": "1"}
     built = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "-q", "-d",
                             str(out)], cwd=ROOT, env=env, capture_output=True, text=True,
                            timeout=600)
-    assert built.returncode == 0, built.stderr[-3000:]
+    assert built.returncode == 0, ("mkdocs build failed (is the docs extra installed?):\n"
+                                   + built.stderr[-3000:])
     return out
 
 
