@@ -57,7 +57,7 @@ def figure_4(theta0: float):
 
 
 def _x_range(k: float, mode: str, cycles: float) -> np.ndarray:
-    """x from the start of G (1, or 1 + ε for positive precession) over ``cycles`` cycles."""
+    """The grid of x from the start of G (1, or 1 + ε for positive precession) over ``cycles``."""
     start = 1.0 if mode == "negative" else 1.0 + theory.DEFAULT_EPSILON
     turned = 2 * np.pi * cycles
     if mode == "positive":

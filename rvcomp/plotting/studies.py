@@ -57,8 +57,11 @@ def _compensated_frame(stats: dict) -> float:
 
 
 def _compensated_unit(half_width: float, length_unit: str) -> str:
-    """The unit in which a frame of ``half_width`` [m] reads as 1 to 1000 (the compensated
-    impacts are often µm apart); ``length_unit`` if that is already fine."""
+    """The unit in which a frame of ``half_width`` [m] reads as 1 to 1000.
+
+    The compensated impacts are often µm apart; ``length_unit`` is kept when
+    the frame already reads as 0.01 or more in it.
+    """
     if in_unit(half_width, "m", length_unit) >= 1e-2:
         return length_unit
     for unit, metres in _SMALL_UNITS:
