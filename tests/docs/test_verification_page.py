@@ -75,6 +75,12 @@ def test_eq28_distances_are_the_computed_ones(paper_case, paper_result):
     for text in (PAGE, _section("Summary: what the printed paper gets wrong")):
         assert to_corrected in text and to_printed in text
     assert "2.5 kft from the corrected" not in PAGE
+    below = (f"{(q28['h1_corrected_m'] - sim) / KILOFOOT:.2f} kft below the corrected Eq. 30",
+             f"{(q28['h1_printed_m'] - sim) / KILOFOOT:.2f} kft below the printed one")
+    for page in ("physics.md", "howto/paper.md"):
+        text = " ".join((ROOT / "docs" / page).read_text(encoding="utf-8").split())
+        assert all(b in text for b in below), page
+        assert "2.5 kft" not in text
 
 
 def test_timings_state_the_machine_and_its_load():
