@@ -13,7 +13,7 @@ Modules: :mod:`~rvcomp.plotting.paper` (the paper's Figs. 4, 5-6, 7-8, A1),
 
 from .paper import figure_4, figure_5_6, figure_7_8, figure_a1
 from .simulation import plot_transverse_velocity
-from .studies import plot_monte_carlo, plot_roll_rate_trade, plot_sweep
+from .studies import plot_monte_carlo, plot_roll_rate_trade, plot_sweep, roll_resonance_rate
 from .targeting import plot_orientation_sweep
 
 __all__ = [
@@ -26,4 +26,5 @@ __all__ = [
     "plot_roll_rate_trade",
     "plot_sweep",
     "plot_transverse_velocity",
+    "roll_resonance_rate",
 ]

@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
 from ..units import convert
 
-__all__ = ["in_unit", "legend_below", "mark_origin", "new_figure"]
+__all__ = ["in_unit", "legend_below", "mark_origin", "new_figure", "plain_log_ticks"]
 
 
 def new_figure(figsize, nrows: int = 1, ncols: int = 1, **subplots_kw):
@@ -92,3 +93,17 @@ def mark_origin(ax, label: str, x: float = 0.0, y: float = 0.0):
         Where, in data coordinates.
     """
     ax.plot([x], [y], marker="+", color="k", ms=12, mew=2, ls="none", label=label)
+
+
+def plain_log_ticks(axis):
+    """Plain numbers (0.3, 1, 2, 5) on a log axis instead of 3×10⁻¹ and its kin.
+
+    Parameters
+    ----------
+    axis : matplotlib.axis.Axis
+        ``ax.xaxis`` or ``ax.yaxis`` of a log-scaled axes.
+    """
+    axis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 3.0, 5.0)))
+    axis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+    axis.set_minor_locator(LogLocator(base=10.0, subs=np.arange(1.0, 10.0)))
+    axis.set_minor_formatter(NullFormatter())

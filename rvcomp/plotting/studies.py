@@ -7,15 +7,13 @@ only their attributes, tables and methods; nothing here imports the studies.
 from __future__ import annotations
 
 import numpy as np
-from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
 from ..case.fields import STUDY_FIELDS
 from ..models import aerodynamics
 from ..units import KINDS
-from ._style import in_unit, legend_below, mark_origin, new_figure
+from ._style import in_unit, legend_below, mark_origin, new_figure, plain_log_ticks
 
-__all__ = ["plain_log_ticks", "plot_monte_carlo", "plot_roll_rate_trade", "plot_sweep",
-           "roll_resonance_rate"]
+__all__ = ["plot_monte_carlo", "plot_roll_rate_trade", "plot_sweep", "roll_resonance_rate"]
 
 
 # --- Monte Carlo ------------------------------------------------------------------------
@@ -338,20 +336,6 @@ def roll_resonance_rate(case, altitude: float) -> float:
         case.atmosphere.density(altitude), case.entry.speed, v.normal_force_slope,
         v.reference_area, v.static_margin, v.transverse_inertia)
     return float(np.sqrt(omega_squared / (1.0 - v.inertia_ratio)))
-
-
-def plain_log_ticks(axis):
-    """Plain numbers (0.3, 1, 2, 5) on a log axis instead of 3×10⁻¹ and its kin.
-
-    Parameters
-    ----------
-    axis : matplotlib.axis.Axis
-        ``ax.xaxis`` or ``ax.yaxis`` of a log-scaled axes.
-    """
-    axis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 3.0, 5.0)))
-    axis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
-    axis.set_minor_locator(LogLocator(base=10.0, subs=np.arange(1.0, 10.0)))
-    axis.set_minor_formatter(NullFormatter())
 
 
 def _mark_resonance(ax, case, result, rate_unit: str):
