@@ -18,7 +18,7 @@ PRINTED_IN_REPORT = {
     "V̄− from Eq. 26": -2.75, "b (Eq. B4, C_mq + C_mα̇ = −5)": 2.05e-4,
     "Ḡ, negative precession, Eq. 22 (Figs. 6, A15)": -2.0,
     "v at the first inflection point (Eq. A13)": -2.0, "Ḡ with the Eq. 25 factor, K = 1.68": -1.78,
-    "lead of the deflection plane over the misalignment plane": 90.0,
+    "lead angle λ of the deflection over the misalignment plane": -90.0,
     **{f"Table 1 h_1 at K = {k:g}": h1 for k, h1, _ in TABLE1},
     **{f"Table 1 CR/θ_0 at K = {k:g}": cr for k, _, cr in TABLE1},
 }
@@ -87,3 +87,15 @@ def test_report_lists_the_files_written(rep, text):
     assert "## Files" not in text     # nothing written yet
     rep_with_files = paper.PaperReproduction(**{**rep.__dict__, "files": ["/x/fig4.png"]})
     assert paper.report_markdown(rep_with_files).endswith("## Files\n\n* `fig4.png`\n")
+
+
+def test_eq28_verdict_measures_from_the_form_it_names(rep, text):
+    # The simulated quarter cycle (237.56 kft) against Eq. 30 corrected (239.93 kft) is
+    # 2.37 kft; 2.50 kft is the distance to the US76 altitude of the corrected ρ_1 (240.06).
+    q28 = rep.eq28
+    sim = q28["simulated_quarter_cycle_altitude_m"]
+    to_eq30 = (q28["h1_corrected_m"] - sim) / KILOFOOT
+    to_us76 = (q28["h1_corrected_us76_m"] - sim) / KILOFOOT
+    assert to_eq30 == pytest.approx(2.37, abs=0.005)
+    assert f"{to_eq30:.2f} kft from the corrected Eq. 30 ({to_us76:.2f} kft from the US76 " \
+        "altitude of the corrected ρ_1)" in text
