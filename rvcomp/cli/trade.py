@@ -131,7 +131,7 @@ def run(args) -> int:
                              window=TradeWindow(low, high), sweep_points=args.points)
     if args.plot:
         from ..plotting import plot_roll_rate_trade
-        save_figure(plot_roll_rate_trade(result), args.plot)
+        save_figure(plot_roll_rate_trade(result, case=case), args.plot)
     if args.out:
         emit_json(result.to_dict(), args.out)
     if args.json:

@@ -53,7 +53,8 @@ from .compensation import (
                               corrected_parameters,
                               correction_bounds,
 )
-from .orientation import OrientationSweep, orientation_sweep
+from .orientation import (OrientationSweep, deflection_lead_angle, miss_lead_angle,
+                          orientation_sweep)
 from .robust import (
                               ROBUST_REGULARISATION,
                               RobustCompensationResult,
@@ -68,5 +69,6 @@ __all__ = ["CORRECTION_VARIABLES", "DEFAULT_ANGLE_BOUND", "DEFAULT_SPEED_FRACTIO
            "parse_targeting_section", "CORRECTION_UNIT", "SUCCESS_STATUSES",
            "CompensationResult", "SolverReport", "compensate", "compensation_solver",
            "corrected_parameters", "correction_bounds", "OrientationSweep", "orientation_sweep",
+           "deflection_lead_angle", "miss_lead_angle",
            "ROBUST_REGULARISATION", "RobustCompensationResult", "StrategyStatistics",
            "robust_compensate", "robust_compensation_solver", "sample_scenarios"]
