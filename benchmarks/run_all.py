@@ -21,6 +21,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 BENCHMARKS = [
     ("Straight-path simulation (issue 2)", "bench_simulate.py"),
     ("One trajectory to impact: scipy and the compiled floor", "bench_trajectory.py"),
+    ("rvcomp against the compiled floor (numba DOP853, issue 14)", "bench_floor.py"),
     ("Monte Carlo throughput", "bench_montecarlo.py"),
     ("Compensation NLP", "bench_compensate.py"),
     ("rvcomp paper", "bench_paper.py"),
