@@ -97,12 +97,14 @@ def one_trajectory(case, repeats: int) -> dict:
     p = tr.trajectory_parameters(case)
     model = tr.trajectory_model("flat", "us76")
     integrator = tr.trajectory_integrator("flat", "us76", settings, 2)
+    impact = tr.impact_function("flat", "us76", settings)
     x0 = np.asarray(model.entry_state(p), dtype=float).ravel() / tr.STATE_SCALE
     out = np.empty(6)
     methods = {
         "floor_impact(case)": lambda: fl.floor_impact(case),
         "floor compiled call": lambda: fl.impact_from_parameters(p, out=out),
         "rvcomp impact_point(case)": lambda: tr.impact_point(case),
+        "rvcomp impact_function(p)": lambda: impact(p),
         "rvcomp CVODES integrator": lambda: integrator(x0=x0, p=p),
     }
     timings = interleaved(methods, repeats)
@@ -139,6 +141,12 @@ def one_trajectory(case, repeats: int) -> dict:
                 int(cvodes["nsteps"]), "rvcomp_error_test_failures": int(cvodes["netfails"]),
             "rvcomp_ns_per_step_incl_integrator":
                 timings["rvcomp CVODES integrator"]["median_s"] / cvodes["nsteps"] * 1e9,
+            # CasADi's own clock around the right-hand side calls (last call).
+            "rvcomp_rhs_s": float(cvodes["t_wall_daeF"]),
+            "rvcomp_ns_per_rhs_evaluation": cvodes["t_wall_daeF"] / cvodes["nfevals"] * 1e9,
+            "rvcomp_ns_per_step_outside_rhs":
+                (timings["rvcomp CVODES integrator"]["median_s"] - cvodes["t_wall_daeF"])
+                / cvodes["nsteps"] * 1e9,
         },
         "impact_m": {"reference": list(map(float, reference)), "floor": [floor[0], floor[1]]},
     }
@@ -211,7 +219,9 @@ def table(one: dict, mc: dict) -> str:
         f"- rvcomp default (CVODES {w['rvcomp_settings']['method']}, rtol = atol = "
         f"{w['rvcomp_settings']['rtol']:g}): {w['rvcomp_rhs_evaluations']} RHS evaluations, "
         f"{w['rvcomp_steps']} steps; impact {acc['rvcomp_default_vs_reference'] * 1e3:.4f} mm "
-        f"from the reference (BDF 1e-11)",
+        f"from the reference (BDF 1e-11); in CasADi's clock "
+        f"{w['rvcomp_ns_per_rhs_evaluation']:.0f} ns per RHS evaluation and "
+        f"{w['rvcomp_ns_per_step_outside_rhs']:.0f} ns per step outside the RHS",
         f"- floor 1e-13 against rvcomp's reference: {acc['floor_tight_vs_reference']:.1e} m",
         "",
         f"| (batch of {mc['count']}: θ₀ Rayleigh 3°, plane uniform, seed {mc['seed']}) "

@@ -26,8 +26,8 @@ density table are shared; nothing of rvcomp's CasADi graph is used.
   Hairer's on the scaled states with sk = atol + rtol max(|y_n|, |y_{n+1}|).
 - numba ``@njit`` with fastmath off (``error_model="numpy"``: a division by zero
   gives inf/nan instead of raising), compiled once and cached on disk in
-  :data:`CACHE_DIR` (``$RVCOMP_FLOOR_CACHE``, by default a folder in the
-  temporary directory), so a later process loads the machine code.
+  :data:`CACHE_DIR`, so a later process loads the machine code (about 0.2 s)
+  instead of compiling it again (about 4-8 s).
 
 Run ``python benchmarks/floor_numba.py`` for its accuracy check and timing.
 """
@@ -41,34 +41,36 @@ import sys
 import tempfile
 import time
 
+import numba
 import numpy as np
+from numba import njit
+from scipy.integrate._ivp import dop853_coefficients as _dop853
+from scipy.interpolate import CubicSpline
 
-#: Where numba keeps the compiled floor between processes.
-CACHE_DIR = pathlib.Path(os.environ.get(
-    "RVCOMP_FLOOR_CACHE", pathlib.Path(tempfile.gettempdir()) / "rvcomp-floor-numba-cache"))
+from rvcomp.case.atmosphere import us76_table
+from rvcomp.models import parameters as _parameters
+from rvcomp.models import trajectory as _trajectory
 
-import numba  # noqa: E402
-from numba import njit  # noqa: E402
-from scipy.integrate._ivp import dop853_coefficients as _dop853  # noqa: E402
-from scipy.interpolate import CubicSpline  # noqa: E402
-
-from rvcomp.case.atmosphere import us76_table  # noqa: E402
-from rvcomp.models import parameters as _parameters  # noqa: E402
-from rvcomp.models import trajectory as _trajectory  # noqa: E402
-
-# numba reads its cache folder when a cached function is decorated; set it for this module's
-# functions only if the user has not chosen one for the whole process.
+# numba reads its cache folder when a cached function is decorated: point it at this
+# benchmark's folder unless the user chose one for the whole process (NUMBA_CACHE_DIR).
 if not numba.config.CACHE_DIR:
-    numba.config.CACHE_DIR = str(CACHE_DIR)
+    numba.config.CACHE_DIR = os.environ.get(
+        "RVCOMP_FLOOR_CACHE", str(pathlib.Path(tempfile.gettempdir()) / "rvcomp-floor-numba-cache"))
+#: Where numba keeps the compiled floor between processes ($RVCOMP_FLOOR_CACHE, by default
+#: ``rvcomp-floor-numba-cache`` in the temporary directory; $NUMBA_CACHE_DIR if set).
+CACHE_DIR = pathlib.Path(numba.config.CACHE_DIR)
 
 __all__ = ["CACHE_DIR", "DEFAULT_RTOL", "DEFAULT_ATOL", "TIGHT_TOLERANCE", "floor_impact",
            "floor_impacts", "impact_from_parameters", "parameter_rows", "warm_up",
            "log_density"]
 
-#: The loosest tolerances (rtol = atol, on the scaled states) whose impact point is within
-#: 1 mm of the floor's own rtol = atol = 1e-13 solution over the paper case and its variations
-#: (θ_0 0-40 deg, planes 0-270 deg, roll rate 1-4 rev/s, flat and spherical Earth); see the
-#: report of bench_floor.py and test_floor_accuracy.py for the measured errors.
+#: The loosest tolerances (rtol = atol on the scaled states, half-decade steps) whose impact
+#: point is within 1 mm of the floor's own rtol = atol = 1e-13 solution, and every tighter one
+#: too, over 52 cases around the paper case (θ_0 0/5/20/40 deg, planes 0/90/180/270 deg, roll
+#: rate 1-4 rev/s), each on a flat and a spherical Earth: worst 0.30 mm at 1e-7 (paper case
+#: 0.028 mm, 6742 RHS evaluations, 563 steps); 3.2e-7 reaches 1.01 mm. atol matters more than
+#: rtol: rtol 1e-6 with atol 1e-7 gives 0.77 mm but 1.7 mm with atol 1e-8, so no looser pair
+#: is safe.
 DEFAULT_RTOL = 1e-7
 DEFAULT_ATOL = 1e-7
 #: The floor's own tight solution.
