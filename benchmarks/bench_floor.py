@@ -10,7 +10,7 @@ hits all of them alike:
 (a) the floor, one paper-case trajectory to impact: ``floor_impact(case)``
     (the parameter vector built from the case, as rvcomp does) and the compiled
     call on a ready parameter vector;
-(b) rvcomp's public ``rvcomp.models.trajectory.impact_point(case)`` at its
+(b) rvcomp's public ``rvcomp.simulation.trajectory.impact_point(case)`` at its
     default settings (CVODES Adams, rtol = atol = 1e-10);
 (c) rvcomp's cached CVODES integrator called directly on ready inputs, which
     separates the Python and CasADi call overhead from the integration;
@@ -52,7 +52,9 @@ import floor_numba as fl  # noqa: E402
 
 import rvcomp  # noqa: E402
 from rvcomp import studies  # noqa: E402
+from rvcomp.models import integration  # noqa: E402
 from rvcomp.models import trajectory as tr  # noqa: E402
+from rvcomp.simulation import trajectory as sim  # noqa: E402
 
 IMPORT_SECONDS = time.perf_counter() - started_import
 SEED = 2026
@@ -93,7 +95,7 @@ def distance(a, b) -> float:
 
 def one_trajectory(case, repeats: int) -> dict:
     """(a), (b), (c): one paper-case trajectory to impact."""
-    settings = tr.DEFAULT_INTEGRATOR
+    settings = integration.DEFAULT_INTEGRATOR
     p = tr.trajectory_parameters(case)
     model = tr.trajectory_model("flat", "us76")
     integrator = tr.trajectory_integrator("flat", "us76", settings, 2)
@@ -103,16 +105,16 @@ def one_trajectory(case, repeats: int) -> dict:
     methods = {
         "floor_impact(case)": lambda: fl.floor_impact(case),
         "floor compiled call": lambda: fl.impact_from_parameters(p, out=out),
-        "rvcomp impact_point(case)": lambda: tr.impact_point(case),
+        "rvcomp impact_point(case)": lambda: sim.impact_point(case),
         "rvcomp impact_function(p)": lambda: impact(p),
         "rvcomp CVODES integrator": lambda: integrator(x0=x0, p=p),
     }
     timings = interleaved(methods, repeats)
 
-    reference = tr.impact_point(case, settings=tr.REFERENCE_INTEGRATOR).vector
+    reference = sim.impact_point(case, settings=integration.REFERENCE_INTEGRATOR).vector
     floor = fl.floor_impact(case, details=True)
     floor_tight = fl.floor_impact(case, fl.TIGHT_TOLERANCE, fl.TIGHT_TOLERANCE)
-    public = tr.impact_point(case).vector
+    public = sim.impact_point(case).vector
     xf = np.asarray(integrator(x0=x0, p=p)["xf"], dtype=float).ravel() * tr.STATE_SCALE
     direct = np.asarray(model.ground_point(xf, p), dtype=float).ravel()
     cvodes = integrator.stats()
@@ -171,9 +173,9 @@ def batch(case, count: int, repeats: int) -> dict:
     methods = {
         "floor loop (1 core)": lambda: results.__setitem__("floor", fl.floor_impacts(rows)),
         "rvcomp impact_points, 1 thread": lambda: results.__setitem__(
-            "rvcomp1", tr.impact_points(rows, settings=settings, workers=1)),
+            "rvcomp1", sim.impact_points(rows, settings=settings, workers=1)),
         "rvcomp impact_points, 2 threads": lambda: results.__setitem__(
-            "rvcomp2", tr.impact_points(rows, settings=settings, workers=2)),
+            "rvcomp2", sim.impact_points(rows, settings=settings, workers=2)),
     }
     timings = interleaved(methods, repeats)
     for t in timings.values():
@@ -254,7 +256,7 @@ def main(argv=None) -> None:
     load_before = os.getloadavg()
     compile_seconds = fl.warm_up()
     case = rvcomp.paper_case()
-    tr.impact_point(case)  # build rvcomp's models and integrators outside the timing
+    sim.impact_point(case)  # build rvcomp's models and integrators outside the timing
     one = one_trajectory(case, args.repeats)
     mc = batch(case, args.batch, args.batch_repeats)
     load_after = os.getloadavg()

@@ -3,7 +3,8 @@
 The strongest baseline a user could write in an afternoon, against which
 rvcomp's speed is measured (issue 14). It is an independent implementation of
 the equations of :mod:`rvcomp.models.trajectory` (``_time_derivatives``,
-``_entry_state``, ``_local_up_and_gravity``, ``_ground_point``): the same
+``_entry_state``) and :mod:`rvcomp.models.earth` (``local_up_and_gravity``,
+``ground_point``): the same
 14 scaled states (:data:`rvcomp.models.trajectory.STATES`, ascent measure
 included), the same independent variable, the normalised altitude drop
 σ = (h_0 − h)/(h_0 − h_impact) ∈ [0, 1], so the end of the integration is the
@@ -50,6 +51,7 @@ from scipy.interpolate import CubicSpline
 from rvcomp.case.atmosphere import us76_table
 from rvcomp.models import parameters as _parameters
 from rvcomp.models import trajectory as _trajectory
+from rvcomp.models.earth import Earth
 
 # numba reads its cache folder when a cached function is decorated: point it at this
 # benchmark's folder unless the user chose one for the whole process (NUMBA_CACHE_DIR).
@@ -123,7 +125,7 @@ _SPLINE, _SPLINE_START, _SPLINE_STEP = _log_density_spline()
 
 @njit(cache=True, error_model="numpy")
 def _spline_value(c, start, step, h):
-    """ln ρ(h) of the uniform-grid cubic spline with coefficients ``c`` (4, n)."""
+    """The spline's ln ρ(h): a uniform-grid cubic with coefficients ``c`` (4, n)."""
     i = int((h - start) / step)
     n = c.shape[1]
     if i < 0:
@@ -135,7 +137,7 @@ def _spline_value(c, start, step, h):
 
 
 def log_density(altitude):
-    """ln ρ [ln(kg/m³)] of the floor's US 1976 spline at ``altitude`` [m] (array or float)."""
+    """The floor's US 1976 ln ρ [ln(kg/m³)] at ``altitude`` [m] (array or float)."""
     h = np.atleast_1d(np.asarray(altitude, dtype=float))
     out = np.array([_spline_value(_SPLINE, _SPLINE_START, _SPLINE_STEP, x) for x in h.ravel()])
     return out.reshape(np.shape(altitude))
@@ -503,7 +505,7 @@ def floor_impact(case, rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
         (downrange [m], crossrange [m], time of flight [s], RHS evaluations), and the
         number of steps when ``details``.
     """
-    earth = _trajectory.Earth() if earth is None else earth
+    earth = Earth() if earth is None else earth
     p = _trajectory.trajectory_parameters(case, earth, heading=heading,
                                           impact_altitude=impact_altitude)
     out = impact_from_parameters(p, *_structure(case, earth), rtol, atol)
@@ -524,7 +526,7 @@ def parameter_rows(cases, earth=None, *, heading: float = 0.0,
     heading, impact_altitude : float
         Entry heading [rad] and impact altitude [m] of every row.
     """
-    earth = _trajectory.Earth() if earth is None else earth
+    earth = Earth() if earth is None else earth
     return np.array([_trajectory.trajectory_parameters(c, earth, heading=heading,
                                                        impact_altitude=impact_altitude)
                      for c in cases], dtype=float)
@@ -556,7 +558,7 @@ def floor_impacts(cases_or_parameter_rows, rtol: float = DEFAULT_RTOL,
     rows = cases_or_parameter_rows
     if len(rows) and not isinstance(rows, np.ndarray) and hasattr(rows[0], "entry"):
         atmosphere = _parameters.atmosphere_kind(rows[0].atmosphere)
-        rows = parameter_rows(rows, _trajectory.Earth(earth))
+        rows = parameter_rows(rows, Earth(earth))
     P = np.ascontiguousarray(np.atleast_2d(np.asarray(rows, dtype=float)))
     if P.shape[1] != len(_EXPECTED_PARAMETERS):
         raise ValueError(f"parameter rows must have {len(_EXPECTED_PARAMETERS)} columns")
@@ -585,12 +587,19 @@ def _main() -> None:
 
     print(f"numba {numba.__version__}, cache {CACHE_DIR}")
     print(f"compile or cache load: {warm_up():.2f} s")
+    import casadi
+
     case = rvcomp.paper_case()
     altitude = np.linspace(0.0, 100e3, 100001)
-    rvcomp_log = np.log(case.atmosphere.density(altitude))
-    print(f"ln rho: floor spline vs rvcomp's B-spline, max |diff| below 100 km "
+    h = casadi.SX.sym("h")
+    density = casadi.Function("rho", [h], [case.atmosphere.casadi_density(h)])
+    rvcomp_log = np.log(np.asarray(density(altitude.reshape(1, -1))).ravel())
+    print(f"ln rho: floor spline vs rvcomp's CasADi B-spline, max |diff| below 100 km "
           f"{np.max(np.abs(log_density(altitude) - rvcomp_log)):.1e}")
-    reference = _trajectory.impact_point(case, settings=_trajectory.REFERENCE_INTEGRATOR)
+    from rvcomp.models.integration import REFERENCE_INTEGRATOR
+    from rvcomp.simulation.trajectory import impact_point
+
+    reference = impact_point(case, settings=REFERENCE_INTEGRATOR)
     tight = floor_impact(case, TIGHT_TOLERANCE, TIGHT_TOLERANCE)
     point = floor_impact(case, details=True)
     gap_ref = math.hypot(tight[0] - reference.downrange, tight[1] - reference.crossrange)

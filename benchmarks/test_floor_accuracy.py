@@ -12,12 +12,16 @@ import math
 import pathlib
 import sys
 
+import casadi as ca
 import numpy as np
 import pytest
 
 import rvcomp
-from rvcomp.case.atmosphere import ExponentialAtmosphere
+from rvcomp.case.atmosphere import ExponentialAtmosphere, US76Atmosphere
+from rvcomp.models import integration
 from rvcomp.models import trajectory as tr
+from rvcomp.models.earth import Earth
+from rvcomp.simulation import trajectory as sim
 
 pytest.importorskip("numba")  # a bench extra, not a test extra
 
@@ -57,7 +61,7 @@ def test_rhs_matches_rvcomp_model(earth, atmosphere):
     model = tr.trajectory_model(earth, atmosphere)
     case = _case() if atmosphere == "us76" else _case(
         atmosphere=ExponentialAtmosphere(1.225, 7200.0, 500.0))
-    p0 = tr.trajectory_parameters(case, tr.Earth(earth))
+    p0 = tr.trajectory_parameters(case, Earth(earth))
     p0[tr.parameter_index("damping_enabled")] = 1.0
     p0[tr.parameter_index("pitch_damping_sum")] = -3.5
     p0[tr.parameter_index("impact_altitude")] = 1500.0
@@ -89,10 +93,12 @@ def test_entry_state_matches_rvcomp(motion):
 
 
 def test_density_spline_is_rvcomps():
-    # rvcomp's CasADi bspline is the not-a-knot cubic through the same table: measured
-    # max |Δ ln ρ| = 1.2e-14 below 100 km. Tolerance 1e-12.
+    # rvcomp's models evaluate ln ρ through CasADi's bspline interpolant, the not-a-knot cubic
+    # through the same table: measured max |Δ ln ρ| = 1.2e-14 below 100 km. Tolerance 1e-12.
+    h = ca.SX.sym("h")
+    casadi_density = ca.Function("rho", [h], [US76Atmosphere().casadi_density(h)])
     altitude = np.linspace(0.0, 100e3, 20001)
-    rvcomp_log = np.log(rvcomp.paper_case().atmosphere.density(altitude))
+    rvcomp_log = np.log(np.asarray(casadi_density(altitude.reshape(1, -1))).ravel())
     assert np.max(np.abs(fl.log_density(altitude) - rvcomp_log)) < 1e-12
 
 
@@ -109,9 +115,9 @@ REFERENCE_CASES = [
 
 @pytest.mark.parametrize("earth,case", REFERENCE_CASES)
 def test_tight_floor_matches_rvcomp_reference(earth, case):
-    reference = tr.impact_point(case, tr.Earth(earth), tr.REFERENCE_INTEGRATOR)
+    reference = sim.impact_point(case, Earth(earth), integration.REFERENCE_INTEGRATOR)
     downrange, crossrange, time_of_flight, _ = fl.floor_impact(
-        case, fl.TIGHT_TOLERANCE, fl.TIGHT_TOLERANCE, tr.Earth(earth))
+        case, fl.TIGHT_TOLERANCE, fl.TIGHT_TOLERANCE, Earth(earth))
     gap = math.hypot(downrange - reference.downrange, crossrange - reference.crossrange)
     assert gap < REFERENCE_GAP_M
     # Measured up to 3.4e-8 s (the reference's own error again); margin 5x.
@@ -128,8 +134,8 @@ def test_default_tolerance_within_1mm_of_own_tight_solution(earth):
     worst = 0.0
     for theta, plane, rev in GRID:
         case = _case(theta, plane, rev)
-        loose = fl.floor_impact(case, earth=tr.Earth(earth))
-        tight = fl.floor_impact(case, fl.TIGHT_TOLERANCE, fl.TIGHT_TOLERANCE, tr.Earth(earth))
+        loose = fl.floor_impact(case, earth=Earth(earth))
+        tight = fl.floor_impact(case, fl.TIGHT_TOLERANCE, fl.TIGHT_TOLERANCE, Earth(earth))
         worst = max(worst, math.hypot(loose[0] - tight[0], loose[1] - tight[1]))
     assert worst < ONE_MILLIMETRE
 
@@ -143,7 +149,8 @@ def test_batch_loop_matches_rvcomp_reference():
     rows[:, tr.parameter_index("misalignment_orientation")] = rng.uniform(0, 2 * math.pi, 4)
     out = fl.floor_impacts(rows)
     assert np.all(out[:, 5] == fl.OK)
-    reference = tr.impact_points(rows, settings=tr.REFERENCE_INTEGRATOR, workers=1)["impact"]
+    reference = sim.impact_points(rows, settings=integration.REFERENCE_INTEGRATOR,
+                                  workers=1)["impact"]
     assert np.max(np.hypot(*(out[:, :2] - reference).T)) < ONE_MILLIMETRE + REFERENCE_GAP_M
 
 
@@ -151,8 +158,8 @@ def test_climbing_path_is_refused():
     # A shallow, super-orbital entry over the sphere climbs out: the ascent measure must
     # flag it, as rvcomp does.
     case = rvcomp.paper_case().with_entry(flight_path_angle=1 * DEG, speed=8500.0)
-    sphere = tr.Earth("spherical")
+    sphere = Earth("spherical")
     with pytest.raises(RuntimeError, match="descend"):
         fl.floor_impact(case, earth=sphere)
     with pytest.raises(rvcomp.errors.SolverError):
-        tr.impact_point(case, sphere)
+        sim.impact_point(case, sphere)
