@@ -5,7 +5,6 @@ from __future__ import annotations
 import pathlib
 
 from ..errors import CaseError
-from ..paper import report_markdown, reproduce_paper, write_paper
 from ._common import HelpFormatter, emit_json
 
 EXAMPLES = """\
@@ -64,6 +63,9 @@ def run(args) -> int:
         Exit status 0 (an unwritable folder raises :class:`~rvcomp.errors.CaseError`,
         exit 2).
     """
+    # Imported here so that building the command line (every command's start) stays light.
+    from ..paper import report_markdown, reproduce_paper, write_paper
+
     out = pathlib.Path(args.out)
     if out.exists() and not out.is_dir():
         raise CaseError("--out", args.out, "must be a folder (it is an existing file)",

@@ -6,8 +6,6 @@ import math
 
 from ..errors import CaseError
 from ..io import save_figure
-from ..studies import parse_quantity_range
-from ..studies.trade import TradeWindow, roll_rate_trade
 from ..units import FOOT, parse_quantity
 from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json, report_written
 
@@ -117,6 +115,10 @@ def run(args) -> int:
         Exit status 0 (bad input raises :class:`~rvcomp.errors.CaseError`, exit 2;
         a failed solve :class:`~rvcomp.errors.SolverError`, exit 1).
     """
+    # Imported here so that building the command line (every command's start) stays light.
+    from ..studies import parse_quantity_range
+    from ..studies.trade import TradeWindow, roll_rate_trade
+
     case = case_from_args(args)
     theta0 = (parse_quantity(args.theta0, "angle", "--theta0") if args.theta0
               else case.entry.angle_of_attack)
