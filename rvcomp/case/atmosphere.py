@@ -6,8 +6,8 @@ Two models are available:
   computed with the maintained ``ussa1976`` package by
   ``tools/generate_us76_table.py`` and shipped as a table (0 to 200 km every
   100 m) so that the run-time install stays light; ``ln ρ`` is interpolated by
-  a cubic B-spline, which is smooth enough for CVODES and differentiable for
-  CasADi.
+  the not-a-knot cubic spline (C², smooth enough for CVODES and differentiable
+  for CasADi), looked up in constant time (:mod:`rvcomp.models.lookup`).
 * :class:`ExponentialAtmosphere`, the paper's Eq. 12,
   ρ = ρ_0 exp(−(h − h_ref)/H).
 
@@ -165,10 +165,12 @@ def us76_table() -> tuple[np.ndarray, np.ndarray]:
 
 
 @built_once(maxsize=1)
-def _us76_log_density_spline() -> ca.Function:
+def _us76_log_density_spline():
+    from ..models.lookup import UniformCubicSpline
+
     altitude, density = us76_table()
-    return ca.interpolant("us76_log_density", "bspline", [altitude.tolist()],
-                          np.log(density).tolist())
+    return UniformCubicSpline.through("us76_log_density", altitude[0], altitude[1] - altitude[0],
+                                      np.log(density))
 
 
 def not_a_knot_spline(x: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -287,7 +289,7 @@ class US76Atmosphere(Atmosphere):
     top_altitude: float = 200_000.0
 
     def casadi_density(self, altitude):
-        """Density [kg/m³] as a CasADi expression of ``altitude`` [m] (log-density B-spline).
+        """Density [kg/m³] as a CasADi expression of ``altitude`` [m] (log-density spline).
 
         Parameters
         ----------
