@@ -1,69 +1,105 @@
-"""Integrator settings and the one translation of CVODES failures into SolverError.
+"""Integrator settings, the integrators they build, and the translation of failures.
 
-Every model in rvcomp is integrated by CasADi's CVODES interface.
 :class:`IntegratorSettings` is the part of an integrator's cache key that says
-how (method, tolerances, step budget, JIT); :func:`call_cvodes` calls any
-CasADi Function that wraps a CVODES integrator and turns a failure into a
-:class:`~rvcomp.errors.SolverError` that names the CVODES flag, what it means,
-where the integration stopped and what to do about it (:func:`cvodes_error`).
+how a model is integrated (method, tolerances, step budget, compiled code);
+:func:`build_integrator` builds the integrator of a model for them:
+
+- ``"adams"`` and ``"bdf"``: CasADi's CVODES interface (Adams-Moulton with
+  functional iteration, or BDF with Newton iteration), with exact forward
+  sensitivities (what the targeting NLP and every Jacobian use). With
+  ``jit`` (the default), the functions CVODES calls (the right-hand side,
+  its Jacobian and its forward derivatives) are compiled once per user and
+  kept on disk (:mod:`rvcomp.models.jit`), and the integrator calls the
+  compiled library instead of CasADi's virtual machine.
+- ``"dop853"``: the explicit DOP853 method compiled with the right-hand side
+  (:mod:`rvcomp.models.dop853`), several times cheaper than CVODES for a
+  trajectory to impact (CVODES spends about 2 µs per step on itself), but
+  without sensitivities. Where nothing can be compiled it falls back, after
+  one warning, to CVODES Adams at tolerances that give the same accuracy.
+
+:func:`call_cvodes` calls any CasADi Function that wraps an integrator and
+turns a failure into a :class:`~rvcomp.errors.SolverError` that names the
+CVODES flag (or the DOP853 failure), what it means, where the integration
+stopped and what to do about it (:func:`cvodes_error`).
 """
 
 from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+
+import casadi as ca
 
 from ..errors import SolverError
 
-__all__ = ["IntegratorSettings", "DEFAULT_INTEGRATOR", "REFERENCE_INTEGRATOR", "JIT_OPTIONS",
-           "cvodes_options", "CVODES_FLAGS", "cvodes_flag", "cvodes_error", "call_cvodes"]
+__all__ = ["METHODS", "IntegratorSettings", "DEFAULT_INTEGRATOR", "REFERENCE_INTEGRATOR",
+           "IMPACT_INTEGRATOR", "VERIFICATION_INTEGRATOR", "FALLBACK_TOLERANCE_FACTOR",
+           "JIT_OPTIONS", "cvodes_options", "build_integrator", "CVODES_FLAGS", "DOP853_FAILURE",
+           "DOP853_HINT", "cvodes_flag", "cvodes_error", "call_cvodes"]
+
+#: Integration methods.
+METHODS = ("adams", "bdf", "dop853")
 
 
 @dataclass(frozen=True)
 class IntegratorSettings:
-    """CVODES settings of a trajectory integrator (part of the cache key).
+    """How a model is integrated (part of the cache key of its integrator).
 
     Parameters
     ----------
-    method : {"adams", "bdf"}
-        Adams-Moulton with functional iteration suits the non-stiff
+    method : {"adams", "bdf", "dop853"}
+        CVODES Adams-Moulton with functional iteration suits the non-stiff
         oscillation of the axis (about half the steps of BDF at equal
-        accuracy); BDF with Newton iteration is the independent check.
+        accuracy); CVODES BDF with Newton iteration is the independent
+        check. Both give exact forward sensitivities. ``"dop853"`` is the
+        compiled explicit Runge-Kutta method of :mod:`rvcomp.models.dop853`:
+        the fastest to impact, without sensitivities (a Function built on
+        it cannot be differentiated).
     rtol, atol : float
-        Tolerances on the scaled states (:data:`STATES`).
+        Tolerances on the scaled states (for DOP853 in Hairer's error norm).
     max_steps : int
-        Step budget from entry to impact.
+        Step budget: per output interval for CVODES, from entry to impact
+        for DOP853.
     jit : bool
-        Compile the right-hand side and its derivatives to machine code with
-        the system C compiler (CasADi's ``jit`` with the ``shell`` compiler,
-        ``-O3``) when the integrator is built: about a third of a second once
-        per structure and process, then each integration runs up to twice as
-        fast. Where no compiler is available rvcomp warns and integrates the
-        CasADi graph as usual. CasADi writes the generated C and the compiled
-        objects to the working folder and removes them at exit; derivative
-        functions (sensitivities) are compiled when first used, which for the
-        compensation NLP takes several seconds, so the default is off.
+        Run compiled code (:mod:`rvcomp.models.jit`): the functions CVODES
+        calls, or the whole DOP853 integration. Compiled once per user with
+        the system C compiler and kept in the cache folder; where no compiler
+        exists rvcomp warns once and runs CasADi's virtual machine. False
+        always runs the virtual machine (and makes ``"dop853"`` fall back to
+        CVODES Adams).
     """
 
     method: str = "adams"
     rtol: float = 1e-10
     atol: float = 1e-10
     max_steps: int = 2_000_000
-    jit: bool = False
+    jit: bool = True
 
     def __post_init__(self):
-        if self.method not in ("adams", "bdf"):
-            raise ValueError(f"method must be 'adams' or 'bdf', got {self.method!r}")
+        if self.method not in METHODS:
+            raise ValueError(f"method must be one of {', '.join(map(repr, METHODS))}, "
+                             f"got {self.method!r}")
         if not (0 < self.rtol < 1 and 0 < self.atol < 1):
             raise ValueError("rtol and atol must be in (0, 1)")
 
 
 #: The integrator the targeting NLP and the sensitivities use.
 DEFAULT_INTEGRATOR = IntegratorSettings()
-#: A second, independent integrator (BDF/Newton, tighter tolerances) for checks and
-#: the re-simulation of corrected entries.
+#: A second, independent integrator (BDF/Newton, tighter tolerances) for checks.
 REFERENCE_INTEGRATOR = IntegratorSettings(method="bdf", rtol=1e-11, atol=1e-11)
+#: Impact points: within 0.30 mm of a tight solution (BDF, 1e-12) over the paper case and 191
+#: variations (θ_0 0-40 deg, planes 0-270 deg, roll rates 1-4 rev/s, flat and spherical Earth;
+#: median 0.023 mm), where 3e-7 reaches 0.99 mm: 1 mm with a margin of 3, about 6,700
+#: right-hand sides for the paper case.
+IMPACT_INTEGRATOR = IntegratorSettings(method="dop853", rtol=1e-7, atol=1e-7)
+#: The independent re-simulation of a compensated entry: another method than the NLP's CVODES
+#: Adams, within 6 µm of the tight solution over the same variations (1e-8 would give 32 µm),
+#: so a residual miss is measured to 1e-4 m with a margin of 17, for about 1.5 ms.
+VERIFICATION_INTEGRATOR = IntegratorSettings(method="dop853", rtol=1e-9, atol=1e-9)
+#: A ``"dop853"`` integrator that cannot be compiled runs CVODES Adams at its tolerances times
+#: this factor: Adams at 1e-8 stays within 0.41 mm over the same variations (at 1e-7: 2.9 mm).
+FALLBACK_TOLERANCE_FACTOR = 0.1
 
 
 def cvodes_options(settings: IntegratorSettings) -> dict:
@@ -72,7 +108,7 @@ def cvodes_options(settings: IntegratorSettings) -> dict:
     Parameters
     ----------
     settings : IntegratorSettings
-        Method, tolerances, step budget and JIT.
+        Method, tolerances and step budget (``"adams"`` or ``"bdf"``).
 
     Returns
     -------
@@ -85,15 +121,102 @@ def cvodes_options(settings: IntegratorSettings) -> dict:
                "max_num_steps": settings.max_steps, "disable_internal_warnings": True,
                "show_eval_warnings": False}
     if settings.method == "adams":
-        options.update(linear_multistep_method="adams", nonlinear_solver_iteration="functional")
-    if settings.jit:
-        options.update(JIT_OPTIONS)
+        # Functional iteration solves no linear system, so the second-order correction of the
+        # sensitivities' Newton matrix is never used: without it the sensitivity integrators
+        # need no Jacobian-times-vector function (less code to compile).
+        options.update(linear_multistep_method="adams", nonlinear_solver_iteration="functional",
+                       augmented_options={"second_order_correction": False})
     return options
 
 
-#: CasADi options that compile an integrator's functions with the system C compiler.
+#: CasADi's own per-process JIT options (compile at every process start; rvcomp's compiled
+#: code is cached on disk by :mod:`rvcomp.models.jit` instead).
 JIT_OPTIONS = {"jit": True, "compiler": "shell",
                "jit_options": {"flags": ["-O3"], "verbose": False}, "jit_cleanup": True}
+
+
+def build_integrator(name: str, dae: dict, t_out, settings: IntegratorSettings) -> ca.Function:
+    """The integrator of an ODE from t = 0 to the output times, as ``settings`` say.
+
+    Parameters
+    ----------
+    name : str
+        Name of the integrator (a C identifier).
+    dae : dict
+        ``{"x": x, "p": p, "t": t, "ode": dx/dt}`` in CasADi SX.
+    t_out : sequence of float
+        Output times, increasing, > 0.
+    settings : IntegratorSettings
+        Method, tolerances, step budget, compiled code.
+
+    Returns
+    -------
+    casadi.Function
+        ``(x0, p) -> xf`` (one column of xf per output time); a CVODES
+        integrator, or the DOP853 Function (which also outputs ``stats``).
+    """
+    t_out = [float(t) for t in t_out]
+    if settings.method == "dop853":
+        integrator = _dop853_integrator(name, dae, t_out, settings) if settings.jit else None
+        if integrator is not None:
+            return integrator
+        factor = FALLBACK_TOLERANCE_FACTOR
+        settings = replace(settings, method="adams", rtol=settings.rtol * factor,
+                           atol=settings.atol * factor)
+    options = cvodes_options(settings)
+    if settings.jit:
+        integrator = _compiled_cvodes(name, dae, t_out, settings.method, options)
+        if integrator is not None:
+            return integrator
+    return ca.integrator(name, "cvodes", dae, 0.0, t_out, options)
+
+
+def _dop853_integrator(name, dae, t_out, settings):
+    """``(x0, p) -> (xf, stats)`` by the compiled DOP853, or None."""
+    from .dop853 import dop853_function
+
+    rhs = ca.Function(f"{name}_ode", [dae["x"], dae["p"], dae["t"]], [dae["ode"]])
+    core = dop853_function(f"{name}_dop853", rhs, t_out)
+    if core is None:
+        return None
+    x0 = ca.MX.sym("x0", rhs.size_in(0))
+    p = ca.MX.sym("p", rhs.size_in(1))
+    xf, stats = core(x0, p, ca.DM([settings.rtol, settings.atol, settings.max_steps]))
+    return ca.Function(name, [x0, p], [xf, stats], ["x0", "p"], ["xf", "stats"])
+
+
+def _compiled_cvodes(name, dae, t_out, method, options):
+    """A CVODES integrator whose functions come from a compiled library, or None.
+
+    CVODES asks its DAE (the "oracle") for the functions it calls by name; an
+    oracle loaded with ``casadi.external`` from a library that holds them
+    hands over the compiled ones. The library holds what the integrator and
+    its forward-sensitivity integrators ask for: the DAE, ``daeF``, ``jacF``
+    and the forward derivatives of ``daeF`` in 1 and 2 directions (other
+    numbers of directions map the 1-direction one), and for BDF the
+    Jacobian-times-vector ``jtimesF`` and its derivatives.
+    """
+    from .jit import generate_source, load_functions
+
+    reference = ca.integrator(name, "cvodes", dae, 0.0, t_out, options)
+    functions = [reference.get_function(f) for f in ("dae", "daeF", "jacF")]
+    rhs = functions[1]
+    functions += [rhs.forward(1), rhs.forward(2)]
+    if method == "bdf":
+        sensitivity = reference.forward(1).get_function(f"fsens1_{name}")
+        times = sensitivity.get_function("jtimesF")
+        functions += [times, times.forward(1), times.forward(2)]
+    # Adjoint sensitivities (reverse mode, e.g. the gradient of a scalar objective) integrate
+    # the DAE's reverse derivative backwards: the oracle's adj1_dae and what CVODES builds
+    # from it.
+    adjoint = reference.reverse(1).get_function(f"asens1_{name}")
+    functions += [functions[0].reverse(1), adjoint.get_function("daeB"),
+                  adjoint.get_function("quadB")]
+    library = f"{name}_cvodes"
+    loaded = load_functions(generate_source(functions, library), library, ["dae"])
+    if loaded is None:
+        return None
+    return ca.integrator(name, "cvodes", loaded["dae"], 0.0, t_out, options)
 
 
 #: What the CVODES return flags mean, and what a user can do about them.
@@ -111,6 +234,20 @@ CVODES_FLAGS = {
 }
 
 _FLAG = re.compile(r'"(CV_[A-Z_]+)"')
+
+#: What a failed DOP853 integration reports (CasADi passes on only that it failed).
+DOP853_FAILURE = ("the integration failed: the step budget (max_steps) was exhausted, the step "
+                  "size underflowed, or a state became non-finite")
+DOP853_HINT = "raise max_steps, or check the case for extreme values"
+
+
+def _uses_dop853(function) -> bool:
+    """Whether a Function is, or calls, a compiled DOP853 integration."""
+    try:
+        names = [function.name()] + [f.name() for f in function.find_functions()]
+    except Exception:  # not a Function, or one that cannot list what it calls
+        return False
+    return any(name.endswith("_dop853") for name in names)
 
 
 def cvodes_flag(exc: BaseException) -> str | None:
@@ -145,6 +282,8 @@ def cvodes_error(integrator, exc: BaseException, where: str, position=None,
         when no flag is named), where, and a hint.
     """
     flag = cvodes_flag(exc)
+    if flag is None and _uses_dop853(integrator):
+        return SolverError("dop853", where, DOP853_FAILURE, hint or DOP853_HINT)
     meaning, flag_hint = CVODES_FLAGS.get(flag, ("", ""))
     status = flag or (str(exc).strip().splitlines() or [repr(exc)])[-1].strip()
     if meaning:

@@ -85,7 +85,6 @@ in parallel, and :func:`impact_points` wraps that for an (N, n_p) array.
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
 
 import casadi as ca
@@ -102,12 +101,7 @@ from .earth import (
     ground_point,
     local_up_and_gravity,
 )
-from .integration import (
-    DEFAULT_INTEGRATOR,
-    JIT_OPTIONS,
-    IntegratorSettings,
-    cvodes_options,
-)
+from .integration import DEFAULT_INTEGRATOR, IntegratorSettings, build_integrator
 
 __all__ = ["TRAJECTORY_PARAMETERS", "PARAMETER_UNITS", "STATES", "STATE_SCALE", "state_slice",
            "MINIMUM_DESCENT_RATE", "SENSITIVITY_PARAMETERS", "parameter_index",
@@ -393,16 +387,7 @@ def trajectory_integrator(earth: str, atmosphere: str, settings: IntegratorSetti
     dae = {"x": x, "p": p, "t": sigma, "ode": model.rhs(x, p, sigma)}
     grid = np.linspace(0.0, 1.0, output_points)[1:]
     name = f"trajectory_{earth}_{atmosphere}_{settings.method}"
-    options = cvodes_options(settings)
-    try:
-        return ca.integrator(name, "cvodes", dae, 0.0, grid.tolist(), options)
-    except RuntimeError as exc:
-        if not settings.jit:
-            raise
-        warnings.warn(f"rvcomp: JIT compilation of the trajectory model failed ({exc}); "
-                      "integrating without it", RuntimeWarning, stacklevel=2)
-        options = {k: v for k, v in options.items() if k not in JIT_OPTIONS}
-        return ca.integrator(name, "cvodes", dae, 0.0, grid.tolist(), options)
+    return build_integrator(name, dae, grid.tolist(), settings)
 
 
 #: Outputs of :func:`impact_function`, in order.

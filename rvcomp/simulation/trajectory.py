@@ -19,7 +19,8 @@ import numpy as np
 from ..errors import SolverError
 from ..models import parameters
 from ..models.earth import Earth
-from ..models.integration import DEFAULT_INTEGRATOR, IntegratorSettings, call_cvodes
+from ..models.integration import (DEFAULT_INTEGRATOR, IMPACT_INTEGRATOR, IntegratorSettings,
+                                  call_cvodes)
 from ..models.trajectory import (DESCENT_HINT, PARAMETER_UNITS, SENSITIVITY_PARAMETERS,
                                  STATE_SCALE, TRAJECTORY_PARAMETERS, check_descent,
                                  impact_function, mapped_impact_function, miss_function,
@@ -59,7 +60,7 @@ class ImpactPoint:
         return np.array([self.downrange, self.crossrange])
 
 
-def impact_point(case, earth: Earth = Earth(), settings: IntegratorSettings = DEFAULT_INTEGRATOR,
+def impact_point(case, earth: Earth = Earth(), settings: IntegratorSettings = IMPACT_INTEGRATOR,
                  *, heading: float = 0.0, impact_altitude: float = 0.0) -> ImpactPoint:
     """Integrate a case from entry to impact and return where it lands.
 
@@ -70,7 +71,8 @@ def impact_point(case, earth: Earth = Earth(), settings: IntegratorSettings = DE
     earth : Earth
         Earth model.
     settings : IntegratorSettings
-        CVODES settings.
+        Integrator; the default (compiled DOP853, rtol = atol = 1e-7) lands
+        within 1 mm of a tight solution (:data:`IMPACT_INTEGRATOR`).
     heading : float
         Entry heading χ [rad] to the right of the downrange axis.
     impact_altitude : float
@@ -98,7 +100,7 @@ def impact_point(case, earth: Earth = Earth(), settings: IntegratorSettings = DE
 
 
 def impact_points(parameters, earth: str = "flat", atmosphere: str = "us76",
-                  settings: IntegratorSettings = DEFAULT_INTEGRATOR, workers: int = 2) -> dict:
+                  settings: IntegratorSettings = IMPACT_INTEGRATOR, workers: int = 2) -> dict:
     """Impact points of many parameter vectors at once (threads), for Monte Carlo studies.
 
     Parameters
