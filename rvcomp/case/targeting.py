@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 from ..errors import CaseError
 from ..models.earth import MEAN_EARTH_RADIUS, Earth
-from ..models.integration import DEFAULT_INTEGRATOR, REFERENCE_INTEGRATOR, IntegratorSettings
+from ..models.integration import DEFAULT_INTEGRATOR, VERIFICATION_INTEGRATOR, IntegratorSettings
 from ..units import parse_quantity, registry
 from .atmosphere import STANDARD_GRAVITY
 
@@ -128,7 +128,7 @@ class TargetingSettings:
     residual_tolerance: float = 0.01
     robust: RobustSettings = field(default_factory=RobustSettings)
     integrator: IntegratorSettings = DEFAULT_INTEGRATOR
-    reference_integrator: IntegratorSettings = REFERENCE_INTEGRATOR
+    reference_integrator: IntegratorSettings = VERIFICATION_INTEGRATOR
 
     def validate(self, prefix: str = "targeting", source: str | None = None) -> None:
         """Check every setting; raise :class:`~rvcomp.errors.CaseError` naming the first bad one.

@@ -22,6 +22,7 @@ from ..case.targeting import (
 from ..errors import CaseError, SolverError
 from ..models import parameters
 from ..models.integration import IntegratorSettings, call_cvodes
+from ..models.sensitivities import shared_sensitivity_impact
 from ..models.trajectory import (
     TRAJECTORY_PARAMETERS,
     check_descent,
@@ -158,14 +159,16 @@ def compensation_solver(earth: str, atmosphere: str, settings: IntegratorSetting
     casadi.Function
         A ``casadi.nlpsol`` (IPOPT) solver.
     """
-    impact = impact_function(earth, atmosphere, settings)
+    # Each evaluation of the constraints also computes their Jacobian, in one CVODES pass:
+    # IPOPT's jac_g, which follows at the same point, then costs no integration.
+    impact = shared_sensitivity_impact(earth, atmosphere, settings, variables)
     p = ca.MX.sym("p", len(TRAJECTORY_PARAMETERS))
     target = ca.MX.sym("target", 2)
     y = ca.MX.sym("y", len(variables))
     corrected = p + ca.mtimes(correction_matrix(variables, p), y)
     objective = ca.sum1(correction_weights(variables, p) * y**2)
     nlp = {"x": y, "p": ca.vertcat(p, target), "f": objective,
-           "g": impact(p=corrected)["impact"] - target}
+           "g": impact(corrected) - target}
     return ca.nlpsol("compensation", "ipopt", nlp, ipopt_options(warm_start, 1e-5))
 
 
