@@ -120,23 +120,29 @@ class SharedSensitivityImpact(ca.Callback):
         self.integrations = {"shared": 0, "other": 0}
         self.construct(name, {})
 
-    # --- the Function's signature ---------------------------------------------------
+    # --- the Function's signature (CasADi's Callback interface) ---------------------
     def get_n_in(self):
+        """One input, the parameter vector."""
         return 1
 
     def get_n_out(self):
+        """One output, the impact point."""
         return 1
 
     def get_name_in(self, i):
+        """``"p"``."""
         return "p"
 
     def get_name_out(self, i):
+        """``"impact"``."""
         return "impact"
 
     def get_sparsity_in(self, i):
+        """Dense, len(TRAJECTORY_PARAMETERS) x 1."""
         return ca.Sparsity.dense(len(TRAJECTORY_PARAMETERS), 1)
 
     def get_sparsity_out(self, i):
+        """Dense, 2 x 1 (downrange, crossrange)."""
         return ca.Sparsity.dense(2, 1)
 
     # --- evaluation -----------------------------------------------------------------
@@ -159,7 +165,20 @@ class SharedSensitivityImpact(ca.Callback):
         return [ca.DM(impact)]
 
     def directional(self, p: np.ndarray, dp: np.ndarray) -> np.ndarray:
-        """d impact · dp at p (2, columns of dp)."""
+        """Directional derivatives of the impact.
+
+        Parameters
+        ----------
+        p : ndarray
+            Parameter vector (SI).
+        dp : ndarray, shape (len(p), n)
+            Directions.
+
+        Returns
+        -------
+        ndarray, shape (2, n)
+            d impact · dp [m per unit of each direction].
+        """
         outside = np.delete(dp, self._rows, axis=0)
         if not np.any(outside):
             _, jacobian = self._at(p)
@@ -170,9 +189,28 @@ class SharedSensitivityImpact(ca.Callback):
         return np.asarray(function(p, dp)[1], dtype=float)
 
     def has_forward(self, nfwd):
+        """Forward derivatives exist in any number of directions."""
         return True
 
     def get_forward(self, nfwd, name, inames, onames, opts):
+        """The forward derivative Function CasADi asks for.
+
+        Parameters
+        ----------
+        nfwd : int
+            Number of directions.
+        name : str
+            Its name.
+        inames, onames : list of str
+            Input and output names CasADi expects (the defaults are used).
+        opts : dict
+            Its options.
+
+        Returns
+        -------
+        casadi.Function
+            ``(p, impact, dp) -> d impact · dp``.
+        """
         derivative = _ForwardDerivative(name, self, nfwd, opts)
         self._derivatives[nfwd] = derivative  # CasADi does not keep Python callbacks alive
         return derivative
@@ -188,20 +226,25 @@ class _ForwardDerivative(ca.Callback):
         self.construct(name, opts)
 
     def get_n_in(self):
+        """p, the impact (unused) and the directions."""
         return 3
 
     def get_n_out(self):
+        """The directional derivatives."""
         return 1
 
     def get_sparsity_in(self, i):
+        """Dense: (n_p, 1), (2, 1), (n_p, directions)."""
         n = len(TRAJECTORY_PARAMETERS)
         return [ca.Sparsity.dense(n, 1), ca.Sparsity.dense(2, 1),
                 ca.Sparsity.dense(n, self._directions)][i]
 
     def get_sparsity_out(self, i):
+        """Dense, (2, directions)."""
         return ca.Sparsity.dense(2, self._directions)
 
     def eval(self, arg):
+        """d impact · dp."""
         p = np.asarray(arg[0], dtype=float).ravel()
         dp = np.asarray(arg[2], dtype=float).reshape(len(TRAJECTORY_PARAMETERS),
                                                       self._directions)
