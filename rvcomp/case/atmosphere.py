@@ -168,9 +168,10 @@ def us76_table() -> tuple[np.ndarray, np.ndarray]:
 def _us76_log_density_spline():
     from ..models.lookup import UniformCubicSpline
 
-    altitude, density = us76_table()
-    return UniformCubicSpline.through("us76_log_density", altitude[0], altitude[1] - altitude[0],
-                                      np.log(density))
+    # The coefficients numpy evaluates (us76_log_density), looked up in the CasADi graph.
+    altitude, coefficients = _us76_log_density_coefficients()
+    return UniformCubicSpline("us76_log_density", altitude[0], altitude[1] - altitude[0],
+                              coefficients)
 
 
 def not_a_knot_spline(x: np.ndarray, y: np.ndarray) -> np.ndarray:

@@ -279,7 +279,8 @@ def cvodes_error(integrator, exc: BaseException, where: str, position=None,
     -------
     SolverError
         Solver ``"cvodes"``, the flag and its meaning (or CasADi's last line
-        when no flag is named), where, and a hint.
+        when no flag is named), where, and a hint; solver ``"dop853"`` and
+        :data:`DOP853_FAILURE` when a compiled DOP853 integration failed.
     """
     flag = cvodes_flag(exc)
     if flag is None and _uses_dop853(integrator):

@@ -12,8 +12,9 @@ so only the very first run of a model structure pays the compilation.
   temporary file and rename it into place: a reader sees either no library
   or a whole one.
 - A library that cannot be loaded (truncated, corrupt) is compiled again.
-- With the disk caches off (``RVCOMP_CACHE_DIR`` set empty) libraries go to
-  a temporary folder of the process, removed at exit.
+- With the disk caches off (``RVCOMP_CACHE_DIR`` set empty), or a cache
+  folder that cannot be written, libraries go to a temporary folder of the
+  process, removed at exit.
 - Where no compiler is found or compiling fails, :func:`compiled_library`
   returns None after one :class:`RuntimeWarning` per process, and the
   callers evaluate the CasADi virtual machine instead. ``RVCOMP_JIT=0``
@@ -115,8 +116,8 @@ def _key(source: str, compiler: str) -> str:
     return digest.hexdigest()[:24]
 
 
-def _library_folder() -> pathlib.Path:
-    folder = cache_folder()
+def _library_folder(shared: bool = True) -> pathlib.Path:
+    folder = cache_folder() if shared else None
     if folder is not None:
         return folder / "jit"
     with _LOCK:
@@ -174,11 +175,17 @@ def compiled_library(source: str, name: str) -> pathlib.Path | None:
         warn_once("no-compiler", "rvcomp: no C compiler found (set CC, or install cc); "
                   "the models run on CasADi's virtual machine, several times slower")
         return None
-    target = _library_folder() / f"{name}-{_key(source, compiler)}.so"
+    file_name = f"{name}-{_key(source, compiler)}.so"
+    target = _library_folder() / file_name
     if target.exists():
         return target
     try:
-        _compile(source, target, compiler)
+        try:
+            _compile(source, target, compiler)
+        except OSError:
+            # The cache folder cannot be written: compile for this process only.
+            target = _library_folder(shared=False) / file_name
+            _compile(source, target, compiler)
     except (OSError, RuntimeError, subprocess.SubprocessError) as exc:
         warn_once("compile-failed", f"rvcomp: compiling {name} failed ({exc}); the models run "
                   "on CasADi's virtual machine, several times slower")

@@ -187,3 +187,15 @@ def test_two_processes_compiling_the_same_code_at_once(tmp_path):
     # One whole library, no temporary file left behind.
     assert [p.name for p in (tmp_path / "jit").iterdir()] == libraries(tmp_path / "jit")
     assert len(libraries(tmp_path / "jit")) == 1
+
+
+def test_an_unwritable_cache_folder_compiles_for_the_process(cache, tmp_path, monkeypatch):
+    blocked = tmp_path / "blocked"
+    blocked.write_text("a file where the cache folder would be")
+    monkeypatch.setenv("RVCOMP_CACHE_DIR", str(blocked))
+    f = small_function("jit_test_blocked")
+    loaded = jit.load_functions(jit.generate_source([f], "jit_test_blocked"), "jit_test_blocked",
+                                [f.name()])
+    assert loaded is not None and len(cache[1]) == 2  # tried the cache folder, then the process's
+    x = np.array([0.3, -1.2, 0.7])
+    np.testing.assert_allclose(np.asarray(loaded[f.name()](x)), np.asarray(f(x)), rtol=1e-14)
