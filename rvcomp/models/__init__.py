@@ -17,5 +17,14 @@ earth
 trajectory
     The 3-D point-mass trajectory carrying the spinning axis, from entry to impact.
 integration
-    Integrator settings, and the one translation of CVODES failures into SolverError.
+    Integrator settings, the integrators they build (CVODES, compiled or not; DOP853), and
+    the one translation of integrator failures into SolverError.
+jit
+    Machine code for CasADi Functions, compiled once per user and kept in the cache folder.
+dop853
+    The explicit DOP853 method compiled with a model's right-hand side (no sensitivities).
+lookup
+    Splines on uniform grids as CasADi expressions, looked up in constant time.
+sensitivities
+    Impact points with their forward sensitivities from one CVODES pass (the NLP's).
 """
