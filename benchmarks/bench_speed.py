@@ -17,8 +17,9 @@ them alike; each timing is reported as its median, quartiles and extremes:
     with the lookup, and the compiled code (1,000 states through one
     ``Function.map`` call, compiled as a loop for the compiled code).
 (c) ``targeting.compensate(paper_case)`` once built: wall time, IPOPT
-    iterations, integrations (with sensitivities, and without), beside one
-    trajectory with forward sensitivities in the NLP's two directions.
+    iterations, integrations with sensitivities (counted) and without (four by
+    construction: the uncompensated miss and the two re-simulations), beside
+    one trajectory with forward sensitivities in the NLP's two directions.
 (d) A Monte Carlo-like batch (θ_0 Rayleigh with scale 3 deg, plane uniform,
     seed 2026, the rest the paper case) through ``mapped_impact_function``:
     ``Function.map`` serial against threaded on 2 workers.
@@ -341,7 +342,8 @@ def report(results: dict) -> str:
     lines += [f"- IPOPT iterations {c['iterations']}; integrations with sensitivities "
               f"{c['integrations_with_sensitivities']} (outside the kept point "
               f"{c['integrations_outside_the_kept_point']}), without "
-              f"{c['integrations_without_sensitivities']} (uncompensated miss, re-simulation)",
+              f"{c['integrations_without_sensitivities']} (by construction: uncompensated miss, "
+              "re-simulations)",
               f"- compensate / (2 sensitivity trajectories x iterations): "
               f"{c['ratio_to_two_sensitivity_trajectories_per_iteration']:.2f}",
               f"- residual miss {c['residual_miss_m']:.2e} m"]
