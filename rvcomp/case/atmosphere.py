@@ -7,7 +7,7 @@ Two models are available:
   ``tools/generate_us76_table.py`` and shipped as a table (0 to 200 km every
   100 m) so that the run-time install stays light; ``ln ρ`` is interpolated by
   the not-a-knot cubic spline (C², smooth enough for CVODES and differentiable
-  for CasADi), looked up in constant time (:mod:`rvcomp.models.lookup`).
+  for CasADi), looked up in constant time (:mod:`rvcomp.interpolation`).
 * :class:`ExponentialAtmosphere`, the paper's Eq. 12,
   ρ = ρ_0 exp(−(h − h_ref)/H).
 
@@ -27,6 +27,7 @@ import numpy as np
 
 from ..caching import built_once
 from ..errors import CaseError
+from ..interpolation import UniformCubicSpline, not_a_knot_coefficients
 
 
 class Atmosphere:
@@ -95,7 +96,7 @@ class Atmosphere:
         return self._functions().inverse_grid
 
     def _shape_log_density_and_slope(self, altitude) -> tuple:
-        """ln ρ of the shape and d ln ρ/dh [1/m] at ``altitude`` [m]."""
+        """Ln ρ of the shape and d ln ρ/dh [1/m] at ``altitude`` [m]."""
         value, slope = self._functions().log_density_and_slope(np.reshape(altitude, (1, -1)))
         return (np.asarray(value).reshape(np.shape(altitude)),
                 np.asarray(slope).reshape(np.shape(altitude)))
@@ -166,7 +167,6 @@ def us76_table() -> tuple[np.ndarray, np.ndarray]:
 
 @built_once(maxsize=1)
 def _us76_log_density_spline():
-    from ..models.lookup import UniformCubicSpline
 
     # The coefficients numpy evaluates (us76_log_density), looked up in the CasADi graph.
     altitude, coefficients = _us76_log_density_coefficients()
@@ -174,77 +174,14 @@ def _us76_log_density_spline():
                               coefficients)
 
 
-def not_a_knot_spline(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """Coefficients of the not-a-knot cubic spline through (x, y), x uniform.
-
-    The same spline CasADi's ``"bspline"`` interpolant builds through gridded
-    data (they agree to 1e-12 on the US 1976 table), so numpy and the CasADi
-    graph evaluate one function.
-
-    Parameters
-    ----------
-    x : ndarray
-        Uniformly spaced, increasing abscissae, at least 4.
-    y : ndarray
-        The values at ``x``.
-
-    Returns
-    -------
-    ndarray, shape (len(x) - 1, 4)
-        Per interval, the coefficients (a, b, c, d) of
-        a + b s + c s² + d s³ with s = x − x_i.
-    """
-    n = len(x)
-    step = (x[-1] - x[0]) / (n - 1)
-    # Second derivatives m from the tridiagonal system of C² continuity, with the
-    # not-a-knot ends (the third derivative is continuous at x_1 and x_{n-2}), which for a
-    # uniform grid read m_0 - 2 m_1 + m_2 = 0 and m_{n-3} - 2 m_{n-2} + m_{n-1} = 0.
-    rhs = np.zeros(n)
-    rhs[1:-1] = 6.0 * (y[2:] - 2.0 * y[1:-1] + y[:-2]) / step**2
-    lower = np.ones(n)
-    diagonal = np.full(n, 4.0)
-    upper = np.ones(n)
-    # Eliminate m_0 and m_{n-1} with the end conditions: row 1 becomes 6 m_1 + 0 m_2, and
-    # row n-2 likewise; m_0 = 2 m_1 - m_2 and m_{n-1} = 2 m_{n-2} - m_{n-3} afterwards.
-    diagonal[1], upper[1] = 6.0, 0.0
-    diagonal[n - 2], lower[n - 2] = 6.0, 0.0
-    m = np.zeros(n)
-    inner = slice(1, n - 1)
-    m[inner] = _solve_tridiagonal(lower[inner], diagonal[inner], upper[inner], rhs[inner])
-    m[0] = 2.0 * m[1] - m[2]
-    m[-1] = 2.0 * m[-2] - m[-3]
-    a = y[:-1]
-    b = (y[1:] - y[:-1]) / step - step * (2.0 * m[:-1] + m[1:]) / 6.0
-    c = m[:-1] / 2.0
-    d = (m[1:] - m[:-1]) / (6.0 * step)
-    return np.column_stack([a, b, c, d])
-
-
-def _solve_tridiagonal(lower, diagonal, upper, rhs):
-    # The Thomas algorithm; lower[0] and upper[-1] are unused.
-    n = len(diagonal)
-    c = np.zeros(n)
-    d = np.zeros(n)
-    c[0], d[0] = upper[0] / diagonal[0], rhs[0] / diagonal[0]
-    for i in range(1, n):
-        denominator = diagonal[i] - lower[i] * c[i - 1]
-        c[i] = upper[i] / denominator
-        d[i] = (rhs[i] - lower[i] * d[i - 1]) / denominator
-    out = np.zeros(n)
-    out[-1] = d[-1]
-    for i in range(n - 2, -1, -1):
-        out[i] = d[i] - c[i] * out[i + 1]
-    return out
-
-
 @built_once(maxsize=1)
 def _us76_log_density_coefficients() -> tuple[np.ndarray, np.ndarray]:
     altitude, density = us76_table()
-    return altitude, not_a_knot_spline(altitude, np.log(density))
+    return altitude, not_a_knot_coefficients(altitude[1] - altitude[0], np.log(density))
 
 
 def us76_log_density(altitude, slope: bool = False):
-    """ln ρ [ln(kg/m³)] of the US 1976 table's cubic spline, in numpy.
+    """Ln ρ [ln(kg/m³)] of the US 1976 table's cubic spline, in numpy.
 
     The spline :meth:`US76Atmosphere.casadi_density` evaluates in the CasADi
     graph, evaluated by direct index arithmetic on the uniform table. Outside
@@ -417,7 +354,7 @@ class ExponentialAtmosphere(Atmosphere):
         return self.scale_height_m
 
     def altitude_at_density(self, density):
-        """h = h_ref − H ln(ρ/ρ_0) [m] (Eq. 12 inverted)."""
+        """H = h_ref − H ln(ρ/ρ_0) [m] (Eq. 12 inverted)."""
         return self.reference_altitude - self.scale_height_m * np.log(
             np.asarray(density, dtype=float) / self.reference_density)
 

@@ -23,8 +23,6 @@ jit
     Machine code for CasADi Functions, compiled once per user and kept in the cache folder.
 dop853
     The explicit DOP853 method compiled with a model's right-hand side (no sensitivities).
-lookup
-    Splines on uniform grids as CasADi expressions, looked up in constant time.
 sensitivities
     Impact points with their forward sensitivities from one CVODES pass (the NLP's).
 """

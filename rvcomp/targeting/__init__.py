@@ -23,8 +23,9 @@ The **aim-point offset** is where the corrected entry would land without the
 misalignment, minus the target: the correction a targeting model stores as a
 shifted aim point. The **residual miss** is measured by re-simulating the
 corrected entry with a second, independent integrator
-(:data:`~rvcomp.models.trajectory.REFERENCE_INTEGRATOR`, BDF with tighter
-tolerances), not taken from the NLP's constraint.
+(:data:`~rvcomp.models.integration.VERIFICATION_INTEGRATOR`, DOP853 at
+rtol 1e-9: another method than the NLP's CVODES Adams, accurate to about
+6 µm at impact), not taken from the NLP's constraint.
 
 :func:`robust_compensate` minimises the expected squared miss over a sample
 of scenarios (plane, magnitude and roll rate drawn from

@@ -7,9 +7,9 @@ import ussa1976
 from scipy.interpolate import CubicSpline
 
 from rvcomp.case.atmosphere import US76Atmosphere, us76_table
+from rvcomp.interpolation import UniformCubicSpline, not_a_knot_coefficients
 from rvcomp.models import trajectory
 from rvcomp.models.integration import IntegratorSettings
-from rvcomp.models.lookup import UniformCubicSpline, not_a_knot_coefficients
 
 
 def evaluate(spline, x):
