@@ -1,4 +1,4 @@
-"""Benchmark: one paper-case trajectory to impact, against scipy and the compiled floor.
+"""Benchmark: one paper-case trajectory to impact, rvcomp's integrators against scipy's.
 
 Both sides run in this process, on the same equations (rvcomp's CasADi model;
 an independent numpy right-hand side for scipy, ``trajectory_numpy.py``) and
@@ -10,10 +10,9 @@ lands within 1e-6 m). For each method the loosest tolerance from 1e-6 to 1e-11
 whose impact point is within ``TARGET_M`` (1 mm) of the reference is chosen,
 and the method is timed there (best of several runs, model build excluded).
 
-The floor: the right-hand side generated as C by CasADi, compiled with
-``gcc -O3 -march=native`` and called through ``casadi.external`` on one state,
-times the number of right-hand-side evaluations CVODES needed: what the
-integration would cost if the integrator's own work were free.
+scipy's rows call a Python right-hand side, so they show what a user of
+``solve_ivp`` with numpy code gets, not a floor: the compiled floor (the same
+equations in numba with an adaptive DOP853) is ``bench_floor.py``.
 
 Run: ``python benchmarks/bench_trajectory.py`` (prints Markdown tables).
 """
@@ -21,18 +20,15 @@ Run: ``python benchmarks/bench_trajectory.py`` (prints Markdown tables).
 from __future__ import annotations
 
 import pathlib
-import subprocess
 import sys
-import tempfile
 import time
 
-import casadi as ca
 import numpy as np
 from scipy.integrate import solve_ivp
 
 import rvcomp
 from rvcomp.models import trajectory as tr
-from rvcomp.models.integration import REFERENCE_INTEGRATOR, IntegratorSettings
+from rvcomp.models.integration import IMPACT_INTEGRATOR, REFERENCE_INTEGRATOR, IntegratorSettings
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
 from trajectory_numpy import make_problem  # noqa: E402
@@ -77,30 +73,6 @@ def scipy_impact(case, method, tol):
     return run
 
 
-def compiled_rhs_cost(evaluations=20000):
-    """Seconds per right-hand-side evaluation of the model compiled with gcc -O3."""
-    model = tr.trajectory_model("flat", "us76")
-    case = rvcomp.paper_case()
-    p = tr.trajectory_parameters(case)
-    x0 = np.array(model.entry_state(p)).ravel() / tr.STATE_SCALE
-    with tempfile.TemporaryDirectory() as tmp:
-        c_file = pathlib.Path(tmp) / "rhs.c"
-        so_file = pathlib.Path(tmp) / "rhs.so"
-        model.rhs.generate(str(c_file.name), {"with_header": False})
-        pathlib.Path(c_file.name).replace(c_file)
-        subprocess.run(["gcc", "-O3", "-march=native", "-fPIC", "-shared", str(c_file), "-o",
-                        str(so_file)], check=True)
-        f = ca.external("trajectory_rhs", str(so_file))
-        # Evaluate N copies at once through map, with inputs already CasADi matrices, so
-        # that neither Python nor the numpy conversion is timed.
-        batch = f.map(evaluations)
-        X = ca.DM(np.tile(x0[:, None], (1, evaluations)))
-        P = ca.DM(np.tile(p[:, None], (1, evaluations)))
-        S = ca.DM(np.linspace(0.0, 1.0, evaluations)[None, :])
-        seconds = best_time(lambda: batch(X, P, S), repeats=5)
-    return seconds / evaluations
-
-
 def main():
     case = rvcomp.paper_case()
     ref = np.array(tr.impact_function("flat", "us76", REFERENCE_INTEGRATOR)(
@@ -109,7 +81,7 @@ def main():
     for jit in (False, True):
         chosen = None
         for tol in TOLERANCES:
-            settings = IntegratorSettings(rtol=tol, atol=tol, **({"jit": True} if jit else {}))
+            settings = IntegratorSettings(rtol=tol, atol=tol, jit=jit)
             run, integrator = rvcomp_impact(case, settings)
             if np.max(np.abs(run() - ref)) <= TARGET_M:
                 chosen = (tol, settings, run, integrator)
@@ -125,22 +97,22 @@ def main():
             point, nfev = run()
             if np.max(np.abs(point - ref)) <= TARGET_M:
                 break
-        seconds = best_time(lambda: run(), repeats=2)
+        seconds = best_time(run, repeats=2)
         rows.append((f"scipy solve_ivp {method}", tol, np.max(np.abs(point - ref)), seconds,
                      nfev))
-    per_eval = compiled_rhs_cost()
+    impact = tr.impact_function("flat", "us76", IMPACT_INTEGRATOR)
+    p = tr.trajectory_parameters(case)
+    point = np.array(impact(p)[0]).ravel()
+    rows.insert(0, ("rvcomp default (compiled DOP853, impact_point)", IMPACT_INTEGRATOR.rtol,
+                    np.max(np.abs(point - ref)), best_time(lambda: impact(p)), "-"))
     base = rows[0][3]
-    print(f"Paper case, entry to impact (flat Earth), impact point matched to {TARGET_M * 1e3:g} mm\n")
+    print(f"Paper case, entry to impact (flat Earth), impact point matched to "
+          f"{TARGET_M * 1e3:g} mm\n")
     print("| method | tolerance | impact error [m] | time [ms] | RHS evaluations | time / rvcomp |")
     print("|---|---|---|---|---|---|")
     for name, tol, err, seconds, nfev in rows:
         print(f"| {name} | {tol:.0e} | {err:.1e} | {seconds * 1e3:.2f} | {nfev} | "
               f"{seconds / base:.2f} |")
-    print()
-    for name, tol, err, seconds, nfev in rows[:2]:
-        floor = per_eval * nfev
-        print(f"- floor for {name}: {nfev} evaluations × {per_eval * 1e9:.0f} ns (compiled RHS) "
-              f"= {floor * 1e3:.2f} ms; rvcomp takes {seconds / floor:.1f}× the floor")
 
 
 if __name__ == "__main__":
