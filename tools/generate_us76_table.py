@@ -1,9 +1,10 @@
-"""Generate rvcomp's shipped US 1976 Standard Atmosphere density table.
+"""Generate rvcomp's shipped US 1976 Standard Atmosphere tables: density and temperature.
 
 rvcomp does not depend on ussa1976 at run time (it brings xarray, scipy and
-netCDF4); it ships the density this script computes with it, and
-``tests/test_atmosphere.py`` checks that the shipped table still matches the
-library. Run from the repository root::
+netCDF4); it ships the density and temperature this script computes with it,
+and the tests (``tests/test_atmosphere.py`` for the density,
+``tests/case/test_temperature.py`` for the temperature) check that the
+shipped tables still match the library. Run from the repository root::
 
     pip install ussa1976
     python tools/generate_us76_table.py
@@ -21,19 +22,25 @@ import ussa1976
 ALTITUDE_STEP_M = 100.0
 ALTITUDE_TOP_M = 200_000.0
 
-OUT = pathlib.Path(__file__).resolve().parents[1] / "rvcomp" / "data" / "us76_density.csv"
+DATA = pathlib.Path(__file__).resolve().parents[1] / "rvcomp" / "data"
+
+#: (ussa1976 variable, file, column header, number format).
+TABLES = (
+    ("rho", "us76_density.csv", "density", "altitude_m,density_kg_m3", "%.10e"),
+    ("t", "us76_temperature.csv", "temperature", "altitude_m,temperature_K", "%.8f"),
+)
 
 
 def main() -> None:
     altitude = np.arange(0.0, ALTITUDE_TOP_M + ALTITUDE_STEP_M / 2, ALTITUDE_STEP_M)
-    density = ussa1976.compute(z=altitude, variables=["rho"])["rho"].values
-    header = (
-        f"U.S. Standard Atmosphere 1976 density, computed with ussa1976 {ussa1976.__version__}"
-        " by tools/generate_us76_table.py\naltitude_m,density_kg_m3"
-    )
-    np.savetxt(OUT, np.column_stack([altitude, density]), delimiter=",",
-               fmt=["%.1f", "%.10e"], header=header, comments="# ")
-    print(f"wrote {OUT} ({altitude.size} rows)")
+    computed = ussa1976.compute(z=altitude, variables=[t[0] for t in TABLES])
+    for variable, name, what, columns, number in TABLES:
+        header = (f"U.S. Standard Atmosphere 1976 {what}, computed with ussa1976 "
+                  f"{ussa1976.__version__} by tools/generate_us76_table.py\n{columns}")
+        out = DATA / name
+        np.savetxt(out, np.column_stack([altitude, computed[variable].values]), delimiter=",",
+                   fmt=["%.1f", number], header=header, comments="# ")
+        print(f"wrote {out} ({altitude.size} rows)")
 
 
 if __name__ == "__main__":

@@ -7,6 +7,15 @@ Every field is checked, and the first bad one raises
 :class:`~rvcomp.errors.CaseError` naming the field, the value and what is
 allowed. Unknown sections and keys are rejected, so a typo cannot silently
 fall back to a default.
+
+Optional sections beside ``[vehicle]``, ``[entry]``, ``[atmosphere]`` and
+``[simulation]``: ``[targeting]`` (:mod:`rvcomp.case.targeting`: the Earth
+model, including the rotating WGS-84 ellipsoid, and the target),
+``[aerodynamics]`` (:mod:`rvcomp.case.aerodynamics`: Mach tables),
+``[wind]`` (:mod:`rvcomp.case.wind`) and ``[uncertainty]`` (Monte Carlo
+distributions). Checks that involve more than one section (a geodetic entry
+needs ``earth = "wgs84"``, a wind's components must suit the Earth model,
+Mach tables need a temperature) are made by :meth:`Case.validate`.
 """
 
 from __future__ import annotations
@@ -19,9 +28,9 @@ import pathlib
 import sys
 from dataclasses import dataclass, field, replace
 
-from .atmosphere import Atmosphere, ExponentialAtmosphere, US76Atmosphere
 from ..errors import CaseError
 from ..units import display_unit, parse_quantity
+from .atmosphere import Atmosphere, ExponentialAtmosphere, US76Atmosphere, parse_temperature
 from .vehicle import Vehicle
 
 if sys.version_info >= (3, 11):
@@ -31,6 +40,9 @@ else:  # pragma: no cover
 
 #: Entry motions the paper distinguishes (Fig. 3) and the general case.
 MOTIONS = ("zero-coning", "symmetric-coning", "rates")
+
+#: The entry keys of a geodetic entry (``targeting.earth = "wgs84"``).
+GEODETIC_ENTRY_KEYS = ("latitude", "longitude", "azimuth")
 
 
 @dataclass(frozen=True)
@@ -60,6 +72,18 @@ class Entry:
         θ̇(0) [rad/s], used with ``motion = "rates"``.
     precession_rate : float
         ψ̇(0) [rad/s], used with ``motion = "rates"``.
+    latitude, longitude : float, optional
+        Geodetic φ_0 and λ_0 of the entry point [rad] (``targeting.earth =
+        "wgs84"`` only, and required there).
+    azimuth : float, optional
+        Heading of the Earth-relative entry velocity, clockwise from north
+        [rad] (wgs84 only, and required there).
+
+    Notes
+    -----
+    On wgs84 ``altitude`` is the geodetic height above the ellipsoid, and
+    ``speed`` and ``flight_path_angle`` are those of the Earth-relative
+    velocity, below the ellipsoid's tangent plane.
     """
 
     altitude: float
@@ -71,6 +95,21 @@ class Entry:
     misalignment_orientation: float = 0.0
     pitch_rate: float = 0.0
     precession_rate: float = 0.0
+    latitude: float | None = None
+    longitude: float | None = None
+    azimuth: float | None = None
+
+    def __repr__(self) -> str:
+        # The geodetic fields are left out when unset, so a flat-Earth entry reads (and
+        # fingerprints studies) as it always has.
+        shown = [f"{f.name}={getattr(self, f.name)!r}" for f in dataclasses.fields(self)
+                 if f.name not in GEODETIC_ENTRY_KEYS or getattr(self, f.name) is not None]
+        return f"Entry({', '.join(shown)})"
+
+    @property
+    def is_geodetic(self) -> bool:
+        """Whether any of the geodetic keys (latitude, longitude, azimuth) is set."""
+        return any(getattr(self, key) is not None for key in GEODETIC_ENTRY_KEYS)
 
     def validate(self, prefix: str = "entry", source: str | None = None) -> None:
         """Check every field; raise :class:`~rvcomp.errors.CaseError` naming the first bad one.
@@ -86,12 +125,25 @@ class Entry:
         ------
         CaseError
             A field is not finite or out of its range (altitude and speed > 0,
-            0 < γ ≤ 90 deg, 0 ≤ θ_0 < 90 deg, a known ``motion``).
+            0 < γ ≤ 90 deg, 0 ≤ θ_0 < 90 deg, a known ``motion``; a latitude
+            strictly between −90 and 90 deg, a longitude and an azimuth
+            within ±360 deg).
         """
         for f in dataclasses.fields(self):
             value = getattr(self, f.name)
-            if f.name != "motion" and not math.isfinite(value):
+            if f.name == "motion" or (f.name in GEODETIC_ENTRY_KEYS and value is None):
+                continue
+            if not math.isfinite(value):
                 raise CaseError(f"{prefix}.{f.name}", value, "must be finite", source)
+        if self.latitude is not None and not abs(self.latitude) < math.pi / 2:
+            raise CaseError(f"{prefix}.latitude", _deg(self.latitude),
+                            "must be between -90 and 90 deg (exclusive: east and north, and so "
+                            "the azimuth, are undefined at a pole)", source)
+        for key in ("longitude", "azimuth"):
+            value = getattr(self, key)
+            if value is not None and not abs(value) <= 2 * math.pi:
+                raise CaseError(f"{prefix}.{key}", _deg(value), "must be within +-360 deg",
+                                source)
         if not self.altitude > 0:
             raise CaseError(f"{prefix}.altitude", self.altitude,
                             "must be a positive altitude, e.g. '300 kft'", source)
@@ -189,7 +241,8 @@ class Case:
     atmosphere : Atmosphere
     simulation : SimulationOptions
     sections : dict
-        Parsed optional sections (``targeting``, ``uncertainty``) keyed by name.
+        Parsed optional sections (``targeting``, ``aerodynamics``, ``wind``,
+        ``uncertainty``) keyed by name.
     units : dict
         The display unit the case file used for each field, e.g.
         ``{"entry.speed": "kft / s"}``, so results can be shown in them.
@@ -225,6 +278,58 @@ class Case:
             raise CaseError("simulation.stop_altitude", self.simulation.stop_altitude,
                             f"must be below the entry altitude ({self.entry.altitude:g} m)",
                             source)
+        self._validate_earth_keys(source)
+        self._validate_wind(source)
+        if self.aerodynamics is not None and not self.atmosphere.has_temperature:
+            raise CaseError("atmosphere.temperature", "(missing)",
+                            "Mach tables ([aerodynamics]) need a speed of sound: give the "
+                            "exponential atmosphere a temperature, e.g. temperature = '240 K', "
+                            "or use model = 'us76'", source)
+
+    @property
+    def earth_model(self) -> str:
+        """The Earth model of the ``[targeting]`` section (``"flat"`` without one)."""
+        targeting = self.sections.get("targeting")
+        return "flat" if targeting is None else targeting.earth.model
+
+    @property
+    def aerodynamics(self):
+        """The ``[aerodynamics]`` Mach tables (:class:`~rvcomp.case.aerodynamics.MachTables`)
+        or None."""
+        return self.sections.get("aerodynamics")
+
+    @property
+    def wind(self):
+        """The ``[wind]`` profile (:class:`~rvcomp.case.wind.WindProfile`) or None."""
+        return self.sections.get("wind")
+
+    def _validate_earth_keys(self, source) -> None:
+        """Geodetic entry keys are required with wgs84 and refused with the other Earths."""
+        earth = self.earth_model
+        for key in GEODETIC_ENTRY_KEYS:
+            value = getattr(self.entry, key)
+            if earth == "wgs84" and value is None:
+                raise CaseError(f"entry.{key}", "(missing)",
+                                "is required with targeting.earth = 'wgs84' (geodetic latitude "
+                                "and longitude, and the azimuth of the Earth-relative velocity "
+                                "clockwise from north)", source)
+            if earth != "wgs84" and value is not None:
+                raise CaseError(f"entry.{key}", _deg(value),
+                                f"is a geodetic entry key: it needs targeting.earth = 'wgs84' "
+                                f"(the case's Earth is '{earth}')", source)
+
+    def _validate_wind(self, source) -> None:
+        wind = self.wind
+        if wind is None or self.earth_model in wind.earth_models:
+            return
+        first = wind.components[0]
+        if self.earth_model == "wgs84":
+            allowed = ("a wind on the wgs84 Earth is given as east and north components, "
+                       "not downrange and crossrange")
+        else:
+            allowed = (f"east and north components need targeting.earth = 'wgs84'; on a "
+                       f"{self.earth_model} Earth give downrange and crossrange")
+        raise CaseError(f"wind.{first}", list(wind.first), allowed, source)
 
     def with_entry(self, **changes) -> "Case":
         """A copy with entry fields changed (SI), e.g. ``case.with_entry(roll_rate=0.0)``."""
@@ -266,6 +371,9 @@ ENTRY_FIELDS = {
     "misalignment_orientation": ("angle", False),
     "pitch_rate": ("angular_rate", False),
     "precession_rate": ("angular_rate", False),
+    "latitude": ("angle", False),
+    "longitude": ("angle", False),
+    "azimuth": ("angle", False),
 }
 SIMULATION_FIELDS = {
     "stop_altitude": ("length", False),
@@ -277,6 +385,8 @@ SIMULATION_FIELDS = {
 #: Each function takes (mapping, source) and returns the parsed section.
 OPTIONAL_SECTIONS = {
     "targeting": "rvcomp.case.targeting:parse_targeting_section",
+    "aerodynamics": "rvcomp.case.aerodynamics:parse_aerodynamics_section",
+    "wind": "rvcomp.case.wind:parse_wind_section",
     "uncertainty": "rvcomp.studies:parse_uncertainty_section",
 }
 
@@ -315,27 +425,32 @@ def _parse_atmosphere(mapping, source, units) -> Atmosphere:
     if mapping is None:
         return US76Atmosphere()
     _check_keys("atmosphere", mapping,
-                ("model", "density", "scale_height", "reference_altitude", "density_scale"),
-                source)
+                ("model", "density", "scale_height", "reference_altitude", "density_scale",
+                 "temperature"), source)
     model = mapping.get("model", "us76")
     scale = parse_quantity(mapping.get("density_scale", 1.0), "dimensionless",
                            "atmosphere.density_scale", source)
     if not scale > 0:
         raise CaseError("atmosphere.density_scale", scale, "must be positive", source)
     if model == "us76":
-        for key in ("density", "scale_height", "reference_altitude"):
+        for key in ("density", "scale_height", "reference_altitude", "temperature"):
             if key in mapping:
                 raise CaseError(f"atmosphere.{key}", mapping[key],
+                                "applies only to model = 'exponential' (the US 1976 model has "
+                                "its own)" if key == "temperature" else
                                 "applies only to model = 'exponential'", source)
         return US76Atmosphere(density_scale=scale)
     if model == "exponential":
         values = _parse_fields(
-            "atmosphere", {k: v for k, v in mapping.items() if k not in ("model", "density_scale")},
+            "atmosphere", {k: v for k, v in mapping.items()
+                           if k not in ("model", "density_scale", "temperature")},
             {"density": ("density", True), "scale_height": ("length", True),
              "reference_altitude": ("length", False)}, source, units)
+        temperature = (parse_temperature(mapping["temperature"], "atmosphere.temperature", source)
+                       if "temperature" in mapping else None)
         return ExponentialAtmosphere(
             reference_density=scale * values["density"], scale_height_m=values["scale_height"],
-            reference_altitude=values.get("reference_altitude", 0.0))
+            reference_altitude=values.get("reference_altitude", 0.0), temperature_k=temperature)
     raise CaseError("atmosphere.model", model, "must be 'us76' or 'exponential'", source)
 
 

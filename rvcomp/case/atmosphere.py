@@ -1,19 +1,21 @@
-"""Atmosphere models: density against altitude, numeric and symbolic.
+"""Atmosphere models: density and temperature against altitude, numeric and symbolic.
 
 Two models are available:
 
-* :class:`US76Atmosphere`, the U.S. Standard Atmosphere 1976. Its density is
-  computed with the maintained ``ussa1976`` package by
-  ``tools/generate_us76_table.py`` and shipped as a table (0 to 200 km every
-  100 m) so that the run-time install stays light; ``ln ρ`` is interpolated by
-  a cubic B-spline, which is smooth enough for CVODES and differentiable for
-  CasADi.
+* :class:`US76Atmosphere`, the U.S. Standard Atmosphere 1976. Its density and
+  temperature are computed with the maintained ``ussa1976`` package by
+  ``tools/generate_us76_table.py`` and shipped as tables (0 to 200 km every
+  100 m) so that the run-time install stays light; ``ln ρ`` and T are
+  interpolated by cubic B-splines, which are smooth enough for CVODES and
+  differentiable for CasADi.
 * :class:`ExponentialAtmosphere`, the paper's Eq. 12,
-  ρ = ρ_0 exp(−(h − h_ref)/H).
+  ρ = ρ_0 exp(−(h − h_ref)/H), isothermal at an optional temperature.
 
 Both give the same density to numpy (:meth:`Atmosphere.density`) and to
 CasADi expressions (:meth:`Atmosphere.casadi_density`), so the simulation and
-the closed-form theory see one atmosphere.
+the closed-form theory see one atmosphere. The temperature gives the speed
+of sound a = sqrt(γ R T) (:func:`speed_of_sound`) and so the Mach number of
+Mach-dependent aerodynamics.
 """
 
 from __future__ import annotations
@@ -27,6 +29,70 @@ import numpy as np
 
 from ..caching import built_once
 from ..errors import CaseError
+
+__all__ = ["Atmosphere", "US76Atmosphere", "ExponentialAtmosphere", "STANDARD_GRAVITY",
+           "HEAT_CAPACITY_RATIO", "AIR_GAS_CONSTANT", "speed_of_sound", "parse_temperature",
+           "us76_table", "us76_temperature_table"]
+
+#: γ [-], the ratio of specific heats of air (the speed of sound a = sqrt(γ R T)).
+HEAT_CAPACITY_RATIO = 1.4
+#: R [J/(kg K)], the specific gas constant of dry air of the US 1976 standard atmosphere.
+AIR_GAS_CONSTANT = 287.05287
+
+
+def speed_of_sound(temperature):
+    """a = sqrt(γ R T) [m/s] for CasADi expressions and numpy arrays alike.
+
+    Parameters
+    ----------
+    temperature : casadi.SX, casadi.MX, float or ndarray
+        T [K].
+
+    Returns
+    -------
+    same type
+        a [m/s].
+    """
+    return (HEAT_CAPACITY_RATIO * AIR_GAS_CONSTANT * temperature) ** 0.5
+
+
+def parse_temperature(value, field: str, source: str | None = None) -> float:
+    """An absolute temperature with units (``"240 K"``, ``"-33 degC"``) in kelvin.
+
+    Parameters
+    ----------
+    value : str
+        The temperature as written.
+    field : str
+        Dotted field name for errors.
+    source : str, optional
+        The case file, named in errors.
+
+    Returns
+    -------
+    float
+        T [K], positive and finite.
+
+    Raises
+    ------
+    CaseError
+        Not a temperature with units, or not above absolute zero.
+    """
+    from ..units import Quantity
+
+    allowed = "expected an absolute temperature with units, e.g. '240 K' or '-33 degC'"
+    if not isinstance(value, str) or not value.strip():
+        raise CaseError(field, value, allowed, source)
+    # pint cannot multiply a number by an offset unit (degC), so the two are read apart.
+    number, _, unit = value.strip().partition(" ")
+    try:
+        kelvin = float(Quantity(float(number), unit.strip() or "dimensionless")
+                       .to("kelvin").magnitude)
+    except Exception:  # pint raises many unrelated types for junk
+        raise CaseError(field, value, allowed, source) from None
+    if not (math.isfinite(kelvin) and kelvin > 0):
+        raise CaseError(field, value, "must be above absolute zero and finite", source)
+    return kelvin
 
 
 class Atmosphere:
@@ -44,6 +110,19 @@ class Atmosphere:
     def casadi_density(self, altitude):
         """Density [kg/m³] as a CasADi expression of ``altitude`` [m]."""
         raise NotImplementedError
+
+    @property
+    def has_temperature(self) -> bool:
+        """Whether the model gives a temperature (and so a speed of sound and a Mach number)."""
+        return True
+
+    def temperature(self, altitude):
+        """Temperature [K] at ``altitude`` [m] (scalar or array)."""
+        raise NotImplementedError
+
+    def speed_of_sound(self, altitude):
+        """a = sqrt(γ R T(h)) [m/s] at ``altitude`` [m] (scalar or array)."""
+        return speed_of_sound(self.temperature(altitude))
 
     def _functions(self) -> "_DensityFunctions":
         """The cached numeric Functions of the density shape (see :meth:`_scale`)."""
@@ -158,10 +237,32 @@ def us76_table() -> tuple[np.ndarray, np.ndarray]:
 
 
 @built_once(maxsize=1)
+def us76_temperature_table() -> tuple[np.ndarray, np.ndarray]:
+    """The shipped US 1976 table: altitude [m] and temperature [K]."""
+    path = importlib.resources.files("rvcomp") / "data" / "us76_temperature.csv"
+    with importlib.resources.as_file(path) as file:
+        data = np.loadtxt(file, delimiter=",", comments="#")
+    return data[:, 0].copy(), data[:, 1].copy()
+
+
+@built_once(maxsize=1)
 def _us76_log_density_spline() -> ca.Function:
     altitude, density = us76_table()
     return ca.interpolant("us76_log_density", "bspline", [altitude.tolist()],
                           np.log(density).tolist())
+
+
+@built_once(maxsize=1)
+def _us76_air_spline() -> ca.Function:
+    # ln ρ and T through one B-spline of two outputs: one knot search for both (the Mach
+    # number of tabulated aerodynamics needs T wherever it needs ρ).
+    altitude, density = us76_table()
+    altitude_t, temperature = us76_temperature_table()
+    if not np.array_equal(altitude, altitude_t):
+        raise RuntimeError("the shipped US 1976 density and temperature tables have different "
+                           "altitude grids; regenerate them with tools/generate_us76_table.py")
+    values = np.column_stack([np.log(density), temperature]).ravel()
+    return ca.interpolant("us76_air", "bspline", [altitude.tolist()], values.tolist())
 
 
 @dataclass(frozen=True)
@@ -194,6 +295,32 @@ class US76Atmosphere(Atmosphere):
         """
         return self.density_scale * ca.exp(_us76_log_density_spline()(altitude))
 
+    def casadi_density_and_temperature(self, altitude):
+        """ρ(h) [kg/m³] and T(h) [K] as CasADi expressions, through one two-output B-spline.
+
+        Parameters
+        ----------
+        altitude : casadi.SX or casadi.MX
+            h [m].
+
+        Returns
+        -------
+        tuple
+            ρ(h) times ``density_scale`` [kg/m³] and T(h) [K].
+        """
+        air = _us76_air_spline()(altitude)
+        return self.density_scale * ca.exp(air[0]), air[1]
+
+    def casadi_temperature(self, altitude):
+        """T(h) [K] as a CasADi expression of ``altitude`` [m] (the B-spline of the table)."""
+        return _us76_air_spline()(altitude)[1]
+
+    def temperature(self, altitude):
+        """T(h) [K] of the US 1976 standard atmosphere at ``altitude`` [m] (scalar or array)."""
+        altitude = np.asarray(altitude, dtype=float)
+        values = np.asarray(_us76_temperature_function()(altitude.reshape(1, -1)))
+        return values.reshape(altitude.shape)
+
     def _shape(self) -> "US76Atmosphere":
         # One cache entry serves every density scale (Monte Carlo studies vary it).
         return _STANDARD_US76
@@ -204,6 +331,12 @@ class US76Atmosphere(Atmosphere):
 
 
 _STANDARD_US76 = US76Atmosphere()
+
+
+@built_once(maxsize=1)
+def _us76_temperature_function() -> ca.Function:
+    h = ca.MX.sym("h")
+    return ca.Function("us76_temperature", [h], [_STANDARD_US76.casadi_temperature(h)])
 
 
 @dataclass(frozen=True)
@@ -218,6 +351,10 @@ class ExponentialAtmosphere(Atmosphere):
         H [m].
     reference_altitude : float
         h_ref [m] where the density is ρ_0.
+    temperature_k : float, optional
+        T [K] of the isothermal atmosphere (the one Eq. 12 describes, with
+        H = R T / g): the speed of sound of Mach-dependent aerodynamics.
+        Without it the model has no temperature.
     """
 
     reference_density: float
@@ -225,6 +362,7 @@ class ExponentialAtmosphere(Atmosphere):
     reference_altitude: float = 0.0
     bottom_altitude: float = 0.0
     top_altitude: float = math.inf
+    temperature_k: float | None = None
 
     def __post_init__(self):
         if not (self.reference_density > 0 and math.isfinite(self.reference_density)):
@@ -233,6 +371,38 @@ class ExponentialAtmosphere(Atmosphere):
         if not (self.scale_height_m > 0 and math.isfinite(self.scale_height_m)):
             raise CaseError("atmosphere.scale_height", self.scale_height_m,
                             "must be a positive, finite length")
+        if self.temperature_k is not None and not (math.isfinite(self.temperature_k)
+                                                   and self.temperature_k > 0):
+            raise CaseError("atmosphere.temperature", self.temperature_k,
+                            "must be a positive absolute temperature, e.g. '240 K'")
+
+    @property
+    def has_temperature(self) -> bool:
+        """Whether ``temperature_k`` was given."""
+        return self.temperature_k is not None
+
+    def temperature(self, altitude):
+        """T [K], the same at every altitude (an isothermal atmosphere).
+
+        Parameters
+        ----------
+        altitude : array_like
+            h [m].
+
+        Returns
+        -------
+        ndarray
+            T, the shape of ``altitude`` [K].
+
+        Raises
+        ------
+        CaseError
+            Without ``temperature_k``.
+        """
+        if self.temperature_k is None:
+            raise CaseError("atmosphere.temperature", "(missing)",
+                            "is required for a Mach number with model = 'exponential'")
+        return np.full(np.shape(altitude), float(self.temperature_k))
 
     def casadi_density(self, altitude):
         """ρ_0 exp(−(h − h_ref)/H) [kg/m³] as a CasADi expression of the altitude (Eq. 12).

@@ -2,7 +2,10 @@
 
 Sweeps, Monte Carlo distributions, the roll-rate trade and correction tables
 all name a field of the case as ``section.key`` (``entry.roll_rate``); this is
-the one list of those names, with the unit kind of each.
+the one list of those names, with the unit kind of each. Beside the entry and
+vehicle fields and the US 1976 density scale, a study can scale a whole Mach
+table column (``aerodynamics.static_margin_scale`` ...) or the whole wind
+profile (``wind.scale``) of a case that has them.
 """
 
 from __future__ import annotations
@@ -12,6 +15,7 @@ from dataclasses import replace
 
 from ..errors import CaseError
 from . import ENTRY_FIELDS, VEHICLE_FIELDS, Case
+from .aerodynamics import TABLE_COLUMNS
 
 __all__ = ["STUDY_FIELDS", "resolve_field", "nominal_value", "apply_values"]
 
@@ -20,6 +24,8 @@ STUDY_FIELDS = {
     **{f"entry.{name}": kind for name, (kind, _) in ENTRY_FIELDS.items()},
     **{f"vehicle.{name}": kind for name, (kind, _) in VEHICLE_FIELDS.items()},
     "atmosphere.density_scale": "dimensionless",
+    **{f"aerodynamics.{name}_scale": "dimensionless" for name in TABLE_COLUMNS},
+    "wind.scale": "dimensionless",
 }
 
 
@@ -59,6 +65,8 @@ def nominal_value(case: Case, name: str) -> float:
 
     ``atmosphere.density_scale`` is the US 1976 density scale, or 1 for an
     exponential atmosphere (where it multiplies the reference density).
+    ``aerodynamics.<column>_scale`` and ``wind.scale`` are the factors on a
+    Mach table column and on the wind profile (1 as read).
 
     Parameters
     ----------
@@ -71,11 +79,38 @@ def nominal_value(case: Case, name: str) -> float:
     -------
     float
         The value in the field's SI unit.
+
+    Raises
+    ------
+    CaseError
+        If the case does not have the field (a geodetic entry key on a flat
+        Earth, a table column or a wind it lacks).
     """
     section, key = name.split(".", 1)
     if section == "atmosphere":
         return float(getattr(case.atmosphere, "density_scale", 1.0))
-    return float(getattr(getattr(case, section), key))
+    if section == "aerodynamics":
+        return float(_tables(case, name).scale_of(key[:-len("_scale")]))
+    if section == "wind":
+        return float(_wind(case, name).scale)
+    value = getattr(getattr(case, section), key)
+    if value is None:
+        raise CaseError(name, "(unset)", "the case does not give this field (a geodetic entry "
+                        "key needs targeting.earth = 'wgs84')")
+    return float(value)
+
+
+def _tables(case: Case, name: str):
+    if case.aerodynamics is None:
+        raise CaseError(name, "(no [aerodynamics] section)",
+                        "the case has no Mach tables to scale")
+    return case.aerodynamics
+
+
+def _wind(case: Case, name: str):
+    if case.wind is None:
+        raise CaseError(name, "(no [wind] section)", "the case has no wind profile to scale")
+    return case.wind
 
 
 def apply_values(case: Case, values: dict) -> Case:
@@ -100,13 +135,20 @@ def apply_values(case: Case, values: dict) -> Case:
     """
     entry, vehicle = {}, {}
     atmosphere = case.atmosphere
+    sections = dict(case.sections)
     for name, value in values.items():
         section, key = name.split(".", 1)
         value = float(value)
         if section == "entry":
             entry[key] = value
         elif section == "vehicle":
+            _refuse_tabulated(case, name, key)
             vehicle[key] = value
+        elif section == "aerodynamics":
+            tables = sections.get("aerodynamics") or _tables(case, name)
+            sections["aerodynamics"] = tables.with_scale(key[:-len("_scale")], value)
+        elif section == "wind":
+            sections["wind"] = _wind(case, name).with_scale(value)
         else:
             if not (value > 0 and math.isfinite(value)):
                 raise CaseError(name, value, "must be a positive density scale factor")
@@ -116,4 +158,13 @@ def apply_values(case: Case, values: dict) -> Case:
                 atmosphere = replace(atmosphere,
                                      reference_density=case.atmosphere.reference_density * value)
     return replace(case, entry=replace(case.entry, **entry),
-                   vehicle=replace(case.vehicle, **vehicle), atmosphere=atmosphere)
+                   vehicle=replace(case.vehicle, **vehicle), atmosphere=atmosphere,
+                   sections=sections)
+
+
+def _refuse_tabulated(case: Case, name: str, key: str) -> None:
+    """A vehicle constant that a Mach table replaces cannot be varied: its scale can."""
+    tables = case.aerodynamics
+    if tables is not None and key in tables.columns:
+        raise CaseError(name, key, f"is tabulated in [aerodynamics], which replaces the vehicle's "
+                        f"constant; vary aerodynamics.{key}_scale instead")

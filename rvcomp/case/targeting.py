@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass, field
 
 from ..errors import CaseError
-from ..models.earth import MEAN_EARTH_RADIUS, Earth
+from ..models.earth import EARTH_MODELS, GRAVITY_MODELS, MEAN_EARTH_RADIUS, Earth
 from ..models.integration import DEFAULT_INTEGRATOR, REFERENCE_INTEGRATOR, IntegratorSettings
 from ..units import Quantity, parse_quantity
 from .atmosphere import STANDARD_GRAVITY
@@ -101,11 +101,15 @@ class TargetingSettings:
     Parameters
     ----------
     earth : Earth
-        Earth model, radius and surface gravity.
+        Earth model, radius and surface gravity (flat, spherical), or the
+        WGS-84 Earth with its gravity model and rotation.
     target : tuple of float, optional
         (downrange, crossrange) of the target in the ground frame [m]; by
         default the impact of the uncorrected entry with θ_0 = 0 (the point
-        it was aimed at).
+        it was aimed at). Flat and spherical Earths.
+    target_geodetic : tuple of float, optional
+        (latitude, longitude) of the target, geodetic [rad], on wgs84; by
+        default, as above, the nominal impact.
     variables : tuple of str
         Entry variables that may change, from :data:`CORRECTION_VARIABLES`.
     bounds : dict
@@ -122,6 +126,7 @@ class TargetingSettings:
 
     earth: Earth = field(default_factory=Earth)
     target: tuple | None = None
+    target_geodetic: tuple | None = None
     variables: tuple = ("flight_path_angle", "heading")
     bounds: dict = field(default_factory=dict)
     impact_altitude: float = 0.0
@@ -169,6 +174,23 @@ class TargetingSettings:
                                 "(a correction of zero must be allowed)", source)
         if self.target is not None and not all(math.isfinite(t) for t in self.target):
             raise CaseError(f"{prefix}.target", self.target, "must be finite", source)
+        if self.target_geodetic is not None:
+            if self.earth.model != "wgs84":
+                raise CaseError(f"{prefix}.target_latitude", self.target_geodetic[0],
+                                "a geodetic target needs earth = 'wgs84'", source)
+            latitude, longitude = self.target_geodetic
+            if not (math.isfinite(latitude) and abs(latitude) < math.pi / 2):
+                raise CaseError(f"{prefix}.target_latitude", f"{math.degrees(latitude):g} deg",
+                                "must be between -90 and 90 deg (exclusive: the downrange "
+                                "direction is undefined at a pole)", source)
+            if not (math.isfinite(longitude) and abs(longitude) <= 2 * math.pi):
+                raise CaseError(f"{prefix}.target_longitude",
+                                f"{math.degrees(longitude):g} deg", "must be within +-360 deg",
+                                source)
+        if self.earth.model == "wgs84" and self.target is not None:
+            raise CaseError(f"{prefix}.target_downrange", self.target[0],
+                            "on the wgs84 Earth give target_latitude and target_longitude",
+                            source)
         if not (math.isfinite(self.impact_altitude) and self.impact_altitude >= 0):
             raise CaseError(f"{prefix}.impact_altitude", self.impact_altitude,
                             "must be an altitude >= 0", source)
@@ -179,9 +201,16 @@ class TargetingSettings:
 
 
 #: The keys of ``[targeting]`` and of ``[targeting.robust]``.
-TARGETING_KEYS = ("earth", "earth_radius", "surface_gravity", "target_downrange",
-                   "target_crossrange", "impact_altitude", "vary", "flight_path_angle_bounds",
-                   "heading_bounds", "speed_bounds", "residual_tolerance", "robust")
+TARGETING_KEYS = ("earth", "earth_radius", "surface_gravity", "gravity", "earth_rotation",
+                  "target_downrange", "target_crossrange", "target_latitude", "target_longitude",
+                  "impact_altitude", "vary", "flight_path_angle_bounds", "heading_bounds",
+                  "speed_bounds", "residual_tolerance", "robust")
+
+#: The keys each Earth model refuses: those of the other models.
+_EARTH_ONLY_KEYS = {
+    "wgs84": ("gravity", "earth_rotation", "target_latitude", "target_longitude"),
+    "round": ("earth_radius", "surface_gravity", "target_downrange", "target_crossrange"),
+}
 ROBUST_KEYS = ("distribution", "orientation_spread", "angle_of_attack_spread",
                 "roll_rate_spread", "samples", "validation_samples", "seed")
 
@@ -213,11 +242,15 @@ def parse_targeting_section(mapping, source: str | None = None) -> TargetingSett
 
     Keys (all optional)::
 
-        earth = "flat"                      # or "spherical"
-        earth_radius = "6371.0088 km"
-        surface_gravity = "9.80665 m/s**2"
-        target_downrange = "150 km"         # both or neither; default: the
-        target_crossrange = "0 km"          #   uncorrected entry's θ0 = 0 impact
+        earth = "flat"                      # or "spherical", or "wgs84"
+        earth_radius = "6371.0088 km"       # flat and spherical only
+        surface_gravity = "9.80665 m/s**2"  # flat and spherical only
+        target_downrange = "150 km"         # flat and spherical: both or neither; default:
+        target_crossrange = "0 km"          #   the uncorrected entry's θ0 = 0 impact
+        gravity = "j2"                      # wgs84 only: or "point"
+        earth_rotation = true               # wgs84 only
+        target_latitude = "28.4 deg"        # wgs84 only: geodetic, both or neither;
+        target_longitude = "-75.2 deg"      #   default: the θ0 = 0 impact
         impact_altitude = "0 m"
         vary = ["flight_path_angle", "heading"]   # and/or "speed"
         flight_path_angle_bounds = ["-5 deg", "5 deg"]
@@ -252,27 +285,22 @@ def parse_targeting_section(mapping, source: str | None = None) -> TargetingSett
         Naming the first bad key.
     """
     _check_table("targeting", mapping, TARGETING_KEYS, source)
-    earth_model = mapping.get("earth", "flat")
-    if earth_model not in ("flat", "spherical"):
-        raise CaseError("targeting.earth", earth_model, "must be 'flat' or 'spherical'", source)
-    radius = parse_quantity(mapping.get("earth_radius", f"{MEAN_EARTH_RADIUS} m"), "length",
-                            "targeting.earth_radius", source)
-    gravity = _parse_gravity(mapping, source)
-    try:
-        earth = Earth(earth_model, radius, gravity)
-    except CaseError as exc:
-        raise CaseError(exc.field, exc.value, exc.allowed, source) from None
-    target = None
-    has = [k in mapping for k in ("target_downrange", "target_crossrange")]
+    earth = _parse_earth(mapping, source)
+    target, target_geodetic = None, None
+    pair = (("target_latitude", "target_longitude") if earth.model == "wgs84"
+            else ("target_downrange", "target_crossrange"))
+    kind = "angle" if earth.model == "wgs84" else "length"
+    has = [k in mapping for k in pair]
     if any(has) and not all(has):
-        missing = "target_crossrange" if has[0] else "target_downrange"
+        missing = pair[1] if has[0] else pair[0]
         raise CaseError(f"targeting.{missing}", "(missing)",
-                        "give both target_downrange and target_crossrange, or neither", source)
+                        f"give both {pair[0]} and {pair[1]}, or neither", source)
     if all(has):
-        target = (parse_quantity(mapping["target_downrange"], "length",
-                                 "targeting.target_downrange", source),
-                  parse_quantity(mapping["target_crossrange"], "length",
-                                 "targeting.target_crossrange", source))
+        point = tuple(parse_quantity(mapping[k], kind, f"targeting.{k}", source) for k in pair)
+        if earth.model == "wgs84":
+            target_geodetic = point
+        else:
+            target = point
     variables = mapping.get("vary", ["flight_path_angle", "heading"])
     if not (isinstance(variables, list) and all(isinstance(v, str) for v in variables)):
         raise CaseError("targeting.vary", variables,
@@ -288,11 +316,46 @@ def parse_targeting_section(mapping, source: str | None = None) -> TargetingSett
     tolerance = parse_quantity(mapping.get("residual_tolerance", "1 cm"), "length",
                                "targeting.residual_tolerance", source)
     robust = _parse_robust(mapping.get("robust", {}), source)
-    settings = TargetingSettings(earth=earth, target=target, variables=tuple(variables),
+    settings = TargetingSettings(earth=earth, target=target, target_geodetic=target_geodetic,
+                                 variables=tuple(variables),
                                  bounds=bounds, impact_altitude=impact_altitude,
                                  residual_tolerance=tolerance, robust=robust)
     settings.validate(source=source)
     return settings
+
+
+def _parse_earth(mapping, source) -> Earth:
+    """The Earth model of the section, refusing the keys of the other models."""
+    earth_model = mapping.get("earth", "flat")
+    if earth_model not in EARTH_MODELS:
+        raise CaseError("targeting.earth", earth_model, "must be 'flat', 'spherical' or 'wgs84'",
+                        source)
+    refused = _EARTH_ONLY_KEYS["round" if earth_model == "wgs84" else "wgs84"]
+    for key in refused:
+        if key in mapping:
+            allowed = ("applies only to earth = 'wgs84'" if earth_model != "wgs84" else
+                       "does not apply to earth = 'wgs84' (its ellipsoid and gravity are "
+                       "WGS-84's; a target is target_latitude and target_longitude)")
+            raise CaseError(f"targeting.{key}", mapping[key], allowed, source)
+    if earth_model == "wgs84":
+        gravity = mapping.get("gravity", "j2")
+        if gravity not in GRAVITY_MODELS:
+            raise CaseError("targeting.gravity", gravity,
+                            "must be 'j2' (GM and the oblateness term J2) or 'point' (GM only)",
+                            source)
+        rotation = mapping.get("earth_rotation", True)
+        if not isinstance(rotation, bool):
+            raise CaseError("targeting.earth_rotation", rotation,
+                            "must be true (the Earth and its atmosphere rotate at 7.292115e-5 "
+                            "rad/s) or false", source)
+        return Earth("wgs84", gravity=gravity, rotation=rotation)
+    radius = parse_quantity(mapping.get("earth_radius", f"{MEAN_EARTH_RADIUS} m"), "length",
+                            "targeting.earth_radius", source)
+    gravity = _parse_gravity(mapping, source)
+    try:
+        return Earth(earth_model, radius, gravity)
+    except CaseError as exc:
+        raise CaseError(exc.field, exc.value, exc.allowed, source) from None
 
 
 def _parse_gravity(mapping, source) -> float:

@@ -19,7 +19,7 @@ from ..case.atmosphere import (
 )
 
 __all__ = ["PARAMETERS", "atmosphere_kind", "atmosphere_parameters", "symbolic_density",
-           "case_parameters"]
+           "symbolic_density_and_temperature", "case_parameters"]
 
 #: Names of the entries of the parameter vector every model takes, in order (SI).
 PARAMETERS = (
@@ -70,6 +70,34 @@ def symbolic_density(kind: str, altitude, atm):
     if kind == "us76":
         return atm[0] * US76Atmosphere().casadi_density(altitude)
     return atm[0] * ca.exp(-(altitude - atm[2]) / atm[1])
+
+
+def symbolic_density_and_temperature(kind: str, altitude, atm, temperature=None):
+    """Density [kg/m³] and temperature [K] at ``altitude`` for an atmosphere of ``kind``.
+
+    Parameters
+    ----------
+    kind : {"us76", "exponential"}
+        Atmosphere structure.
+    altitude : casadi.SX
+        h [m].
+    atm : sequence of casadi.SX
+        The three numbers of :func:`atmosphere_parameters`.
+    temperature : casadi.SX, optional
+        T [K] of the isothermal exponential atmosphere (required for it).
+
+    Returns
+    -------
+    tuple of casadi.SX
+        ρ(h) [kg/m³] (the same as :func:`symbolic_density`) and T(h) [K]:
+        US76 through one B-spline of both (one knot search).
+    """
+    if kind == "us76":
+        rho, t = US76Atmosphere().casadi_density_and_temperature(altitude)
+        return atm[0] * rho, t
+    if temperature is None:
+        raise ValueError("an exponential atmosphere needs its temperature for a Mach number")
+    return symbolic_density(kind, altitude, atm), temperature
 
 
 def case_parameters(case) -> np.ndarray:

@@ -19,11 +19,15 @@ of Eq. B2, so with pitch damping enabled only the moment part of Eq. B2,
 the angle of attack still converges somewhat faster than Eq. 10 says, through
 that lift-induced damping, which the straight-path model leaves out.
 
-Earth models (:class:`Earth`): ``"flat"`` (uniform gravity g_0) and
+Earth models (:class:`Earth`): ``"flat"`` (uniform gravity g_0),
 ``"spherical"`` (inverse-square gravity μ/r² with μ = g_0 R²), both
-non-rotating. The frames, the reference direction of the misalignment plane
-and the mapping of the paper's V = v + i w onto them are stated in
-``docs/frames.md`` and below.
+non-rotating, and ``"wgs84"`` (the WGS-84 ellipsoid with J2 or point-mass
+gravity, rotating at ω_E or not, in an Earth-centred inertial frame that
+coincides with ECEF at entry; the aerodynamics see the velocity relative to
+the co-rotating air). Optional Mach tables replace the constant coefficients
+and a wind moves the air (:mod:`rvcomp.models.trajectory_dynamics`). The
+frames, the reference direction of the misalignment plane and the mapping of
+the paper's V = v + i w onto them are stated in ``docs/frames.md`` and below.
 
 Frames and conventions
 ----------------------
@@ -32,15 +36,20 @@ downrange (horizontal, along the reference heading χ = 0), y crossrange to the
 right, z down (right-handed). The spherical model puts the Earth's centre at
 z = R + h_0 below the entry point; its downrange is the great-circle arc along
 the reference ground track, R atan2(r_x, −r_z), and its crossrange the arc
-distance from that track, R asin(r_y / |r|), both from the centre.
+distance from that track, R asin(r_y / |r|), both from the centre. On wgs84
+the ground point is the east-north offset from the origin of a
+:class:`~rvcomp.models.earth.GroundFrame` (the target) turned so that
+downrange lies along the frame's azimuth (the nominal ground track at impact).
 
 Entry velocity: u_0 (cos γ cos χ, cos γ sin χ, sin γ) in G, with γ below the
-horizontal and χ to the right of downrange.
+horizontal and χ to the right of downrange (wgs84: Earth-relative, γ below
+the ellipsoid's tangent plane, χ the azimuth clockwise from north).
 
 Cross plane at entry: e_2 = (sin γ cos χ, sin γ sin χ, −cos γ) is the
 direction in the vertical plane normal to the velocity pointing up (a lift
 along e_2 makes the path shallower), e_3 = û × e_2 = (−sin χ, cos χ, 0) points
-to the right. The misalignment orientation ψ(0) is measured from e_2 toward
+to the right (wgs84: e_2 is the ellipsoid normal with its component along û
+removed). The misalignment orientation ψ(0) is measured from e_2 toward
 e_3, so the entry axis is
 
     n_0 = cos θ_0 û + sin θ_0 (cos ψ_0 e_2 + sin ψ_0 e_3),
@@ -65,18 +74,29 @@ Integration
 Impact at the impact altitude (0 by default) is a fixed-end problem in the
 normalised altitude drop σ = (h_0 − h)/(h_0 − h_impact) ∈ [0, 1]: the
 density is evaluated at the exact altitude of σ, time is a state, and
-d/dσ = (h_0 − h_impact)/(−ḣ) d/dt with ḣ = up · v. This needs ḣ < 0 from
+d/dσ = (h_0 − h_impact)/(−ḣ) d/dt with ḣ = up · v. On wgs84 h is the
+geodetic height and "up" the ellipsoid's normal through the vehicle, which is
+exactly the gradient of the geodetic height (h is the distance to the
+ellipsoid along that normal), so ḣ = n̂ · v is the exact rate of the height
+of the position: integrating dr/dσ = v dt/dσ keeps h(r(σ)) = h_0 − σ (h_0 −
+h_impact) to the integration error, and σ = 1 is the impact height. The
+height is invariant under rotation about the polar axis, so the same
+expression holds in ECI and ECEF. This needs ḣ < 0 from
 entry to impact, true of ballistic re-entry; a climbing or skipping path is
 reported as a :class:`~rvcomp.errors.SolverError`. One CVODES integrator per
-structure (Earth model, atmosphere kind, integrator settings) is built, cached
+structure (:class:`~rvcomp.models.structure.TrajectoryStructure`: Earth model,
+atmosphere kind, tables, wind, and the integrator settings) is built, cached
 and reused for every case, so CasADi supplies exact forward sensitivities of
 the impact point through it (:func:`impact_function`,
-:func:`miss_jacobian_function`).
+:func:`miss_jacobian_function`). Every builder takes ``earth`` as ``"flat"``
+or ``"spherical"`` with an ``atmosphere`` kind, as it always has, or as a
+whole :class:`~rvcomp.models.structure.TrajectoryStructure`
+(:func:`~rvcomp.models.structure.model_structure` of a case).
 
 Batched impact points (for Monte Carlo studies)
 -----------------------------------------------
 :func:`impact_function` returns a cached ``casadi.Function`` mapping one
-parameter vector (:data:`TRAJECTORY_PARAMETERS`, SI) to the impact point;
+parameter vector (:func:`~rvcomp.models.structure.parameter_names`, SI) to the impact point;
 ``impact_function(...).map(N, "thread", workers)`` evaluates N columns at once
 in parallel, and :func:`impact_points` wraps that for an (N, n_p) array.
 :func:`trajectory_parameters` builds the vector of a case.
@@ -84,7 +104,6 @@ in parallel, and :func:`impact_points` wraps that for an (N, n_p) array.
 
 from __future__ import annotations
 
-import math
 import warnings
 from dataclasses import dataclass
 
@@ -92,64 +111,43 @@ import casadi as ca
 import numpy as np
 
 from ..caching import built_once
-from ..errors import CaseError, SolverError
-from . import aerodynamics, angular_motion, parameters
-from .earth import (
-    EARTH_MODELS,
-    Earth,
-    entry_frame,
-    entry_position,
-    ground_point,
-    local_up_and_gravity,
-)
+from ..errors import SolverError
+from . import geodesy
+from .earth import Earth, entry_position, ground_point, local_up_and_gravity
 from .integration import (
     DEFAULT_INTEGRATOR,
     JIT_OPTIONS,
     IntegratorSettings,
     cvodes_options,
 )
+from .structure import (
+    PARAMETER_UNITS,
+    TRAJECTORY_PARAMETERS,
+    TrajectoryStructure,
+    as_structure,
+    model_structure,
+    parameter_index,
+    parameter_names,
+    trajectory_parameters,
+)
+from .trajectory_dynamics import (
+    STATE_SCALE,
+    STATES,
+    air_velocity,
+    entry_state,
+    named_parameters,
+    rotation_rate,
+    state_slice,
+    time_derivatives,
+)
 
 __all__ = ["TRAJECTORY_PARAMETERS", "PARAMETER_UNITS", "STATES", "STATE_SCALE", "state_slice",
            "MINIMUM_DESCENT_RATE", "SENSITIVITY_PARAMETERS", "parameter_index",
-           "trajectory_parameters", "TrajectoryModel", "trajectory_model",
-           "trajectory_integrator", "IMPACT_OUTPUTS", "impact_function", "nominal_parameters",
+           "parameter_names", "trajectory_parameters", "TrajectoryStructure", "as_structure",
+           "model_structure", "TrajectoryModel", "trajectory_model", "trajectory_integrator",
+           "grid_integrator", "IMPACT_OUTPUTS", "impact_function", "nominal_parameters",
            "miss_function", "miss_jacobian_function", "mapped_impact_function",
-           "mapped_miss_function", "check_descent", "refuse_ascent", "DESCENT_HINT"]
-
-#: Names of the entries of the trajectory parameter vector, in order (SI).
-TRAJECTORY_PARAMETERS = (
-    "mass", "roll_inertia", "transverse_inertia", "static_margin", "reference_area",
-    "reference_diameter", "axial_force_coefficient", "normal_force_slope", "pitch_damping_sum",
-    "damping_enabled",
-    "entry_altitude", "speed", "flight_path_angle", "heading", "roll_rate", "angle_of_attack",
-    "misalignment_orientation", "pitch_rate", "precession_rate", "symmetric_coning",
-    "impact_altitude", "surface_gravity", "earth_radius",
-    "atmosphere_0", "atmosphere_1", "atmosphere_2",
-)
-
-#: SI unit of each trajectory parameter, for reports.
-PARAMETER_UNITS = {
-    "mass": "kg", "roll_inertia": "kg m^2", "transverse_inertia": "kg m^2",
-    "static_margin": "m", "reference_area": "m^2", "reference_diameter": "m",
-    "axial_force_coefficient": "1", "normal_force_slope": "1/rad", "pitch_damping_sum": "1/rad",
-    "damping_enabled": "1", "entry_altitude": "m", "speed": "m/s", "flight_path_angle": "rad",
-    "heading": "rad", "roll_rate": "rad/s", "angle_of_attack": "rad",
-    "misalignment_orientation": "rad", "pitch_rate": "rad/s", "precession_rate": "rad/s",
-    "symmetric_coning": "1", "impact_altitude": "m", "surface_gravity": "m/s^2",
-    "earth_radius": "m", "atmosphere_0": "-", "atmosphere_1": "-", "atmosphere_2": "-",
-}
-
-#: States (physical = scale × scaled): time, displacement from the entry point in G,
-#: inertial velocity in G, unit axis n and its rate ṅ, and the ascent measure
-#: ∫ max(0, ḣ + ḣ_min) dσ [m/s], exactly zero while the path descends faster than
-#: :data:`MINIMUM_DESCENT_RATE`.
-STATES = (("time", 10.0),
-          ("x", 1e5), ("y", 1e5), ("z", 1e5),
-          ("vx", 1e3), ("vy", 1e3), ("vz", 1e3),
-          ("nx", 1.0), ("ny", 1.0), ("nz", 1.0),
-          ("nx_rate", 1.0), ("ny_rate", 1.0), ("nz_rate", 1.0),
-          ("ascent", 1.0))
-STATE_SCALE = np.array([scale for _, scale in STATES])
+           "mapped_miss_function", "check_descent", "refuse_ascent", "DESCENT_HINT", "Earth"]
 
 #: ḣ_min [m/s]: the slowest descent the altitude-as-independent-variable form accepts.
 #: Below it (a climbing or skipping path) dt/dσ is held finite, the ascent measure grows, and
@@ -160,127 +158,13 @@ MINIMUM_DESCENT_RATE = 1.0
 SENSITIVITY_PARAMETERS = ("angle_of_attack", "misalignment_orientation", "roll_rate",
                           "static_margin", "speed", "flight_path_angle")
 
-
-def parameter_index(name: str) -> int:
-    """Position of ``name`` in :data:`TRAJECTORY_PARAMETERS`."""
-    try:
-        return TRAJECTORY_PARAMETERS.index(name)
-    except ValueError:
-        raise ValueError(f"unknown trajectory parameter {name!r}; known: "
-                         f"{', '.join(TRAJECTORY_PARAMETERS)}") from None
-
-
-def state_slice(name: str) -> slice:
-    """The rows of a named quantity in the state vector (:data:`STATES`).
-
-    Parameters
-    ----------
-    name : {"time", "position", "velocity", "axis", "axis_rate", "ascent"}
-        ``"position"`` is the displacement from the entry point (x, y, z).
-
-    Returns
-    -------
-    slice
-        Its rows in a state vector or in an integrator's ``xf``.
-    """
-    return _STATE_SLICES[name]
-
-
-_STATE_SLICES = {"time": slice(0, 1), "position": slice(1, 4), "velocity": slice(4, 7),
-                 "axis": slice(7, 10), "axis_rate": slice(10, 13), "ascent": slice(13, 14)}
-_TIME, _POSITION, _VELOCITY = _STATE_SLICES["time"], _STATE_SLICES["position"], _STATE_SLICES["velocity"]
-_AXIS, _AXIS_RATE, _ASCENT = _STATE_SLICES["axis"], _STATE_SLICES["axis_rate"], _STATE_SLICES["ascent"]
+_TIME, _POSITION, _VELOCITY = state_slice("time"), state_slice("position"), state_slice("velocity")
+_AXIS, _AXIS_RATE, _ASCENT = state_slice("axis"), state_slice("axis_rate"), state_slice("ascent")
 
 #: The hint of a trajectory integration that fails without a CVODES flag that says why.
 DESCENT_HINT = ("the altitude must decrease monotonically from entry to impact (it is the "
                 "independent variable); a climbing or skipping path, or too tight tolerances, "
                 "stop the integration")
-
-
-def trajectory_parameters(case, earth: Earth = Earth(), *, heading: float = 0.0,
-                          impact_altitude: float = 0.0) -> np.ndarray:
-    """The trajectory parameter vector (:data:`TRAJECTORY_PARAMETERS`) of a case, SI.
-
-    Parameters
-    ----------
-    case : Case
-    earth : Earth
-    heading : float
-        Entry heading χ [rad] to the right of the downrange axis.
-    impact_altitude : float
-        Altitude of the ground at impact [m], below the entry altitude.
-    """
-    v, e = case.vehicle, case.entry
-    if not (math.isfinite(impact_altitude) and 0 <= impact_altitude < e.altitude):
-        raise CaseError("targeting.impact_altitude", impact_altitude,
-                        f"must be >= 0 and below the entry altitude ({e.altitude:g} m)")
-    if not case.atmosphere.covers(impact_altitude):
-        raise CaseError("targeting.impact_altitude", impact_altitude,
-                        "lies outside the atmosphere model")
-    pitch_rate = e.pitch_rate if e.motion == "rates" else 0.0
-    precession_rate = e.precession_rate if e.motion == "rates" else 0.0
-    return np.array([
-        v.mass, v.roll_inertia, v.transverse_inertia, v.static_margin, v.reference_area,
-        v.reference_diameter, v.axial_force_coefficient, v.normal_force_slope,
-        v.pitch_damping_sum, float(v.damping_enabled),
-        e.altitude, e.speed, e.flight_path_angle, heading, e.roll_rate, e.angle_of_attack,
-        e.misalignment_orientation, pitch_rate, precession_rate,
-        float(e.motion == "symmetric-coning"),
-        impact_altitude, earth.surface_gravity, earth.radius,
-        *parameters.atmosphere_parameters(case.atmosphere),
-    ], dtype=float)
-
-
-# --- the model --------------------------------------------------------------------------
-
-
-def _entry_state(p):
-    """Physical initial state (:data:`STATES`) from the parameter vector ``p``."""
-    P = dict(zip(TRAJECTORY_PARAMETERS, ca.vertsplit(p)))
-    u_hat, e_up, e_right = entry_frame(P["flight_path_angle"], P["heading"])
-    theta, psi = P["angle_of_attack"], P["misalignment_orientation"]
-    e_psi = ca.cos(psi) * e_up + ca.sin(psi) * e_right
-    e_psi_normal = -ca.sin(psi) * e_up + ca.cos(psi) * e_right
-    axis = ca.cos(theta) * u_hat + ca.sin(theta) * e_psi
-    mu_p = P["roll_inertia"] / P["transverse_inertia"] * P["roll_rate"]
-    psi_rate = P["precession_rate"] + P["symmetric_coning"] * mu_p / ca.cos(theta)
-    axis_rate = (P["pitch_rate"] * (-ca.sin(theta) * u_hat + ca.cos(theta) * e_psi)
-                 + psi_rate * ca.sin(theta) * e_psi_normal)
-    # time, position (the entry point), velocity, axis, axis rate, ascent measure
-    return ca.vertcat(0, 0, 0, 0, P["speed"] * u_hat, axis, axis_rate, 0)
-
-
-def _time_derivatives(earth_model: str, atmosphere: str, x, p, altitude):
-    """dx/dt (physical states) and ḣ at ``altitude``."""
-    P = dict(zip(TRAJECTORY_PARAMETERS, ca.vertsplit(p)))
-    displacement, velocity = x[_POSITION], x[_VELOCITY]
-    axis, axis_rate = x[_AXIS], x[_AXIS_RATE]
-    up, gravity = local_up_and_gravity(earth_model, entry_position(earth_model, P) + displacement,
-                                       P)
-    rho = parameters.symbolic_density(atmosphere, altitude,
-                                    [P["atmosphere_0"], P["atmosphere_1"], P["atmosphere_2"]])
-    speed = ca.norm_2(velocity)
-    u_hat = velocity / speed
-    q = aerodynamics.dynamic_pressure(rho, speed)
-    area, cna, ca_ = P["reference_area"], P["normal_force_slope"], P["axial_force_coefficient"]
-    cos_theta = ca.dot(axis, u_hat)
-    axis_normal = axis - cos_theta * u_hat
-    sin_theta_sq = ca.dot(axis_normal, axis_normal)
-    # Lift along n⊥ with C_L / sin θ (Eq. 24); drag C_A cos θ + C_N sin θ along −û, written
-    # with sin²θ = |n⊥|² so that θ = 0 is regular.
-    force = q * area * (aerodynamics.lift_coefficient_per_sin(cos_theta, cna, ca_) * axis_normal
-                        - (ca_ * cos_theta + cna * sin_theta_sq) * u_hat)
-    mu_p = P["roll_inertia"] / P["transverse_inertia"] * P["roll_rate"]
-    omega2 = aerodynamics.pitch_frequency_squared(rho, speed, cna, area, P["static_margin"],
-                                              P["transverse_inertia"])
-    # Only the moment part of Eq. B2: its C_Nα part is the velocity turning toward the axis
-    # under the lift, which this model integrates itself.
-    nu = P["damping_enabled"] * aerodynamics.damping_rate(
-        rho, speed, P["mass"], area, P["reference_diameter"], P["transverse_inertia"], 0.0,
-        P["pitch_damping_sum"])
-    axis_accel = angular_motion.axis_acceleration(axis, axis_rate, u_hat, omega2, nu, mu_p)
-    xdot = ca.vertcat(1, velocity, force / P["mass"] + gravity, axis_rate, axis_accel)
-    return xdot, ca.dot(up, velocity)
 
 
 @dataclass(frozen=True)
@@ -302,6 +186,19 @@ class TrajectoryModel:
         ``(x, p) -> (downrange, crossrange)`` [m].
     descent_rate : casadi.Function
         ``(x, p) -> ḣ`` [m/s] (negative while descending).
+    structure : TrajectoryStructure
+        What the model was built for.
+    earth_velocity : casadi.Function
+        ``(x, p) -> v − ω_E × r`` [m/s], the Earth-relative velocity in the
+        integration frame (the inertial one on flat and spherical Earths).
+    air_velocity : casadi.Function
+        ``(x, p, h) -> v_air`` [m/s], the velocity through the air at altitude h.
+    geodetic_point : casadi.Function or None
+        wgs84: ``(x, p) -> (φ, λ, h)`` [rad, rad, m] of the position in ECEF
+        (Heikkinen's exact conversion); None on the other Earths.
+    local_up : casadi.Function
+        ``(x, p) -> up`` [-], the local vertical at the position, in the
+        integration frame (wgs84: the ellipsoid's normal).
     """
 
     earth: str
@@ -311,35 +208,50 @@ class TrajectoryModel:
     entry_state: ca.Function
     ground_point: ca.Function
     descent_rate: ca.Function
+    structure: TrajectoryStructure = None
+    earth_velocity: ca.Function = None
+    air_velocity: ca.Function = None
+    geodetic_point: ca.Function = None
+    local_up: ca.Function = None
 
 
-@built_once(maxsize=None)
-def trajectory_model(earth: str = "flat", atmosphere: str = "us76") -> TrajectoryModel:
+def trajectory_model(earth="flat", atmosphere: str | None = "us76") -> TrajectoryModel:
     """The 3-D entry-to-impact model of a structure, built once and cached.
 
     Parameters
     ----------
-    earth : {"flat", "spherical"}
-        Earth model (:class:`Earth`).
-    atmosphere : {"us76", "exponential"}
-        Atmosphere structure.
+    earth : {"flat", "spherical"} or TrajectoryStructure
+        Earth model (:class:`Earth`), or a whole structure
+        (:func:`~rvcomp.models.structure.model_structure`).
+    atmosphere : {"us76", "exponential"}, optional
+        Atmosphere structure (ignored with a structure that has its own).
 
     Returns
     -------
     TrajectoryModel
         The right-hand sides in σ and in time, the entry state, the ground
         point and the descent rate, as CasADi Functions of the SI parameter
-        vector (:data:`TRAJECTORY_PARAMETERS`).
+        vector (:func:`~rvcomp.models.structure.parameter_names`).
     """
-    if earth not in EARTH_MODELS:
-        raise ValueError(f"earth must be 'flat' or 'spherical', got {earth!r}")
-    nx, npar = len(STATES), len(TRAJECTORY_PARAMETERS)
+    return _trajectory_model(_structure(earth, atmosphere))
+
+
+def _structure(earth, atmosphere) -> TrajectoryStructure:
+    # A whole structure carries its own atmosphere kind: the argument is then ignored.
+    if isinstance(earth, TrajectoryStructure):
+        return earth
+    return as_structure(earth, atmosphere)
+
+
+@built_once(maxsize=None)
+def _trajectory_model(structure: TrajectoryStructure) -> TrajectoryModel:
+    nx, npar = len(STATES), len(parameter_names(structure))
     xp, xs = ca.SX.sym("x", nx), ca.SX.sym("x_scaled", nx)
     p, h, sigma = ca.SX.sym("p", npar), ca.SX.sym("h"), ca.SX.sym("sigma")
-    xdot, hdot = _time_derivatives(earth, atmosphere, xp, p, h)
+    xdot, hdot = time_derivatives(structure, xp, p, h)
     time_rhs = ca.Function("trajectory_dxdt", [xp, p, h], [xdot, hdot], ["x", "p", "h"],
                            ["xdot", "hdot"])
-    P = dict(zip(TRAJECTORY_PARAMETERS, ca.vertsplit(p)))
+    P = named_parameters(structure, p)
     drop = P["entry_altitude"] - P["impact_altitude"]
     scale = ca.DM(STATE_SCALE)
     xdot_s, hdot_s = time_rhs(scale * xs, p, P["entry_altitude"] - sigma * drop)
@@ -349,17 +261,34 @@ def trajectory_model(earth: str = "flat", atmosphere: str = "us76") -> Trajector
     rhs = ca.Function("trajectory_rhs", [xs, p, sigma],
                       [ca.vertcat(xdot_s * (drop / descent), ascent) / scale],
                       ["x", "p", "sigma"], ["dxdsigma"])
-    entry_state = ca.Function("entry_state", [p], [_entry_state(p)], ["p"], ["x0"])
-    ground = ca.Function("ground_point", [xp, p], [ground_point(earth, xp[_POSITION], P)],
+    entry = ca.Function("entry_state", [p], [entry_state(structure, p)], ["p"], ["x0"])
+    omega = rotation_rate(structure)
+    ground = ca.Function("ground_point", [xp, p],
+                         [ground_point(structure.earth, xp[_POSITION], P, xp[_TIME], omega)],
                          ["x", "p"], ["ground"])
-    up, _ = local_up_and_gravity(earth, entry_position(earth, P) + xp[_POSITION], P)
+    position = entry_position(structure.earth, P) + xp[_POSITION]
+    up, _ = local_up_and_gravity(structure.earth, position, P, structure.gravity)
     descent_rate = ca.Function("descent_rate", [xp, p], [ca.dot(up, xp[_VELOCITY])],
                                ["x", "p"], ["hdot"])
-    return TrajectoryModel(earth, atmosphere, rhs, time_rhs, entry_state, ground, descent_rate)
+    earth_velocity = ca.Function(
+        "earth_velocity", [xp, p],
+        [xp[_VELOCITY] - ca.vertcat(-omega * position[1], omega * position[0], 0)],
+        ["x", "p"], ["v_earth"])
+    airflow = ca.Function("air_velocity", [xp, p, h],
+                          [air_velocity(structure, position, xp[_VELOCITY], up, h, P)],
+                          ["x", "p", "h"], ["v_air"])
+    geodetic = None
+    if structure.earth == "wgs84":
+        ecef = ca.mtimes(geodesy.rotation_to_ecef(omega * xp[_TIME]), position)
+        geodetic = ca.Function("geodetic_point", [xp, p],
+                               [ca.vertcat(*geodesy.ecef_to_geodetic(ecef))], ["x", "p"],
+                               ["geodetic"])
+    local_up = ca.Function("local_up", [xp, p], [up], ["x", "p"], ["up"])
+    return TrajectoryModel(structure.earth, structure.atmosphere, rhs, time_rhs, entry, ground,
+                           descent_rate, structure, earth_velocity, airflow, geodetic, local_up)
 
 
-@built_once(maxsize=64)
-def trajectory_integrator(earth: str, atmosphere: str, settings: IntegratorSettings,
+def trajectory_integrator(earth, atmosphere: str | None, settings: IntegratorSettings,
                           output_points: int = 2) -> ca.Function:
     """A CVODES integrator over σ ∈ [0, 1] with ``output_points`` uniform outputs, cached.
 
@@ -369,9 +298,9 @@ def trajectory_integrator(earth: str, atmosphere: str, settings: IntegratorSetti
 
     Parameters
     ----------
-    earth : {"flat", "spherical"}
-        Earth model.
-    atmosphere : {"us76", "exponential"}
+    earth : {"flat", "spherical"} or TrajectoryStructure
+        Earth model, or a whole structure.
+    atmosphere : {"us76", "exponential"} or None
         Atmosphere structure.
     settings : IntegratorSettings
         CVODES method, tolerances, step budget and JIT.
@@ -386,32 +315,67 @@ def trajectory_integrator(earth: str, atmosphere: str, settings: IntegratorSetti
     """
     if output_points < 2:
         raise ValueError("output_points must be >= 2")
-    model = trajectory_model(earth, atmosphere)
+    return _uniform_integrator(_structure(earth, atmosphere), settings, output_points)
+
+
+@built_once(maxsize=64)
+def _uniform_integrator(structure: TrajectoryStructure, settings: IntegratorSettings,
+                        output_points: int) -> ca.Function:
+    return _integrator(structure, settings, np.linspace(0.0, 1.0, output_points)[1:])
+
+
+def grid_integrator(earth, atmosphere: str | None, settings: IntegratorSettings,
+                    sigma) -> ca.Function:
+    """A CVODES integrator with outputs at the normalised altitude drops ``sigma`` (not cached).
+
+    Parameters
+    ----------
+    earth : {"flat", "spherical"} or TrajectoryStructure
+        Earth model, or a whole structure.
+    atmosphere : {"us76", "exponential"} or None
+        Atmosphere structure.
+    settings : IntegratorSettings
+        CVODES settings.
+    sigma : array_like
+        Strictly increasing output points in (0, 1], σ = 0 being entry.
+
+    Returns
+    -------
+    casadi.Function
+        As :func:`trajectory_integrator`, one ``xf`` column per point of ``sigma``.
+    """
+    grid = np.asarray(sigma, dtype=float)
+    if not (grid.ndim == 1 and grid.size and grid[0] > 0 and grid[-1] <= 1
+            and np.all(np.diff(grid) > 0)):
+        raise ValueError("sigma must be strictly increasing within (0, 1]")
+    return _integrator(_structure(earth, atmosphere), settings, grid)
+
+
+def _integrator(structure: TrajectoryStructure, settings: IntegratorSettings, grid):
+    model = _trajectory_model(structure)
     x = ca.SX.sym("x", len(STATES))
-    p = ca.SX.sym("p", len(TRAJECTORY_PARAMETERS))
+    p = ca.SX.sym("p", len(parameter_names(structure)))
     sigma = ca.SX.sym("sigma")
     dae = {"x": x, "p": p, "t": sigma, "ode": model.rhs(x, p, sigma)}
-    grid = np.linspace(0.0, 1.0, output_points)[1:]
-    name = f"trajectory_{earth}_{atmosphere}_{settings.method}"
+    name = f"trajectory_{structure.label}_{settings.method}"
     options = cvodes_options(settings)
     try:
-        return ca.integrator(name, "cvodes", dae, 0.0, grid.tolist(), options)
+        return ca.integrator(name, "cvodes", dae, 0.0, list(grid), options)
     except RuntimeError as exc:
         if not settings.jit:
             raise
         warnings.warn(f"rvcomp: JIT compilation of the trajectory model failed ({exc}); "
-                      "integrating without it", RuntimeWarning, stacklevel=2)
+                      "integrating without it", RuntimeWarning, stacklevel=3)
         options = {k: v for k, v in options.items() if k not in JIT_OPTIONS}
-        return ca.integrator(name, "cvodes", dae, 0.0, grid.tolist(), options)
+        return ca.integrator(name, "cvodes", dae, 0.0, list(grid), options)
 
 
-#: Outputs of :func:`impact_function`, in order.
+#: Outputs of :func:`impact_function`, in order (wgs84 adds ``impact_geodetic``).
 IMPACT_OUTPUTS = ("impact", "time_of_flight", "impact_speed", "impact_descent_rate",
                   "ascent", "final_state")
 
 
-@built_once(maxsize=64)
-def impact_function(earth: str = "flat", atmosphere: str = "us76",
+def impact_function(earth="flat", atmosphere: str | None = "us76",
                     settings: IntegratorSettings = DEFAULT_INTEGRATOR) -> ca.Function:
     """The impact point of a parameter vector, as a cached CasADi Function.
 
@@ -424,29 +388,46 @@ def impact_function(earth: str = "flat", atmosphere: str = "us76",
 
     Parameters
     ----------
-    earth : {"flat", "spherical"}
-    atmosphere : {"us76", "exponential"}
+    earth : {"flat", "spherical"} or TrajectoryStructure
+        Earth model, or a whole structure.
+    atmosphere : {"us76", "exponential"} or None
+        Atmosphere structure.
     settings : IntegratorSettings
 
     Returns
     -------
     casadi.Function
-        Input ``p`` (:data:`TRAJECTORY_PARAMETERS`, SI); outputs ``impact``
-        (downrange, crossrange) [m], ``time_of_flight`` [s], ``impact_speed``
-        [m/s], ``impact_descent_rate`` ḣ [m/s] (negative), ``ascent`` (the
-        ascent measure of :data:`STATES`: 0 unless the path failed to descend,
-        see :func:`check_descent`), ``final_state`` (:data:`STATES`, physical).
+        Input ``p`` (:func:`~rvcomp.models.structure.parameter_names`, SI);
+        outputs ``impact`` (downrange, crossrange) [m], ``time_of_flight``
+        [s], ``impact_speed`` [m/s] (Earth-relative), ``impact_descent_rate``
+        ḣ [m/s] (negative), ``ascent`` (the ascent measure of
+        :data:`STATES`: 0 unless the path failed to descend, see
+        :func:`check_descent`), ``final_state`` (:data:`STATES`, physical)
+        and, on wgs84, ``impact_geodetic`` (φ, λ) [rad].
     """
-    model = trajectory_model(earth, atmosphere)
-    integrator = trajectory_integrator(earth, atmosphere, settings, 2)
-    p = ca.MX.sym("p", len(TRAJECTORY_PARAMETERS))
+    return _impact_function(_structure(earth, atmosphere), settings)
+
+
+@built_once(maxsize=64)
+def _impact_function(structure: TrajectoryStructure,
+                     settings: IntegratorSettings) -> ca.Function:
+    model = _trajectory_model(structure)
+    integrator = _uniform_integrator(structure, settings, 2)
+    p = ca.MX.sym("p", len(parameter_names(structure)))
     scale = ca.DM(STATE_SCALE)
     xf = scale * integrator(x0=model.entry_state(p) / scale, p=p)["xf"]
-    return ca.Function(
-        "impact", [p],
-        [model.ground_point(xf, p), xf[_TIME], ca.norm_2(xf[_VELOCITY]),
-         model.descent_rate(xf, p), xf[_ASCENT], xf],
-        ["p"], list(IMPACT_OUTPUTS), {"ad_weight": 0, "ad_weight_sp": 0})
+    names = list(IMPACT_OUTPUTS)
+    if structure.earth == "wgs84":
+        speed = ca.norm_2(model.earth_velocity(xf, p))
+    else:
+        speed = ca.norm_2(xf[_VELOCITY])
+    outputs = [model.ground_point(xf, p), xf[_TIME], speed, model.descent_rate(xf, p),
+               xf[_ASCENT], xf]
+    if model.geodetic_point is not None:
+        outputs.append(model.geodetic_point(xf, p)[:2])
+        names.append("impact_geodetic")
+    return ca.Function("impact", [p], outputs, ["p"], names,
+                       {"ad_weight": 0, "ad_weight_sp": 0})
 
 
 def nominal_parameters(p):
@@ -459,8 +440,7 @@ def nominal_parameters(p):
     return ca.vertcat(p[:k], 0, p[k + 1:])
 
 
-@built_once(maxsize=64)
-def miss_function(earth: str = "flat", atmosphere: str = "us76",
+def miss_function(earth="flat", atmosphere: str | None = "us76",
                   settings: IntegratorSettings = DEFAULT_INTEGRATOR) -> ca.Function:
     """``p -> (miss, impact, nominal_impact, ascent)``: the misaligned impact minus the
     θ_0 = 0 one.
@@ -472,9 +452,9 @@ def miss_function(earth: str = "flat", atmosphere: str = "us76",
 
     Parameters
     ----------
-    earth : {"flat", "spherical"}
-        Earth model.
-    atmosphere : {"us76", "exponential"}
+    earth : {"flat", "spherical"} or TrajectoryStructure
+        Earth model, or a whole structure.
+    atmosphere : {"us76", "exponential"} or None
         Atmosphere structure.
     settings : IntegratorSettings
         The integrator of both impacts.
@@ -482,35 +462,42 @@ def miss_function(earth: str = "flat", atmosphere: str = "us76",
     Returns
     -------
     casadi.Function
-        Input ``p`` (:data:`TRAJECTORY_PARAMETERS`, SI); outputs ``miss``,
-        ``impact`` and ``nominal_impact`` as (downrange, crossrange) [m] and
-        ``ascent`` [m/s].
+        Input ``p`` (SI); outputs ``miss``, ``impact`` and ``nominal_impact``
+        as (downrange, crossrange) [m] and ``ascent`` [m/s]; on wgs84 also
+        ``impact_geodetic`` and ``nominal_impact_geodetic`` (φ, λ) [rad].
     """
-    impact = impact_function(earth, atmosphere, settings)
-    p = ca.MX.sym("p", len(TRAJECTORY_PARAMETERS))
-    actual = impact(p=p)
-    nominal = impact(p=nominal_parameters(p))
-    return ca.Function("miss", [p], [actual["impact"] - nominal["impact"], actual["impact"],
-                                     nominal["impact"], actual["ascent"] + nominal["ascent"]],
-                       ["p"], ["miss", "impact", "nominal_impact", "ascent"],
-                       {"ad_weight": 0, "ad_weight_sp": 0})
+    return _miss_function(_structure(earth, atmosphere), settings)
 
 
 @built_once(maxsize=64)
-def miss_jacobian_function(earth: str, atmosphere: str, settings: IntegratorSettings,
+def _miss_function(structure: TrajectoryStructure, settings: IntegratorSettings) -> ca.Function:
+    impact = _impact_function(structure, settings)
+    p = ca.MX.sym("p", len(parameter_names(structure)))
+    actual = impact(p=p)
+    nominal = impact(p=nominal_parameters(p))
+    outputs = [actual["impact"] - nominal["impact"], actual["impact"], nominal["impact"],
+               actual["ascent"] + nominal["ascent"]]
+    names = ["miss", "impact", "nominal_impact", "ascent"]
+    if structure.earth == "wgs84":
+        outputs += [actual["impact_geodetic"], nominal["impact_geodetic"]]
+        names += ["impact_geodetic", "nominal_impact_geodetic"]
+    return ca.Function("miss", [p], outputs, ["p"], names, {"ad_weight": 0, "ad_weight_sp": 0})
+
+
+def miss_jacobian_function(earth, atmosphere: str | None, settings: IntegratorSettings,
                            wrt: tuple) -> ca.Function:
     """``p -> (miss, d miss / d p[wrt])``, the Jacobian by forward sensitivities, cached.
 
     Parameters
     ----------
-    earth : {"flat", "spherical"}
-        Earth model.
-    atmosphere : {"us76", "exponential"}
+    earth : {"flat", "spherical"} or TrajectoryStructure
+        Earth model, or a whole structure.
+    atmosphere : {"us76", "exponential"} or None
         Atmosphere structure.
     settings : IntegratorSettings
         The integrator (it also controls the sensitivities' error).
     wrt : tuple of str
-        Names from :data:`TRAJECTORY_PARAMETERS` differentiated with respect to.
+        Parameter names differentiated with respect to.
 
     Returns
     -------
@@ -519,25 +506,31 @@ def miss_jacobian_function(earth: str, atmosphere: str, settings: IntegratorSett
         Jacobian at ``p``); outputs ``miss`` (downrange, crossrange) [m] and
         ``jacobian``, shape (2, len(wrt)) [m per SI unit of each parameter].
     """
-    miss = miss_function(earth, atmosphere, settings)
-    p = ca.MX.sym("p", len(TRAJECTORY_PARAMETERS))
+    return _miss_jacobian_function(_structure(earth, atmosphere), settings, tuple(wrt))
+
+
+@built_once(maxsize=64)
+def _miss_jacobian_function(structure: TrajectoryStructure, settings: IntegratorSettings,
+                            wrt: tuple) -> ca.Function:
+    miss = _miss_function(structure, settings)
+    count = len(parameter_names(structure))
+    p = ca.MX.sym("p", count)
     z = ca.MX.sym("z", len(wrt))
-    selector = np.zeros((len(TRAJECTORY_PARAMETERS), len(wrt)))
+    selector = np.zeros((count, len(wrt)))
     for j, name in enumerate(wrt):
-        selector[parameter_index(name), j] = 1.0
+        selector[parameter_index(name, structure), j] = 1.0
     m = miss(p + ca.mtimes(ca.DM(selector), z))[0]
     return ca.Function("miss_jacobian", [p, z], [m, ca.jacobian(m, z)], ["p", "offset"],
                        ["miss", "jacobian"])
 
 
-@built_once(maxsize=32)
-def mapped_impact_function(earth: str, atmosphere: str, settings: IntegratorSettings, count: int,
-                           workers: int = 2) -> ca.Function:
+def mapped_impact_function(earth, atmosphere: str | None, settings: IntegratorSettings,
+                           count: int, workers: int = 2) -> ca.Function:
     """``impact_function(...).map(count, "thread", workers)``, cached.
 
     Parameters
     ----------
-    earth, atmosphere : str
+    earth, atmosphere
         Model structure (see :func:`impact_function`).
     settings : IntegratorSettings
         CVODES settings.
@@ -549,19 +542,23 @@ def mapped_impact_function(earth: str, atmosphere: str, settings: IntegratorSett
     Returns
     -------
     casadi.Function
-        :func:`impact_function` on a (len(TRAJECTORY_PARAMETERS), count) matrix.
+        :func:`impact_function` on a (number of parameters, count) matrix.
     """
-    return impact_function(earth, atmosphere, settings).map(count, "thread", workers)
+    return _mapped_impact(_structure(earth, atmosphere), settings, count, workers)
 
 
 @built_once(maxsize=32)
-def mapped_miss_function(earth: str, atmosphere: str, settings: IntegratorSettings, count: int,
-                         workers: int = 2) -> ca.Function:
+def _mapped_impact(structure, settings, count, workers) -> ca.Function:
+    return _impact_function(structure, settings).map(count, "thread", workers)
+
+
+def mapped_miss_function(earth, atmosphere: str | None, settings: IntegratorSettings,
+                         count: int, workers: int = 2) -> ca.Function:
     """``miss_function(...).map(count, "thread", workers)``, cached.
 
     Parameters
     ----------
-    earth, atmosphere : str
+    earth, atmosphere
         Model structure (see :func:`miss_function`).
     settings : IntegratorSettings
         CVODES settings.
@@ -573,9 +570,14 @@ def mapped_miss_function(earth: str, atmosphere: str, settings: IntegratorSettin
     Returns
     -------
     casadi.Function
-        :func:`miss_function` on a (len(TRAJECTORY_PARAMETERS), count) matrix.
+        :func:`miss_function` on a (number of parameters, count) matrix.
     """
-    return miss_function(earth, atmosphere, settings).map(count, "thread", workers)
+    return _mapped_miss(_structure(earth, atmosphere), settings, count, workers)
+
+
+@built_once(maxsize=32)
+def _mapped_miss(structure, settings, count, workers) -> ca.Function:
+    return _miss_function(structure, settings).map(count, "thread", workers)
 
 
 def check_descent(out, what: str) -> None:

@@ -5,7 +5,12 @@ The functions here evaluate the cached CasADi Functions of
 named results in SI: :func:`impact_point`, :func:`miss` (the misaligned
 impact minus the θ_0 = 0 one), :func:`miss_sensitivities` (its Jacobian by
 forward sensitivities through CVODES) and :func:`simulate_trajectory` (the
-states on an altitude grid). Frames and signs: ``docs/frames.md``.
+states on an altitude grid, :meth:`Trajectory.to_dataframe` for a time
+history). The case's ``[aerodynamics]`` tables and ``[wind]`` are part of
+its model. On the WGS-84 Earth, ground points are measured in a
+:class:`~rvcomp.models.earth.GroundFrame` at the target (by default the
+nominal impact), downrange along the nominal ground track at impact
+(:func:`resolve_ground_frame`). Frames and signs: ``docs/frames.md``.
 """
 
 from __future__ import annotations
@@ -17,18 +22,120 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import SolverError
-from ..models import parameters
-from ..models.earth import Earth
+from ..models.earth import Earth, GroundFrame
 from ..models.integration import DEFAULT_INTEGRATOR, IntegratorSettings, call_cvodes
-from ..models.trajectory import (DESCENT_HINT, PARAMETER_UNITS, SENSITIVITY_PARAMETERS,
-                                 STATE_SCALE, TRAJECTORY_PARAMETERS, check_descent,
-                                 impact_function, mapped_impact_function, miss_function,
-                                 miss_jacobian_function, parameter_index, refuse_ascent,
-                                 trajectory_integrator, trajectory_model,
-                                 trajectory_parameters)
+from ..models.structure import (
+    PARAMETER_UNITS,
+    TrajectoryStructure,
+    model_structure,
+    parameter_index,
+    trajectory_parameters,
+)
+from ..models.trajectory import (
+    DESCENT_HINT,
+    SENSITIVITY_PARAMETERS,
+    check_descent,
+    impact_function,
+    mapped_impact_function,
+    miss_function,
+    miss_jacobian_function,
+    nominal_parameters,
+    refuse_ascent,
+)
+from .geodetic import ecef_positions, geodetic_positions, ground_track_azimuth
 
 __all__ = ["ImpactPoint", "impact_point", "impact_points", "Miss", "miss", "MissSensitivities",
-           "miss_sensitivities", "Trajectory", "simulate_trajectory"]
+           "miss_sensitivities", "resolve_ground_frame", "case_model", "Trajectory",
+           "simulate_trajectory"]
+
+_FLAT = Earth()
+
+
+def resolve_ground_frame(case, earth: Earth = _FLAT,
+                         settings: IntegratorSettings = DEFAULT_INTEGRATOR, *,
+                         heading: float = 0.0, impact_altitude: float = 0.0,
+                         target: tuple | None = None) -> Earth:
+    """The Earth with its ground frame at the target (wgs84; other Earths are returned as given).
+
+    The frame's origin is ``target`` (geodetic latitude and longitude, at the
+    impact altitude), or without one the impact of the case's entry with
+    θ_0 = 0; its downrange axis points along that nominal trajectory's
+    Earth-relative ground track at impact. Finding it takes one integration
+    of the nominal trajectory.
+
+    Parameters
+    ----------
+    case : Case
+        The entry (its θ_0 is set to zero).
+    earth : Earth
+        A wgs84 Earth; with a frame already and no ``target`` it is returned as is.
+    settings : IntegratorSettings
+        CVODES settings of the nominal trajectory.
+    heading : float
+        A turn of the entry azimuth [rad].
+    impact_altitude : float
+        Geodetic height of the ground at impact [m].
+    target : tuple of float, optional
+        (latitude, longitude) [rad] of the frame's origin.
+
+    Returns
+    -------
+    Earth
+        With its :class:`~rvcomp.models.earth.GroundFrame`.
+
+    Raises
+    ------
+    SolverError
+        If the nominal trajectory cannot be integrated to impact.
+    """
+    if earth.model != "wgs84" or (earth.frame is not None and target is None):
+        return earth
+    e = case.entry
+    provisional = earth.with_frame(earth.frame or GroundFrame(e.latitude, e.longitude, 0.0))
+    structure = model_structure(case, provisional)
+    p = nominal_parameters(trajectory_parameters(case, provisional, heading=heading,
+                                                 impact_altitude=impact_altitude))
+    what = f"ground frame of {case.name}: the nominal (theta0 = 0) trajectory"
+    out = call_cvodes(impact_function(structure, settings=settings), (p,), what,
+                      hint=DESCENT_HINT)
+    check_descent(out, what)
+    final = np.asarray(out[5], dtype=float).reshape(1, -1)
+    azimuth = float(ground_track_azimuth(structure, final, p)[0])
+    if target is None:
+        latitude, longitude, _ = geodetic_positions(ecef_positions(structure, final, p))
+        target = (float(latitude[0]), float(longitude[0]))
+    return earth.with_frame(GroundFrame(float(target[0]), float(target[1]), azimuth))
+
+
+def case_model(case, earth: Earth = _FLAT, settings: IntegratorSettings = DEFAULT_INTEGRATOR,
+               *, heading: float = 0.0, impact_altitude: float = 0.0):
+    """The model structure, parameter vector and (frame-resolved) Earth of a case.
+
+    Parameters
+    ----------
+    case : Case
+        Vehicle, entry, atmosphere, and its tables and wind.
+    earth : Earth
+        The Earth model (on wgs84 the frame is resolved if unset,
+        :func:`resolve_ground_frame`).
+    settings : IntegratorSettings
+        CVODES settings of a frame resolution.
+    heading : float
+        Entry heading χ [rad] (on wgs84 a turn of the entry azimuth).
+    impact_altitude : float
+        Altitude of the ground at impact [m].
+
+    Returns
+    -------
+    structure : TrajectoryStructure
+    p : ndarray
+        The parameter vector (SI).
+    earth : Earth
+    """
+    earth = resolve_ground_frame(case, earth, settings, heading=heading,
+                                 impact_altitude=impact_altitude)
+    p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
+    return model_structure(case, earth), p, earth
 
 
 @dataclass(frozen=True)
@@ -42,9 +149,11 @@ class ImpactPoint:
     time_of_flight : float
         From entry to impact [s].
     impact_speed : float
-        [m/s].
+        [m/s] (Earth-relative).
     impact_flight_path_angle : float
         Below the local horizontal [rad].
+    latitude, longitude : float or None
+        Geodetic coordinates of the impact [rad] (wgs84 only).
     """
 
     downrange: float
@@ -52,6 +161,8 @@ class ImpactPoint:
     time_of_flight: float
     impact_speed: float
     impact_flight_path_angle: float
+    latitude: float | None = None
+    longitude: float | None = None
 
     @property
     def vector(self) -> np.ndarray:
@@ -59,7 +170,7 @@ class ImpactPoint:
         return np.array([self.downrange, self.crossrange])
 
 
-def impact_point(case, earth: Earth = Earth(), settings: IntegratorSettings = DEFAULT_INTEGRATOR,
+def impact_point(case, earth: Earth = _FLAT, settings: IntegratorSettings = DEFAULT_INTEGRATOR,
                  *, heading: float = 0.0, impact_altitude: float = 0.0) -> ImpactPoint:
     """Integrate a case from entry to impact and return where it lands.
 
@@ -87,26 +198,30 @@ def impact_point(case, earth: Earth = Earth(), settings: IntegratorSettings = DE
     SolverError
         If CVODES fails or the path does not descend to impact.
     """
-    p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
-    function = impact_function(earth.model, parameters.atmosphere_kind(case.atmosphere), settings)
-    out = call_cvodes(function, (p,), f"impact_point({case.name})",
-                      hint=DESCENT_HINT)
+    structure, p, _ = case_model(case, earth, settings, heading=heading,
+                                 impact_altitude=impact_altitude)
+    function = impact_function(structure, settings=settings)
+    out = call_cvodes(function, (p,), f"impact_point({case.name})", hint=DESCENT_HINT)
     check_descent(out, f"impact_point({case.name})")
     ground, tof, speed, hdot = (np.asarray(v, dtype=float).ravel() for v in out[:4])
+    geodetic = (np.asarray(out[6], dtype=float).ravel() if len(out) > 6 else (None, None))
     return ImpactPoint(float(ground[0]), float(ground[1]), float(tof[0]), float(speed[0]),
-                       float(math.asin(min(1.0, -hdot[0] / speed[0]))))
+                       float(math.asin(min(1.0, -hdot[0] / speed[0]))),
+                       *(None if g is None else float(g) for g in geodetic))
 
 
-def impact_points(parameters, earth: str = "flat", atmosphere: str = "us76",
+def impact_points(parameters, earth="flat", atmosphere: str | None = "us76",
                   settings: IntegratorSettings = DEFAULT_INTEGRATOR, workers: int = 2) -> dict:
     """Impact points of many parameter vectors at once (threads), for Monte Carlo studies.
 
     Parameters
     ----------
-    parameters : array_like, shape (N, len(TRAJECTORY_PARAMETERS))
+    parameters : array_like, shape (N, number of parameters)
         One parameter vector per row (see :func:`trajectory_parameters`).
-    earth, atmosphere : str
-        Model structure.
+    earth : str or TrajectoryStructure
+        ``"flat"`` or ``"spherical"`` (with ``atmosphere``), or a whole structure.
+    atmosphere : str, optional
+        Atmosphere kind.
     settings : IntegratorSettings
     workers : int
         Threads of ``Function.map(N, "thread", workers)``.
@@ -116,10 +231,13 @@ def impact_points(parameters, earth: str = "flat", atmosphere: str = "us76",
     dict of ndarray
         ``impact`` (N, 2) [m], ``time_of_flight`` (N,) [s], ``impact_speed`` (N,) [m/s].
     """
+    structure = (earth if isinstance(earth, TrajectoryStructure)
+                 else TrajectoryStructure(earth, atmosphere))
+    count = len(structure.parameter_names)
     P = np.atleast_2d(np.asarray(parameters, dtype=float))
-    if P.shape[1] != len(TRAJECTORY_PARAMETERS):
-        raise ValueError(f"parameters must have {len(TRAJECTORY_PARAMETERS)} columns")
-    mapped = mapped_impact_function(earth, atmosphere, settings, P.shape[0], workers)
+    if P.shape[1] != count:
+        raise ValueError(f"parameters must have {count} columns")
+    mapped = mapped_impact_function(structure, None, settings, P.shape[0], workers)
     out = call_cvodes(mapped, (P.T,), f"impact_points({P.shape[0]} entries)")
     check_descent(out, f"impact_points({P.shape[0]} entries)")
     ground, tof, speed = (np.asarray(v, dtype=float) for v in out[:3])
@@ -138,12 +256,19 @@ class Miss:
         θ_0 = 0 [m].
     impact, nominal_impact : ndarray
         The two impact points (downrange, crossrange) [m].
+    impact_geodetic, nominal_impact_geodetic : ndarray or None
+        wgs84: the two impacts' geodetic (latitude, longitude) [rad].
+    earth : Earth or None
+        The Earth the miss was measured on (wgs84: with its ground frame).
     """
 
     downrange: float
     crossrange: float
     impact: np.ndarray
     nominal_impact: np.ndarray
+    impact_geodetic: np.ndarray | None = None
+    nominal_impact_geodetic: np.ndarray | None = None
+    earth: Earth | None = None
 
     @property
     def vector(self) -> np.ndarray:
@@ -156,7 +281,7 @@ class Miss:
         return float(math.hypot(self.downrange, self.crossrange))
 
 
-def miss(case, earth: Earth = Earth(), settings: IntegratorSettings = DEFAULT_INTEGRATOR,
+def miss(case, earth: Earth = _FLAT, settings: IntegratorSettings = DEFAULT_INTEGRATOR,
          *, heading: float = 0.0, impact_altitude: float = 0.0) -> Miss:
     """The ground miss of a case's misalignment: its impact minus that with θ_0 = 0.
 
@@ -165,7 +290,8 @@ def miss(case, earth: Earth = Earth(), settings: IntegratorSettings = DEFAULT_IN
     case : Case
         The vehicle, entry and atmosphere.
     earth : Earth
-        Earth model.
+        Earth model (on wgs84 the miss is measured in its ground frame,
+        resolved at the nominal impact if unset).
     settings : IntegratorSettings
         CVODES settings of both impacts.
     heading : float
@@ -183,12 +309,16 @@ def miss(case, earth: Earth = Earth(), settings: IntegratorSettings = DEFAULT_IN
     SolverError
         If CVODES fails or a path does not descend to impact.
     """
-    p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
-    function = miss_function(earth.model, parameters.atmosphere_kind(case.atmosphere), settings)
-    m, actual, nominal, ascent = (np.asarray(v, dtype=float).ravel()
-                                  for v in call_cvodes(function, (p,), f"miss({case.name})"))
+    structure, p, earth = case_model(case, earth, settings, heading=heading,
+                                     impact_altitude=impact_altitude)
+    function = miss_function(structure, settings=settings)
+    out = [np.asarray(v, dtype=float).ravel()
+           for v in call_cvodes(function, (p,), f"miss({case.name})")]
+    m, actual, nominal, ascent = out[:4]
     refuse_ascent(ascent, f"miss({case.name})")
-    return Miss(float(m[0]), float(m[1]), actual, nominal)
+    geodetic = out[4:6] if len(out) > 4 else (None, None)
+    return Miss(float(m[0]), float(m[1]), actual, nominal, *geodetic,
+                earth=earth if earth.model == "wgs84" else None)
 
 
 @dataclass(frozen=True)
@@ -216,10 +346,10 @@ class MissSensitivities:
         """``{parameter: {"downrange": ∂/∂, "crossrange": ∂/∂, "unit": "m/<SI unit>"}}``."""
         return {name: {"downrange": float(self.jacobian[0, j]),
                        "crossrange": float(self.jacobian[1, j]), "unit": f"m/({unit})"}
-                for j, (name, unit) in enumerate(zip(self.parameters, self.units))}
+                for j, (name, unit) in enumerate(zip(self.parameters, self.units, strict=True))}
 
 
-def miss_sensitivities(case, earth: Earth = Earth(),
+def miss_sensitivities(case, earth: Earth = _FLAT,
                        settings: IntegratorSettings = DEFAULT_INTEGRATOR,
                        wrt: tuple = SENSITIVITY_PARAMETERS, *, heading: float = 0.0,
                        impact_altitude: float = 0.0) -> MissSensitivities:
@@ -232,19 +362,21 @@ def miss_sensitivities(case, earth: Earth = Earth(),
     settings : IntegratorSettings
         Also the accuracy of the sensitivities (CVODES controls their error).
     wrt : tuple of str
-        Names from :data:`TRAJECTORY_PARAMETERS`; by default θ_0, its orientation,
-        the roll rate, the static margin, the entry speed and flight-path angle.
+        Parameter names (:func:`~rvcomp.models.structure.parameter_names`); by
+        default θ_0, its orientation, the roll rate, the static margin, the
+        entry speed and flight-path angle. A case with Mach tables also has
+        ``<column>_scale``, one with a wind ``wind_scale``.
 
     Returns
     -------
     MissSensitivities
     """
     wrt = tuple(wrt)
+    structure, p, _ = case_model(case, earth, settings, heading=heading,
+                                 impact_altitude=impact_altitude)
     for name in wrt:
-        parameter_index(name)
-    p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
-    function = miss_jacobian_function(earth.model, parameters.atmosphere_kind(case.atmosphere),
-                                      settings, wrt)
+        parameter_index(name, structure)
+    function = miss_jacobian_function(structure, None, settings, wrt)
     m, jac = call_cvodes(function, (p, np.zeros(len(wrt))), f"miss_sensitivities({case.name})")
     return MissSensitivities(np.asarray(m, dtype=float).ravel(), wrt,
                              np.asarray(jac, dtype=float), tuple(PARAMETER_UNITS[n] for n in wrt))
@@ -255,30 +387,49 @@ def miss_sensitivities(case, earth: Earth = Earth(),
 
 @dataclass(frozen=True)
 class Trajectory:
-    """A trajectory from entry to impact on a uniform altitude grid (SI).
+    """A trajectory from entry to impact on an altitude grid (SI).
 
     Attributes
     ----------
     case : Case
     earth : Earth
+        (wgs84: with its ground frame.)
     altitude, time : ndarray
-        h [m] (from h_0 down to the impact altitude), t [s].
+        h [m] (from h_0 down to the impact altitude; geodetic on wgs84), t [s].
     position : ndarray, shape (N, 3)
-        Displacement from the entry point in the ground frame G [m].
+        Displacement from the entry point in the ground frame G (wgs84: ECI) [m].
     velocity : ndarray, shape (N, 3)
-        Inertial velocity in G [m/s].
+        Inertial velocity in G (wgs84: ECI) [m/s].
     axis, axis_rate : ndarray, shape (N, 3)
-        n [-] and ṅ [1/s] in G.
+        n [-] and ṅ [1/s], inertial, in G (wgs84: ECI).
     downrange, crossrange : ndarray
-        Ground track [m].
+        Ground track [m] (wgs84: in the ground frame at the target).
     speed, flight_path_angle : ndarray
-        u [m/s], γ below the local horizontal [rad].
+        Earth-relative speed u [m/s] and γ below the local horizontal [rad].
     angle_of_attack : ndarray
-        θ = angle between n and the velocity [rad].
+        θ = angle between n and the air-relative velocity [rad].
     descent_rate : ndarray
         ḣ [m/s].
     wall_time : float
         Integration time [s].
+    structure : TrajectoryStructure
+        The model flown.
+    parameters : ndarray
+        Its parameter vector (SI).
+    air_velocity : ndarray, shape (N, 3)
+        v_air = v − ω_E × r − v_wind in G (wgs84: ECI) [m/s].
+    misalignment_orientation : ndarray
+        ψ, the plane of the axis in the cross plane of the air-relative
+        velocity, from up toward right [rad] (see ``docs/frames.md``).
+    mach, dynamic_pressure : ndarray
+        M = |v_air| / a(h) [-] (NaN without a temperature) and q = ρ |v_air|²/2 [Pa].
+    latitude, longitude : ndarray or None
+        Geodetic position [rad] (wgs84).
+    transverse_velocity : ndarray or None
+        V = v + i w [m/s], the paper's transverse velocity: the Earth-relative
+        velocity minus that of the θ_0 = 0 trajectory at the same altitude,
+        in the latter's cross plane, turned by −90 deg (v rightward, w minus
+        upward); None if it was not computed.
     """
 
     case: object
@@ -296,28 +447,73 @@ class Trajectory:
     angle_of_attack: np.ndarray
     descent_rate: np.ndarray
     wall_time: float = field(default=0.0, compare=False)
+    structure: TrajectoryStructure | None = field(default=None, compare=False)
+    parameters: np.ndarray | None = field(default=None, compare=False, repr=False)
+    air_velocity: np.ndarray | None = field(default=None, compare=False, repr=False)
+    misalignment_orientation: np.ndarray | None = field(default=None, compare=False,
+                                                        repr=False)
+    mach: np.ndarray | None = field(default=None, compare=False, repr=False)
+    dynamic_pressure: np.ndarray | None = field(default=None, compare=False, repr=False)
+    latitude: np.ndarray | None = field(default=None, compare=False, repr=False)
+    longitude: np.ndarray | None = field(default=None, compare=False, repr=False)
+    transverse_velocity: np.ndarray | None = field(default=None, compare=False, repr=False)
+
+    @property
+    def states(self) -> np.ndarray:
+        """The physical states (:data:`~rvcomp.models.trajectory.STATES`), one row per point."""
+        ascent = np.zeros((self.time.size, 1))
+        return np.column_stack([self.time, self.position, self.velocity, self.axis,
+                                self.axis_rate, ascent])
+
+    @property
+    def roll_rate(self) -> float:
+        """p [rad/s], constant along the trajectory (no roll moment)."""
+        return float(self.case.entry.roll_rate)
+
+    def to_dataframe(self):
+        """The time history as a pandas DataFrame, SI, the unit in each column's name.
+
+        Columns (see :func:`rvcomp.simulation.history.trajectory_dataframe`):
+        time, altitude, latitude and longitude (wgs84) or downrange and
+        crossrange, speed, airspeed, Mach, dynamic pressure, flight-path
+        angle, θ, ψ, the axis, the roll rate and the transverse velocity V.
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
+        from .history import trajectory_dataframe
+
+        return trajectory_dataframe(self)
 
 
-def simulate_trajectory(case, earth: Earth = Earth(),
+def simulate_trajectory(case, earth: Earth = _FLAT,
                         settings: IntegratorSettings = DEFAULT_INTEGRATOR,
-                        output_points: int = 2001, *, heading: float = 0.0,
-                        impact_altitude: float = 0.0) -> Trajectory:
+                        output_points: int | None = None, *, heading: float = 0.0,
+                        impact_altitude: float = 0.0,
+                        transverse_velocity: bool = True) -> Trajectory:
     """Integrate a case from entry to impact and return the states on an altitude grid.
 
     Parameters
     ----------
     case : Case
-        The vehicle, entry and atmosphere.
+        The vehicle, entry and atmosphere (and its tables and wind).
     earth : Earth
         Earth model.
     settings : IntegratorSettings
         CVODES settings.
-    output_points : int
-        Number of altitudes, uniformly spaced from h_0 to the impact altitude.
+    output_points : int, optional
+        Number of altitudes, uniformly spaced from h_0 to the impact
+        altitude. By default (None) the history resolution: a point every
+        ~0.01 s and at most 100 m of altitude apart
+        (:func:`rvcomp.simulation.history.history_sigma_grid`).
     heading : float
         Entry heading χ [rad] to the right of the downrange axis.
     impact_altitude : float
         Altitude of the ground at impact [m], below the entry altitude.
+    transverse_velocity : bool
+        Also integrate the θ_0 = 0 trajectory on the same altitudes for the
+        transverse velocity V (twice the work; skipped when θ_0 = 0).
 
     Returns
     -------
@@ -329,31 +525,50 @@ def simulate_trajectory(case, earth: Earth = Earth(),
     SolverError
         If CVODES fails or the altitude stops decreasing somewhere on the grid.
     """
-    kind = parameters.atmosphere_kind(case.atmosphere)
-    model = trajectory_model(earth.model, kind)
-    integrator = trajectory_integrator(earth.model, kind, settings, output_points)
-    p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)
-    x0 = np.asarray(model.entry_state(p), dtype=float).ravel()
+    from .history import history_sigma_grid, trajectory_states
+
+    structure, p, earth = case_model(case, earth, settings, heading=heading,
+                                     impact_altitude=impact_altitude)
     what = f"simulate_trajectory({case.name})"
     started = time.perf_counter()
-    out = call_cvodes(integrator, {"x0": x0 / STATE_SCALE, "p": p}, what)
+    if output_points is None:
+        sigma = history_sigma_grid(structure, p, settings, what)
+    else:
+        sigma = np.linspace(0.0, 1.0, output_points)
+    X = trajectory_states(structure, p, settings, sigma, what)
     wall = time.perf_counter() - started
-    X = np.column_stack([x0, np.asarray(out["xf"], dtype=float) * STATE_SCALE[:, None]])
+    nominal = None
+    if transverse_velocity and case.entry.angle_of_attack != 0:
+        nominal = trajectory_states(structure, nominal_parameters(p), settings, sigma, what)
+    return _trajectory(case, earth, structure, p, sigma, X, nominal, wall)
+
+
+def _trajectory(case, earth, structure, p, sigma, X, nominal, wall) -> Trajectory:
+    from .history import air_data, transverse_velocity_of
+
+    ground, hdot, speed, air = air_data(structure, p, X, case, sigma)
+    what = f"simulate_trajectory({case.name})"
+    check_descent((ground[:, -1], X[0, -1], 0.0, hdot[-1], X[13, -1]), what)
     if not np.all(np.isfinite(X)):
         raise SolverError("cvodes", what, "non-finite state in the solution")
-    ground = np.asarray(model.ground_point(X, np.repeat(p[:, None], X.shape[1], axis=1)))
-    hdot = np.asarray(model.descent_rate(X, np.repeat(p[:, None], X.shape[1], axis=1))).ravel()
-    check_descent((ground[:, -1], X[0, -1], 0.0, hdot[-1], X[13, -1]), what)
-    velocity = X[4:7].T
-    speed = np.linalg.norm(velocity, axis=1)
-    axis = X[7:10].T
-    cos_theta = np.einsum("ij,ij->i", axis, velocity) / (np.linalg.norm(axis, axis=1) * speed)
-    sigma = np.linspace(0.0, 1.0, output_points)
-    altitude = case.entry.altitude - sigma * (case.entry.altitude - impact_altitude)
+    altitude = case.entry.altitude - sigma * (case.entry.altitude - p[parameter_index(
+        "impact_altitude")])
+    latitude = longitude = None
+    if structure.earth == "wgs84":
+        latitude, longitude, _ = geodetic_positions(ecef_positions(structure, X.T, p))
+    if nominal is not None:
+        velocity_v = transverse_velocity_of(structure, p, X, nominal)
+    elif case.entry.angle_of_attack == 0:
+        velocity_v = np.zeros(X.shape[1], dtype=complex)
+    else:
+        velocity_v = None
     return Trajectory(
         case=case, earth=earth, altitude=altitude, time=X[0], position=X[1:4].T,
-        velocity=velocity, axis=axis, axis_rate=X[10:13].T, downrange=ground[0],
+        velocity=X[4:7].T, axis=X[7:10].T, axis_rate=X[10:13].T, downrange=ground[0],
         crossrange=ground[1], speed=speed,
         flight_path_angle=np.arcsin(np.clip(-hdot / speed, -1.0, 1.0)),
-        angle_of_attack=np.arccos(np.clip(cos_theta, -1.0, 1.0)), descent_rate=hdot,
-        wall_time=wall)
+        angle_of_attack=air["angle_of_attack"], descent_rate=hdot, wall_time=wall,
+        structure=structure, parameters=p, air_velocity=air["air_velocity"],
+        misalignment_orientation=air["orientation"], mach=air["mach"],
+        dynamic_pressure=air["dynamic_pressure"], latitude=latitude, longitude=longitude,
+        transverse_velocity=velocity_v)

@@ -1,6 +1,11 @@
 """The deterministic compensation NLP: the smallest entry correction that hits the target.
 
-See :mod:`rvcomp.targeting` for the formulation.
+See :mod:`rvcomp.targeting` for the formulation. On the WGS-84 Earth the
+correction is of the entry flight-path angle and azimuth (the ``heading``
+parameter), the impacts are measured in the ground frame at the target
+(:func:`~rvcomp.simulation.trajectory.resolve_ground_frame`: east-north at the
+target, downrange along the nominal ground track at impact), and the result
+also gives the impacts' geodetic latitude and longitude.
 """
 
 from __future__ import annotations
@@ -20,23 +25,23 @@ from ..case.targeting import (
     case_targeting_settings,
 )
 from ..errors import CaseError, SolverError
-from ..models import parameters
 from ..models.integration import IntegratorSettings, call_cvodes
+from ..models.structure import model_structure
 from ..models.trajectory import (
-    TRAJECTORY_PARAMETERS,
     check_descent,
     impact_function,
     nominal_parameters,
     parameter_index,
+    trajectory_model,
     trajectory_parameters,
 )
-from ..simulation.trajectory import miss
+from ..simulation.trajectory import miss, resolve_ground_frame
 from ..theory.ground_miss import closed_form_miss
 
 __all__ = ["CORRECTION_UNIT", "SUCCESS_STATUSES", "compensation_solver", "correction_bounds",
            "corrected_parameters", "SolverReport", "CompensationResult", "compensate",
            "correction_matrix", "correction_weights", "ipopt_options", "run_ipopt",
-           "physical_correction", "vector_dict"]
+           "physical_correction", "vector_dict", "geodetic_dict"]
 
 #: One unit of a scaled correction variable: 1 mrad for the angles, 1e-3 u_0 for the speed.
 CORRECTION_UNIT = 1e-3
@@ -58,11 +63,11 @@ def correction_matrix(variables: tuple, p):
     Returns
     -------
     casadi.MX or casadi.DM
-        M, shape (len(TRAJECTORY_PARAMETERS), len(variables)) [rad or m/s per unit].
+        M, shape (len(p), len(variables)) [rad or m/s per unit].
     """
     columns = []
     for name in variables:
-        column = [0.0] * len(TRAJECTORY_PARAMETERS)
+        column = [0.0] * p.shape[0]
         column[parameter_index(name)] = 1.0
         unit = CORRECTION_UNIT * (p[parameter_index("speed")] if name == "speed" else 1.0)
         columns.append(ca.DM(column) * unit)
@@ -130,7 +135,7 @@ def ipopt_options(warm_start: bool, tol: float) -> dict:
 
 
 @built_once(maxsize=32)
-def compensation_solver(earth: str, atmosphere: str, settings: IntegratorSettings,
+def compensation_solver(earth, atmosphere: str | None, settings: IntegratorSettings,
                         variables: tuple, warm_start: bool = False) -> ca.Function:
     """The deterministic compensation NLP of a structure, built once and cached.
 
@@ -142,9 +147,10 @@ def compensation_solver(earth: str, atmosphere: str, settings: IntegratorSetting
 
     Parameters
     ----------
-    earth : {"flat", "spherical"}
-        Earth model.
-    atmosphere : {"us76", "exponential"}
+    earth : {"flat", "spherical"} or TrajectoryStructure
+        Earth model, or a whole model structure
+        (:func:`~rvcomp.models.structure.model_structure`).
+    atmosphere : {"us76", "exponential"} or None
         Atmosphere structure.
     settings : IntegratorSettings
         The integrator inside the NLP.
@@ -159,7 +165,7 @@ def compensation_solver(earth: str, atmosphere: str, settings: IntegratorSetting
         A ``casadi.nlpsol`` (IPOPT) solver.
     """
     impact = impact_function(earth, atmosphere, settings)
-    p = ca.MX.sym("p", len(TRAJECTORY_PARAMETERS))
+    p = ca.MX.sym("p", impact.size1_in(0))
     target = ca.MX.sym("target", 2)
     y = ca.MX.sym("y", len(variables))
     corrected = p + ca.mtimes(correction_matrix(variables, p), y)
@@ -248,7 +254,7 @@ def corrected_parameters(p: np.ndarray, correction: dict) -> np.ndarray:
     Parameters
     ----------
     p : ndarray
-        Trajectory parameters (:data:`rvcomp.models.trajectory.TRAJECTORY_PARAMETERS`), SI.
+        Trajectory parameters (:func:`rvcomp.models.structure.parameter_names`), SI.
     correction : dict
         Parameter name -> correction [rad or m/s].
 
@@ -326,6 +332,12 @@ def vector_dict(v) -> dict:
     return {"downrange": float(v[0]), "crossrange": float(v[1])}
 
 
+def geodetic_dict(point) -> dict:
+    """``{"latitude_deg": ..., "longitude_deg": ...}`` of (φ, λ) [rad], for JSON."""
+    return {"latitude_deg": math.degrees(float(point[0])),
+            "longitude_deg": math.degrees(float(point[1]))}
+
+
 @dataclass(frozen=True)
 class CompensationResult:
     """The compensation of one misaligned entry (SI).
@@ -335,12 +347,14 @@ class CompensationResult:
     case : Case
     settings : TargetingSettings
     target : ndarray
-        (downrange, crossrange) [m].
+        (downrange, crossrange) [m] (wgs84: in the ground frame at the
+        target, so (0, 0) for a geodetic target).
     miss : Miss
         The uncompensated miss: misaligned impact minus θ_0 = 0 impact of the
         uncorrected entry.
     closed_form : ClosedFormMiss or None
-        The paper's prediction (zero-coning entries only).
+        The paper's prediction (zero-coning entries only; with Mach tables,
+        the coefficients at the deflection altitude).
     correction : dict
         Entry correction per variable [rad, m/s].
     corrected_impact : ndarray
@@ -352,6 +366,19 @@ class CompensationResult:
     solver : SolverReport
     scaled_solution, multipliers : ndarray
         IPOPT's solution and constraint multipliers, for warm starts.
+    earth : Earth or None
+        wgs84: the Earth with the ground frame the impacts are measured in.
+    target_geodetic, corrected_impact_geodetic : ndarray or None
+        wgs84: (latitude, longitude) [rad] of the target and of the
+        corrected impact.
+    mach : dict or None
+        Mach numbers of the corrected misaligned trajectory, ``entry`` and
+        ``impact`` [-] (cases with Mach tables or on wgs84, when the
+        atmosphere has a temperature).
+    wind_shift : ndarray or None
+        The wind's shift of the nominal impact, (downrange, crossrange) [m]:
+        the θ_0 = 0 impact of the uncorrected entry minus the same without
+        wind (cases with a ``[wind]``).
     """
 
     case: object
@@ -366,13 +393,18 @@ class CompensationResult:
     solver: SolverReport
     scaled_solution: np.ndarray = field(repr=False, default=None)
     multipliers: np.ndarray = field(repr=False, default=None)
+    earth: object = None
+    target_geodetic: np.ndarray | None = None
+    corrected_impact_geodetic: np.ndarray | None = None
+    mach: dict | None = None
+    wind_shift: np.ndarray | None = None
 
     def to_dict(self) -> dict:
         """JSON-ready summary in SI (what ``rvcomp compensate --json`` prints)."""
         names = {"flight_path_angle": "flight_path_angle_rad", "heading": "heading_rad",
                  "speed": "speed_m_s"}
         cf = self.closed_form
-        return {
+        data = {
             "case": self.case.name,
             "earth": self.settings.earth.model,
             "target_m": vector_dict(self.target),
@@ -394,6 +426,56 @@ class CompensationResult:
                                     f" rtol {self.settings.reference_integrator.rtol:g})",
             "solver": self.solver.to_dict(),
         }
+        if self.earth is not None and self.earth.model == "wgs84":
+            frame = self.earth.frame
+            data.update({
+                "gravity": self.earth.gravity, "earth_rotation": self.earth.rotation,
+                "target": geodetic_dict(self.target_geodetic),
+                "nominal_impact": geodetic_dict(self.miss.nominal_impact_geodetic),
+                "impact": geodetic_dict(self.miss.impact_geodetic),
+                "corrected_impact": geodetic_dict(self.corrected_impact_geodetic),
+                "ground_frame": {**geodetic_dict((frame.latitude, frame.longitude)),
+                                 "downrange_azimuth_deg": math.degrees(frame.azimuth)},
+                "miss_frame": "east-north plane at the target, downrange along the nominal "
+                              "trajectory's Earth-relative ground track at impact, crossrange "
+                              "to its right",
+            })
+        if self.mach is not None:
+            data["mach"] = dict(self.mach)
+        if self.wind_shift is not None:
+            data["wind_shift_m"] = vector_dict(self.wind_shift)
+        return data
+
+
+def _air_mach(case, structure, p, state, altitude: float) -> float:
+    """The Mach number of a physical state at ``altitude`` [m] (NaN without a temperature)."""
+    if not case.atmosphere.has_temperature:
+        return math.nan
+    model = trajectory_model(structure)
+    airspeed = float(np.linalg.norm(np.asarray(model.air_velocity(state, p, altitude))))
+    return airspeed / float(case.atmosphere.speed_of_sound(altitude))
+
+
+def _mach_numbers(case, structure, p, final_state, impact_altitude) -> dict | None:
+    """Entry and impact Mach numbers of a trajectory, for cases where Mach matters."""
+    if (structure.tables is None and structure.earth != "wgs84") \
+            or not case.atmosphere.has_temperature:
+        return None
+    entry = np.asarray(trajectory_model(structure).entry_state(p), dtype=float).ravel()
+    return {"entry": _air_mach(case, structure, p, entry, case.entry.altitude),
+            "impact": _air_mach(case, structure, p, final_state, impact_altitude)}
+
+
+def _wind_shift(structure, p, nominal_impact, settings: TargetingSettings, what: str):
+    """The nominal impact with the case's wind minus that without it [m]."""
+    if structure.wind is None:
+        return None
+    calm = nominal_parameters(p)
+    calm[parameter_index("wind_scale", structure)] = 0.0
+    reference = impact_function(structure, settings=settings.reference_integrator)
+    out = call_cvodes(reference, (calm,), what)
+    check_descent(out, what)
+    return np.asarray(nominal_impact, dtype=float) - np.asarray(out[0], dtype=float).ravel()
 
 
 def compensate(case, settings: TargetingSettings | None = None, *,
@@ -403,7 +485,8 @@ def compensate(case, settings: TargetingSettings | None = None, *,
     Parameters
     ----------
     case : Case
-        Vehicle, entry (with θ_0 and its plane) and atmosphere.
+        Vehicle, entry (with θ_0 and its plane) and atmosphere (and the
+        case's Mach tables and wind).
     settings : TargetingSettings, optional
         Default: the case's ``[targeting]`` section, or :class:`TargetingSettings`.
     warm_start : CompensationResult, optional
@@ -424,19 +507,25 @@ def compensate(case, settings: TargetingSettings | None = None, *,
     """
     settings = settings or case_targeting_settings(case)
     settings.validate()
-    earth = settings.earth
-    kind = parameters.atmosphere_kind(case.atmosphere)
+    earth = resolve_ground_frame(case, settings.earth, settings.reference_integrator,
+                                 impact_altitude=settings.impact_altitude,
+                                 target=settings.target_geodetic)
+    structure = model_structure(case, earth)
     p = trajectory_parameters(case, earth, impact_altitude=settings.impact_altitude)
     uncompensated = miss(case, earth, settings.reference_integrator,
                          impact_altitude=settings.impact_altitude)
-    target = (np.array(settings.target, dtype=float) if settings.target is not None
-              else uncompensated.nominal_impact.copy())
+    if settings.target is not None:
+        target = np.array(settings.target, dtype=float)
+    elif settings.target_geodetic is not None:
+        target = np.zeros(2)  # the ground frame's origin
+    else:
+        target = uncompensated.nominal_impact.copy()
     lbx, ubx = correction_bounds(case, settings)
     use_warm = warm_start is not None
     if use_warm and tuple(warm_start.correction) != settings.variables:
         raise CaseError("warm_start", tuple(warm_start.correction),
                         f"must be a solution for the same variables {settings.variables}")
-    solver = compensation_solver(earth.model, kind, settings.integrator, settings.variables,
+    solver = compensation_solver(structure, None, settings.integrator, settings.variables,
                                  use_warm)
     args = {"x0": np.clip(warm_start.scaled_solution, lbx, ubx) if use_warm
             else np.zeros(len(settings.variables)),
@@ -447,7 +536,7 @@ def compensate(case, settings: TargetingSettings | None = None, *,
         f"{name} in [{lo * (case.entry.speed if name == 'speed' else 1) * CORRECTION_UNIT:.4g},"
         f" {hi * (case.entry.speed if name == 'speed' else 1) * CORRECTION_UNIT:.4g}] "
         f"{'m/s' if name == 'speed' else 'rad'}"
-        for name, lo, hi in zip(settings.variables, lbx, ubx))
+        for name, lo, hi in zip(settings.variables, lbx, ubx, strict=True))
     solution, report = run_ipopt(
         solver, args, f"compensate({case.name}) toward target ({target[0]:.6g}, "
                       f"{target[1]:.6g}) m",
@@ -456,10 +545,10 @@ def compensate(case, settings: TargetingSettings | None = None, *,
     y = np.asarray(solution["x"], dtype=float).ravel()
     correction = physical_correction(case, settings.variables, y)
     corrected = corrected_parameters(p, correction)
-    reference = impact_function(earth.model, kind, settings.reference_integrator)
+    reference = impact_function(structure, settings=settings.reference_integrator)
     what = f"compensate({case.name}): re-simulation of the corrected entry"
-    both = call_cvodes(reference.map(2), (np.column_stack([corrected, nominal_parameters(corrected)]),),
-                 what)
+    both = call_cvodes(reference.map(2),
+                       (np.column_stack([corrected, nominal_parameters(corrected)]),), what)
     check_descent(both, what)
     impacts = np.asarray(both[0], dtype=float)
     corrected_impact, corrected_nominal = impacts[:, 0], impacts[:, 1]
@@ -471,11 +560,20 @@ def compensate(case, settings: TargetingSettings | None = None, *,
                           f"{settings.residual_tolerance:g} m)",
                           "tighten the integrator tolerances (settings.integrator)")
     closed = closed_form_miss(case) if case.entry.motion == "zero-coning" else None
+    wgs84 = structure.earth == "wgs84"
+    final_state = np.asarray(both[5], dtype=float)[:, 0]
     return CompensationResult(
         case=case, settings=settings, target=target, miss=uncompensated, closed_form=closed,
         correction=correction, corrected_impact=corrected_impact,
         aim_offset=corrected_nominal - target, residual_miss=residual, solver=report,
-        scaled_solution=y, multipliers=np.asarray(solution["lam_g"], dtype=float).ravel())
+        scaled_solution=y, multipliers=np.asarray(solution["lam_g"], dtype=float).ravel(),
+        earth=earth if wgs84 else None,
+        target_geodetic=(np.array([earth.frame.latitude, earth.frame.longitude]) if wgs84
+                         else None),
+        corrected_impact_geodetic=np.asarray(both[6], dtype=float)[:, 0] if wgs84 else None,
+        mach=_mach_numbers(case, structure, corrected, final_state, settings.impact_altitude),
+        wind_shift=_wind_shift(structure, p, uncompensated.nominal_impact, settings,
+                               f"compensate({case.name}): the nominal impact without wind"))
 
 
 # --- robust compensation ---------------------------------------------------------------

@@ -5,19 +5,95 @@ a deflection in the vertical plane moves the impact downrange 1/sin γ times
 more (``docs/frames.md``). :func:`closed_form_miss` turns the paper's V̄ of
 Eq. 23 by the misalignment plane and maps it onto the ground in the frame of
 the 3-D trajectory, for comparison with its exact miss.
+
+The closed form knows constant coefficients only. For a case with Mach
+tables (``[aerodynamics]``) it is evaluated with the coefficients at the
+deflection altitude (:func:`idealised_case`), where the dispersion is made;
+the Earth's rotation, its oblateness and a wind are outside it, as they are
+outside the paper.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..errors import CaseError
 from . import case_deflection_altitude, case_dispersion_velocity_eq23, cross_range
 
-__all__ = ["ClosedFormMiss", "closed_form_miss"]
+__all__ = ["ClosedFormMiss", "closed_form_miss", "deflection_mach", "idealised_case"]
+
+#: The fixed-point iteration of :func:`idealised_case` stops when h_1 moves less than this [m].
+DEFLECTION_ALTITUDE_TOLERANCE = 1.0
+
+
+def deflection_mach(case, altitude: float) -> float:
+    """M_1 = u_0 / a(h_1): the entry speed over the speed of sound at ``altitude`` [-].
+
+    The closed form assumes a constant speed (the deceleration above the
+    deflection altitude is a few per cent), so the Mach number there is the
+    entry speed's.
+
+    Parameters
+    ----------
+    case : Case
+        The entry and the atmosphere (with a temperature).
+    altitude : float
+        h [m].
+
+    Returns
+    -------
+    float
+        M [-].
+    """
+    return float(case.entry.speed / case.atmosphere.speed_of_sound(altitude))
+
+
+def idealised_case(case, iterations: int = 12):
+    """The case with constant coefficients: its Mach tables at the deflection altitude.
+
+    h_1 (Eq. 30) depends on the coefficients and they on the Mach number at
+    h_1, so both are found by a fixed-point iteration from the coefficients
+    at the entry Mach number, until h_1 moves less than
+    :data:`DEFLECTION_ALTITUDE_TOLERANCE` (two or three steps: the tables
+    change slowly with Mach, and Mach slowly with altitude).
+
+    Parameters
+    ----------
+    case : Case
+        A case, with or without ``[aerodynamics]``.
+    iterations : int
+        At most this many steps.
+
+    Returns
+    -------
+    Case
+        The case itself without tables; otherwise a copy without the
+        ``[aerodynamics]`` section whose vehicle constants are the tabulated
+        coefficients at M_1 = u_0 / a(h_1).
+    """
+    tables = case.aerodynamics
+    if tables is None:
+        return case
+    plain = replace(case, sections={k: v for k, v in case.sections.items()
+                                    if k != "aerodynamics"})
+
+    def at(altitude):
+        values = tables.coefficients_at(deflection_mach(case, altitude))
+        return plain.with_vehicle(**{k: float(v) for k, v in values.items()})
+
+    current = at(case.entry.altitude)
+    previous = case.entry.altitude
+    for _ in range(iterations):
+        h1 = (case_deflection_altitude(current) if case.entry.roll_rate != 0
+              else case.entry.altitude)
+        current = at(h1)
+        if abs(h1 - previous) < DEFLECTION_ALTITUDE_TOLERANCE:
+            break
+        previous = h1
+    return current
 
 
 @dataclass(frozen=True)
@@ -69,7 +145,9 @@ def closed_form_miss(case, orientation: float | None = None) -> ClosedFormMiss:
     Parameters
     ----------
     case : Case
-        Entry motion ``"zero-coning"`` (the paper's negative precession).
+        Entry motion ``"zero-coning"`` (the paper's negative precession);
+        with Mach tables, the coefficients at the deflection altitude are used
+        (:func:`idealised_case`).
     orientation : float, optional
         ψ_0 [rad] instead of the case's misalignment orientation.
 
@@ -78,6 +156,7 @@ def closed_form_miss(case, orientation: float | None = None) -> ClosedFormMiss:
     CaseError
         For another entry motion, which the closed form does not cover.
     """
+    case = idealised_case(case)
     e = case.entry
     if e.motion != "zero-coning":
         raise CaseError("entry.motion", e.motion,
