@@ -6,7 +6,9 @@ import math
 
 from ..errors import CaseError
 from ..io import save_figure
-from ..simulation.trajectory import miss_sensitivities
+from ..models.structure import TrajectoryStructure, model_structure
+from ..simulation.history import check_history_path, write_history
+from ..simulation.trajectory import miss_sensitivities, simulate_trajectory
 from ..targeting import (
     case_targeting_settings,
     compensate,
@@ -23,14 +25,19 @@ examples:
   rvcomp compensate --robust 16            # also robust compensation over 16 scenarios
   rvcomp compensate --plot sweep.png       # the miss as the misalignment plane turns
   rvcomp compensate --sensitivities        # d(miss)/d(theta0, plane, p, x_st, u0, gamma)
+  rvcomp compensate geodetic.toml --history corrected.csv   # wgs84: the corrected path
 
 the case file's [targeting] section (every key optional; quantities with units):
   [targeting]
-  earth = "flat"                     # or "spherical"; both non-rotating
-  earth_radius = "6371.0088 km"
-  surface_gravity = "9.80665 m/s**2"
-  target_downrange = "150 km"        # both or neither; default: where the
-  target_crossrange = "0 km"         #   uncorrected entry lands with theta0 = 0
+  earth = "flat"                     # or "spherical" (both non-rotating), or "wgs84"
+  earth_radius = "6371.0088 km"      # flat and spherical only
+  surface_gravity = "9.80665 m/s**2" # flat and spherical only
+  target_downrange = "150 km"        # flat, spherical: both or neither; default: where
+  target_crossrange = "0 km"         #   the uncorrected entry lands with theta0 = 0
+  gravity = "j2"                     # wgs84 only: or "point"
+  earth_rotation = true              # wgs84 only: the Earth and its air rotate
+  target_latitude = "28.49 deg"      # wgs84 only: geodetic, both or neither;
+  target_longitude = "-79.0 deg"     #   default: the theta0 = 0 impact
   impact_altitude = "0 m"            # ground altitude at the target
   vary = ["flight_path_angle", "heading"]          # and/or "speed"
   flight_path_angle_bounds = ["-5 deg", "5 deg"]   # default +-5 deg
@@ -46,6 +53,10 @@ the case file's [targeting] section (every key optional; quantities with units):
   samples = 16                       # NLP scenarios (--robust N sets it)
   validation_samples = 64            # independent scenarios for the comparison
   seed = 1
+
+On wgs84 the entry also needs entry.latitude, entry.longitude and entry.azimuth;
+the miss is measured in the east-north plane at the target, downrange along the
+nominal ground track at impact, and the impacts are also given in degrees.
 
 Lengths in the summary are in the unit of the case file's entry altitude (ft or m);
 --json is always in SI.
@@ -92,7 +103,37 @@ def register(subparsers) -> None:
     parser.add_argument("--sweep-points", metavar="N", type=int, default=36,
                         help="misalignment planes in the --plot sweep")
     parser.add_argument("--out", metavar="FILE.json", help="write the JSON results to a file")
+    parser.add_argument("--history", metavar="FILE",
+                        help="write the time history of the corrected, misaligned trajectory "
+                             "(.csv or .parquet; SI, the unit in each column name; a row every "
+                             "~0.01 s and at most 100 m of altitude apart)")
     parser.set_defaults(func=run)
+
+
+def _earth_label(earth) -> str:
+    if earth.model != "wgs84":
+        return earth.model
+    rotation = "rotating" if earth.rotation else "not rotating"
+    return f"wgs84 ({'J2' if earth.gravity == 'j2' else 'point-mass'} gravity, {rotation})"
+
+
+def _plain(case, settings) -> bool:
+    """Whether the case has the model structure the robust NLP and the sweep are built for."""
+    structure = model_structure(case, settings.earth)
+    return structure == TrajectoryStructure(structure.earth, structure.atmosphere)
+
+
+def _write_history(case, result, path: str) -> None:
+    """The corrected, misaligned trajectory's time history."""
+    s = result.settings
+    correction = result.correction
+    entry = {"flight_path_angle": case.entry.flight_path_angle
+             + correction.get("flight_path_angle", 0.0),
+             "speed": case.entry.speed + correction.get("speed", 0.0)}
+    trajectory = simulate_trajectory(case.with_entry(**entry), result.earth or s.earth,
+                                     s.integrator, heading=correction.get("heading", 0.0),
+                                     impact_altitude=s.impact_altitude)
+    write_history(trajectory, path)
 
 
 def _length_unit(case) -> str:
@@ -144,6 +185,30 @@ def _sensitivity_unit(si_unit: str, length_unit: str) -> tuple[str, float]:
     return shown, value / _length_scale(length_unit)
 
 
+def _degrees(point) -> str:
+    return (f"latitude {math.degrees(float(point[0])):+.6f} deg, "
+            f"longitude {math.degrees(float(point[1])):+.6f} deg")
+
+
+def _geodetic_lines(result) -> list:
+    """The wgs84 impacts in degrees, the Mach numbers and the wind shift, where they apply."""
+    lines = []
+    if result.earth is not None:
+        frame = result.earth.frame
+        lines += [
+            f"  target                {_degrees(result.target_geodetic)}",
+            f"  nominal impact        {_degrees(result.miss.nominal_impact_geodetic)}",
+            f"  uncompensated impact  {_degrees(result.miss.impact_geodetic)}",
+            f"  corrected impact      {_degrees(result.corrected_impact_geodetic)}",
+            f"  miss frame            east-north at the target, downrange along the nominal "
+            f"ground track at impact (azimuth {math.degrees(frame.azimuth):.4f} deg)",
+        ]
+    if result.mach is not None:
+        lines.append(f"  Mach number           {result.mach['entry']:.3f} at entry, "
+                     f"{result.mach['impact']:.3f} at impact (corrected trajectory)")
+    return lines
+
+
 def summary_text(result, robust=None, plot: str | None = None, sensitivities=None) -> str:
     """The readable summary: lengths in the case's unit (ft or m), angles in µrad and deg.
 
@@ -170,12 +235,16 @@ def summary_text(result, robust=None, plot: str | None = None, sensitivities=Non
     altitude = (f"{cf.deflection_altitude / KILOFOOT:.4g} kft" if unit == "ft"
                 else f"{cf.deflection_altitude / 1e3:.4g} km") if cf is not None else ""
     lines = [
-        f"rvcomp compensate: {result.case.name} ({s.earth.model} Earth; may change "
+        f"rvcomp compensate: {result.case.name} ({_earth_label(s.earth)} Earth; may change "
         f"{', '.join(_LABELS[v] for v in s.variables)})",
+        *_geodetic_lines(result),
         f"  target                {_pair(result.target, unit)}",
         f"  uncompensated miss    {_pair(result.miss.vector, unit)}   (|miss| "
         f"{_m(result.miss.magnitude, unit).lstrip('+')})",
     ]
+    if result.wind_shift is not None:
+        lines.append(f"  wind shift            {_pair(result.wind_shift, unit)}   (of the "
+                     "nominal impact)")
     if cf is not None:
         lines.append(
             f"  closed form           {_pair(cf.vector, unit)}   (Eq. 27 with h1 = "
@@ -243,6 +312,13 @@ def run(args) -> int:
         raise CaseError("--sweep-points", args.sweep_points, "must be from 4 to 3600")
     case = case_from_args(args)
     settings = case_targeting_settings(case)
+    if args.history:
+        check_history_path(args.history)
+    for option, wanted in (("--robust", args.robust is not None), ("--plot", args.plot)):
+        if wanted and not _plain(case, settings):
+            raise CaseError(option, "wgs84, Mach tables or wind",
+                            "is available for flat and spherical Earths without [aerodynamics] "
+                            "or [wind] only, for now")
     result = compensate(case, settings)
     robust = None
     if args.robust is not None:
@@ -250,7 +326,8 @@ def run(args) -> int:
     data = result.to_dict()
     sensitivities = None
     if args.sensitivities:
-        sensitivities = miss_sensitivities(case, settings.earth, settings.integrator,
+        sensitivities = miss_sensitivities(case, result.earth or settings.earth,
+                                           settings.integrator,
                                            impact_altitude=settings.impact_altitude)
         data["miss_sensitivities"] = sensitivities.to_dict()
     if robust is not None:
@@ -266,6 +343,8 @@ def run(args) -> int:
             "deflection_lead_rad": sweep.deflection_lead(),
             "plane_independent_miss_m": sweep.plane_independent_part,
         }
+    if args.history:
+        _write_history(case, result, args.history)
     if args.out:
         emit_json(data, args.out)
     if args.json:
@@ -274,4 +353,6 @@ def run(args) -> int:
         print(summary_text(result, robust, args.plot, sensitivities))
         if args.out:
             print(f"  JSON written to {args.out}")
+        if args.history:
+            print(f"  time history written to {args.history}")
     return 0

@@ -4,8 +4,13 @@ from __future__ import annotations
 
 import math
 
+from ..case.targeting import case_targeting_settings
 from ..io import save_figure
+from ..models.structure import TrajectoryStructure, model_structure
 from ..simulation import simulate
+from ..simulation.history import check_history_path, write_history
+from ..simulation.trajectory import simulate_trajectory
+from ..theory.ground_miss import idealised_deflection
 from ..units import ureg
 from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json, report_written
 
@@ -14,6 +19,12 @@ examples:
   rvcomp simulate                       # the paper's case (Fig. 7)
   rvcomp simulate my_case.toml --json   # SI, unit-suffixed keys
   rvcomp simulate --plot fig7.png       # v and w against altitude (Figs. 7 and 8)
+  rvcomp simulate --history path.csv    # the 3-D trajectory's time history (or .parquet)
+
+A case with Mach tables ([aerodynamics]), a wind or the wgs84 Earth also flies the
+3-D trajectory to impact and reports where it lands and its Mach numbers; the
+straight-path model (Eqs. 1-5) keeps constant coefficients, those of the tables at
+the deflection altitude.
 """
 
 
@@ -35,6 +46,10 @@ def register(subparsers) -> None:
     parser.add_argument("--json", action="store_true", help="print the results as JSON (SI)")
     parser.add_argument("--plot", metavar="FILE.png", help="draw v and w against altitude")
     parser.add_argument("--out", metavar="FILE.json", help="write the JSON results to a file")
+    parser.add_argument("--history", metavar="FILE",
+                        help="write the time history of the 3-D trajectory to impact (.csv or "
+                             ".parquet; SI, the unit in each column name; a row every ~0.01 s "
+                             "and at most 100 m of altitude apart)")
     parser.set_defaults(func=run)
 
 
@@ -46,8 +61,70 @@ def _fmt(value_si: float, si_unit: str, unit: str, digits: int = 4) -> str:
     return f"{ureg.Quantity(value_si, si_unit).to(unit).magnitude:.{digits}g} {unit}"
 
 
-def summary_text(result) -> str:
-    """The readable summary, in the units of the case file."""
+def _has_new_features(case) -> bool:
+    """Whether the case's 3-D model has Mach tables, a wind or the wgs84 Earth."""
+    settings = case_targeting_settings(case)
+    structure = model_structure(case, settings.earth)
+    return structure != TrajectoryStructure(structure.earth, structure.atmosphere)
+
+
+def trajectory_summary(trajectory) -> dict:
+    """Where the 3-D trajectory lands and its Mach numbers, SI, for the JSON and the text.
+
+    Parameters
+    ----------
+    trajectory : Trajectory
+        From :func:`~rvcomp.simulation.trajectory.simulate_trajectory`.
+
+    Returns
+    -------
+    dict
+        ``earth``, ``time_of_flight_s``, ``impact_speed_m_s``, ``mach_entry`` and
+        ``mach_impact`` (None without a temperature), the impact as
+        ``impact`` {latitude_deg, longitude_deg} (wgs84) or ``impact_m``
+        {downrange, crossrange}.
+    """
+    t = trajectory
+    mach = [None if not math.isfinite(m) else float(m) for m in (t.mach[0], t.mach[-1])]
+    data = {"earth": t.earth.model, "time_of_flight_s": float(t.time[-1]),
+            "impact_speed_m_s": float(t.speed[-1]), "mach_entry": mach[0],
+            "mach_impact": mach[1]}
+    if t.latitude is not None:
+        data["impact"] = {"latitude_deg": math.degrees(t.latitude[-1]),
+                          "longitude_deg": math.degrees(t.longitude[-1])}
+    else:
+        data["impact_m"] = {"downrange": float(t.downrange[-1]),
+                            "crossrange": float(t.crossrange[-1])}
+    return data
+
+
+def _trajectory_lines(data: dict) -> list:
+    where = (f"latitude {data['impact']['latitude_deg']:+.6f} deg, longitude "
+             f"{data['impact']['longitude_deg']:+.6f} deg" if "impact" in data else
+             f"downrange {data['impact_m']['downrange']:.1f} m, crossrange "
+             f"{data['impact_m']['crossrange']:.1f} m")
+    mach = ("" if data["mach_entry"] is None else
+            f"; Mach {data['mach_entry']:.3f} at entry, {data['mach_impact']:.3f} at impact")
+    return ["", f"  3-D trajectory to impact ({data['earth']} Earth): {where}",
+            f"    time of flight {data['time_of_flight_s']:.3f} s, impact speed "
+            f"{data['impact_speed_m_s']:.1f} m/s{mach}"]
+
+
+def summary_text(result, trajectory: dict | None = None) -> str:
+    """The readable summary, in the units of the case file.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The straight-path simulation.
+    trajectory : dict, optional
+        :func:`trajectory_summary` of the 3-D trajectory, shown after it.
+
+    Returns
+    -------
+    str
+        The lines printed by ``rvcomp simulate``.
+    """
     case = result.case
     h_unit = _unit(case, "entry.altitude", "km")
     speed_unit = _unit(case, "entry.speed", "m/s")
@@ -89,6 +166,11 @@ def summary_text(result) -> str:
         f"Eq. 26: {_fmt(result.closed_form_velocity_eq26, 'm/s', v_unit)}",
         f"  Eq. 6 invariant drift: {abs(result.to_dict()['eq6_drift_rad_s']):.2e} rad/s",
     ]
+    if trajectory is not None:
+        if "coefficients_at_mach" in trajectory:
+            lines.append(f"  (straight path and closed form with the Mach tables at the "
+                         f"deflection altitude, Mach {trajectory['coefficients_at_mach']:.3f})")
+        lines += _trajectory_lines(trajectory)
     return "\n".join(lines)
 
 
@@ -107,15 +189,30 @@ def run(args) -> int:
         a failed integration :class:`~rvcomp.errors.SolverError`, exit 1).
     """
     case = case_from_args(args)
-    result = simulate(case)
+    if args.history:
+        check_history_path(args.history)
+    ideal, _, deflection_mach = idealised_deflection(case)
+    result = simulate(ideal)
+    data = result.to_dict()
+    trajectory = None
+    if args.history or _has_new_features(case):
+        settings = case_targeting_settings(case)
+        path = simulate_trajectory(case, settings.earth, settings.integrator,
+                                   impact_altitude=settings.impact_altitude)
+        trajectory = trajectory_summary(path)
+        if deflection_mach is not None:
+            trajectory["coefficients_at_mach"] = deflection_mach
+        data["trajectory"] = trajectory
+        if args.history:
+            write_history(path, args.history)
     if args.plot:
         from ..plotting import plot_transverse_velocity
         save_figure(plot_transverse_velocity(result), args.plot)
     if args.out:
-        emit_json(result.to_dict(), args.out)
+        emit_json(data, args.out)
     if args.json:
-        emit_json(result.to_dict())
+        emit_json(data)
     else:
-        print(summary_text(result))
-        report_written(("figure", args.plot), ("JSON", args.out))
+        print(summary_text(result, trajectory))
+        report_written(("figure", args.plot), ("JSON", args.out), ("time history", args.history))
     return 0

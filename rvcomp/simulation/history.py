@@ -61,7 +61,7 @@ from .geodetic import eci_to_ecef, ecef_positions, geodetic_positions
 
 __all__ = ["HISTORY_TIME_STEP", "HISTORY_ALTITUDE_STEP", "HISTORY_FORMATS",
            "history_sigma_grid", "trajectory_states", "air_data", "transverse_velocity_of",
-           "trajectory_dataframe", "write_history"]
+           "trajectory_dataframe", "check_history_path", "write_history"]
 
 #: The longest time between two history points [s].
 HISTORY_TIME_STEP = 0.01
@@ -300,6 +300,32 @@ def trajectory_dataframe(trajectory):
     return pd.DataFrame(columns)
 
 
+def check_history_path(path) -> pathlib.Path:
+    """Refuse a history file that :func:`write_history` could not write, before the work.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Must end in ``.csv`` or ``.parquet``, in a folder that exists.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    CaseError
+        Naming ``--history``, the path and what is allowed.
+    """
+    path = pathlib.Path(path)
+    if path.suffix.lower() not in HISTORY_FORMATS:
+        raise CaseError("--history", str(path),
+                        "must end in .csv or .parquet (the format is chosen by the suffix)")
+    if not path.parent.is_dir():
+        raise CaseError("--history", str(path), "its folder does not exist")
+    return path
+
+
 def write_history(table, path) -> pathlib.Path:
     """Write a history table (or a Trajectory's) as CSV or Parquet, by the file's suffix.
 
@@ -320,13 +346,8 @@ def write_history(table, path) -> pathlib.Path:
     CaseError
         For another suffix, or a folder that does not exist.
     """
-    path = pathlib.Path(path)
+    path = check_history_path(path)
     suffix = path.suffix.lower()
-    if suffix not in HISTORY_FORMATS:
-        raise CaseError("--history", str(path),
-                        "must end in .csv or .parquet (the format is chosen by the suffix)")
-    if not path.parent.exists():
-        raise CaseError("--history", str(path), "its folder does not exist")
     if hasattr(table, "to_dataframe"):
         table = table.to_dataframe()
     if suffix == ".csv":

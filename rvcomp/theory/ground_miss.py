@@ -23,7 +23,8 @@ import numpy as np
 from ..errors import CaseError
 from . import case_deflection_altitude, case_dispersion_velocity_eq23, cross_range
 
-__all__ = ["ClosedFormMiss", "closed_form_miss", "deflection_mach", "idealised_case"]
+__all__ = ["ClosedFormMiss", "closed_form_miss", "deflection_mach", "idealised_deflection",
+           "idealised_case"]
 
 #: The fixed-point iteration of :func:`idealised_case` stops when h_1 moves less than this [m].
 DEFLECTION_ALTITUDE_TOLERANCE = 1.0
@@ -51,8 +52,8 @@ def deflection_mach(case, altitude: float) -> float:
     return float(case.entry.speed / case.atmosphere.speed_of_sound(altitude))
 
 
-def idealised_case(case, iterations: int = 12):
-    """The case with constant coefficients: its Mach tables at the deflection altitude.
+def idealised_deflection(case, iterations: int = 12) -> tuple:
+    """The case with constant coefficients, its deflection altitude and the Mach number there.
 
     h_1 (Eq. 30) depends on the coefficients and they on the Mach number at
     h_1, so both are found by a fixed-point iteration from the coefficients
@@ -69,14 +70,18 @@ def idealised_case(case, iterations: int = 12):
 
     Returns
     -------
-    Case
+    case : Case
         The case itself without tables; otherwise a copy without the
         ``[aerodynamics]`` section whose vehicle constants are the tabulated
         coefficients at M_1 = u_0 / a(h_1).
+    deflection_altitude : float or None
+        h_1 [m] (None without tables).
+    mach : float or None
+        M_1 [-] (None without tables).
     """
     tables = case.aerodynamics
     if tables is None:
-        return case
+        return case, None, None
     plain = replace(case, sections={k: v for k, v in case.sections.items()
                                     if k != "aerodynamics"})
 
@@ -84,16 +89,33 @@ def idealised_case(case, iterations: int = 12):
         values = tables.coefficients_at(deflection_mach(case, altitude))
         return plain.with_vehicle(**{k: float(v) for k, v in values.items()})
 
-    current = at(case.entry.altitude)
-    previous = case.entry.altitude
+    current, h1 = at(case.entry.altitude), case.entry.altitude
     for _ in range(iterations):
+        previous = h1
         h1 = (case_deflection_altitude(current) if case.entry.roll_rate != 0
               else case.entry.altitude)
         current = at(h1)
         if abs(h1 - previous) < DEFLECTION_ALTITUDE_TOLERANCE:
             break
-        previous = h1
-    return current
+    return current, float(h1), deflection_mach(case, h1)
+
+
+def idealised_case(case, iterations: int = 12):
+    """The case with constant coefficients: its Mach tables at the deflection altitude.
+
+    Parameters
+    ----------
+    case : Case
+        A case, with or without ``[aerodynamics]``.
+    iterations : int
+        At most this many steps of :func:`idealised_deflection`.
+
+    Returns
+    -------
+    Case
+        See :func:`idealised_deflection`.
+    """
+    return idealised_deflection(case, iterations)[0]
 
 
 @dataclass(frozen=True)
