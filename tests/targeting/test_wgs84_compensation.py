@@ -30,7 +30,7 @@ def geodetic_case(latitude=28.5, azimuth=90.0, orientation=0.0, targeting=None, 
     return case_from_dict(data)
 
 
-#: A target 1.6 km from the nominal impact (28.48932 N, 79.00159 W): 1.1 km up-range of it
+#: A target 1.6 km from the nominal impact (28.48932 N, 79.00159 W): 1.1 km down-range of it
 #: and 1.2 km to its left.
 TARGET = {"target_latitude": "28.5 deg", "target_longitude": "-78.99 deg"}
 
