@@ -6,7 +6,7 @@ import math
 
 from ..errors import CaseError
 from ..io import save_figure
-from ..models.structure import TrajectoryStructure, model_structure
+from ..models.structure import model_structure
 from ..simulation.history import check_history_path, write_history
 from ..simulation.trajectory import miss_sensitivities, simulate_trajectory
 from ..targeting import (
@@ -119,8 +119,7 @@ def _earth_label(earth) -> str:
 
 def _plain(case, settings) -> bool:
     """Whether the case has the model structure the robust NLP and the sweep are built for."""
-    structure = model_structure(case, settings.earth)
-    return structure == TrajectoryStructure(structure.earth, structure.atmosphere)
+    return model_structure(case, settings.earth).is_plain
 
 
 def _write_history(case, result, path: str) -> None:

@@ -6,7 +6,7 @@ import math
 
 from ..case.targeting import case_targeting_settings
 from ..io import save_figure
-from ..models.structure import TrajectoryStructure, model_structure
+from ..models.structure import model_structure
 from ..simulation import simulate
 from ..simulation.history import check_history_path, write_history
 from ..simulation.trajectory import simulate_trajectory
@@ -63,9 +63,7 @@ def _fmt(value_si: float, si_unit: str, unit: str, digits: int = 4) -> str:
 
 def _has_new_features(case) -> bool:
     """Whether the case's 3-D model has Mach tables, a wind or the wgs84 Earth."""
-    settings = case_targeting_settings(case)
-    structure = model_structure(case, settings.earth)
-    return structure != TrajectoryStructure(structure.earth, structure.atmosphere)
+    return not model_structure(case, case_targeting_settings(case).earth).is_plain
 
 
 def trajectory_summary(trajectory) -> dict:

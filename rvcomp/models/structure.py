@@ -173,6 +173,11 @@ class TrajectoryStructure:
         return "_".join(parts)
 
     @property
+    def is_plain(self) -> bool:
+        """Whether it is a flat or spherical structure without tables or wind (the paper's)."""
+        return self.earth != "wgs84" and self.tables is None and self.wind is None
+
+    @property
     def parameter_names(self) -> tuple:
         """The names of the entries of this structure's parameter vector, in order."""
         return parameter_names(self)
