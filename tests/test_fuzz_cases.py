@@ -124,3 +124,104 @@ def test_cli_exits_cleanly_on_any_mutant(tmp_path_factory, field, value):
         assert err.startswith("rvcomp: error: ") and err.count("\n") == 1
     assert status in (0, 1, 2)
     assert "Traceback" not in err
+
+
+# --- the sections of real vehicles on the real Earth: wgs84, Mach tables, winds ---------------
+
+GEODETIC_TEXT = PAPER_TEXT.replace(
+    'misalignment_orientation = "0 deg"',
+    'misalignment_orientation = "0 deg"\nlatitude = "28.5 deg"\nlongitude = "-80.6 deg"\n'
+    'azimuth = "90 deg"') + """
+[targeting]
+earth = "wgs84"
+gravity = "j2"
+earth_rotation = true
+target_latitude = "28.5 deg"
+target_longitude = "-78.99 deg"
+
+[aerodynamics]
+mach = [2, 5, 12, 20, 30]
+axial_force_coefficient = [0.16, 0.13, 0.11, 0.102, 0.1]
+normal_force_slope = [1.62, 1.75, 1.86, 1.9, 1.9]
+static_margin = ["0.14 ft", "0.165 ft", "0.19 ft", "0.2 ft", "0.2 ft"]
+
+[wind]
+altitude = ["0 km", "10 km", "20 km"]
+east = ["5 m/s", "30 m/s", "0 m/s"]
+north = ["0 m/s", "-5 m/s", "0 m/s"]
+"""
+GEODETIC = tomllib.loads(GEODETIC_TEXT)
+GEODETIC_FIELDS = [(section, key) for section, table in GEODETIC.items() for key in table]
+TABLE_ENTRIES = [(section, key, i) for section in ("aerodynamics", "wind")
+                 for key, values in GEODETIC[section].items() for i in range(len(values))]
+#: Fields a bad value elsewhere can make the culprit: the cross-section checks.
+CROSS_SECTION = ("entry.latitude", "entry.longitude", "entry.azimuth", "wind.east",
+                 "atmosphere.temperature", "entry.altitude", "simulation.stop_altitude")
+
+
+def _geodetic_data():
+    return {s: dict(t) for s, t in GEODETIC.items()}
+
+
+def test_the_geodetic_base_case_is_valid():
+    case = case_from_dict(_geodetic_data())
+    assert case.earth_model == "wgs84" and case.aerodynamics and case.wind
+
+
+@FUZZ
+@given(st.sampled_from(GEODETIC_FIELDS), junk_values)
+def test_replaced_geodetic_value_is_rejected_naming_the_field(field, value):
+    section, key = field
+    data = _geodetic_data()
+    data[section][key] = value
+    exc = _check_rejection(lambda: case_from_dict(data, source="fuzz.toml"))
+    if exc is not None:
+        assert exc.field.startswith(f"{section}.") or exc.field in (section, *CROSS_SECTION)
+
+
+@FUZZ
+@given(st.sampled_from(TABLE_ENTRIES), junk_values)
+def test_replaced_table_entry_is_rejected_naming_the_field_and_row(entry, value):
+    section, key, row = entry
+    data = _geodetic_data()
+    data[section][key] = list(data[section][key])
+    data[section][key][row] = value
+    exc = _check_rejection(lambda: case_from_dict(data, source="fuzz.toml"))
+    if exc is not None:
+        # The entry itself, or (when it breaks the order) the row after or before it.
+        named = {f"{section}.{key}[{r}]" for r in (row - 1, row, row + 1)}
+        assert exc.field in named | {f"{section}.{key}"}, exc
+
+
+@FUZZ
+@given(st.sampled_from(GEODETIC_FIELDS))
+def test_missing_geodetic_key_is_named(field):
+    section, key = field
+    data = _geodetic_data()
+    del data[section][key]
+    exc = _check_rejection(lambda: case_from_dict(data))
+    if exc is not None:
+        # The key itself, or another key of its section that the default makes wrong
+        # (targeting.gravity once earth falls back to "flat"), or a cross-section check.
+        assert (key in exc.field or exc.field.startswith(f"{section}.")
+                or exc.field in (section, *CROSS_SECTION)), exc
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.sampled_from(GEODETIC_FIELDS), junk_values)
+def test_cli_exits_cleanly_on_any_geodetic_mutant(tmp_path_factory, field, value):
+    section, key = field
+    data = _geodetic_data()
+    data[section][key] = value
+    try:
+        text = tomli_w.dumps(data)
+    except (TypeError, ValueError):
+        return
+    path = tmp_path_factory.mktemp("fuzz") / "case.toml"
+    path.write_text(text)
+    status, err = _cli_status(path)
+    if status == 2:
+        record_bad_input(err.startswith("rvcomp: error: ") and err.count("\n") == 1)
+        assert err.startswith("rvcomp: error: ") and err.count("\n") == 1
+    assert status in (0, 1, 2)
+    assert "Traceback" not in err
