@@ -11,9 +11,9 @@ through the CLI and must end with status 0, 1 (a solver error) or 2.
 
 import contextlib
 import io
-import tomllib
 
 import tomli_w
+import tomllib
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 

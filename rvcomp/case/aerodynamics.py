@@ -108,7 +108,7 @@ class MachTables:
         if len(set(self.columns)) != len(self.columns) or len(self.values) != len(self.columns):
             raise CaseError(prefix, list(self.columns), "names each column once, with its values",
                             source)
-        for name, row in zip(self.columns, self.values):
+        for name, row in zip(self.columns, self.values, strict=True):
             if name not in TABLE_COLUMNS:
                 raise CaseError(f"{prefix}.{name}", list(row),
                                 f"unknown column; allowed: mach, {', '.join(TABLE_COLUMNS)}",
@@ -116,7 +116,7 @@ class MachTables:
             _check_column(name, row, row, self.mach, prefix, source)
         if len(self.scales) != len(self.columns):
             raise CaseError(f"{prefix}.scales", list(self.scales), "one scale per column", source)
-        for name, scale in zip(self.columns, self.scales):
+        for name, scale in zip(self.columns, self.scales, strict=True):
             if not (math.isfinite(scale) and scale > 0):
                 raise CaseError(f"{prefix}.{name}_scale", scale, "must be a positive factor",
                                 source)
@@ -168,7 +168,8 @@ class MachTables:
             Column -> value(s) in SI.
         """
         values = evaluate_tables(mach, self.mach, self.values, self.slopes)
-        return {name: scale * v for name, scale, v in zip(self.columns, self.scales, values)}
+        return {name: scale * v
+                for name, scale, v in zip(self.columns, self.scales, values, strict=True)}
 
     def _index(self, column: str) -> int:
         try:
@@ -201,7 +202,7 @@ def _check_column(name, written, values, mach, prefix, source) -> None:
         raise CaseError(f"{prefix}.{name}", list(written),
                         f"has {len(values)} entries; every column must have one per Mach number "
                         f"({len(mach)})", source)
-    for i, (given, value) in enumerate(zip(written, values)):
+    for i, (given, value) in enumerate(zip(written, values, strict=True)):
         ok = math.isfinite(value) and {"positive": value > 0, "non-negative": value >= 0,
                                        "finite": True}[rule]
         if not ok:

@@ -95,7 +95,7 @@ class WindProfile:
             raise CaseError(f"{prefix}.frame", self.frame,
                             f"must be one of {', '.join(WIND_FRAMES)}", source)
         _check_altitudes(self.altitude, self.altitude, prefix, source)
-        for name, values in zip(self.components, (self.first, self.second)):
+        for name, values in zip(self.components, (self.first, self.second), strict=True):
             _check_speeds(name, values, values, self.altitude, prefix, source)
         if not (math.isfinite(self.scale) and self.scale >= 0):
             raise CaseError(f"{prefix}.scale", self.scale, "must be a finite factor >= 0", source)

@@ -282,7 +282,7 @@ def summary_text(result, robust=None, plot: str | None = None, sensitivities=Non
         lines += ["", "  sensitivities of the miss (forward sensitivities through CVODES):",
                   f"    {'parameter':<26}{'downrange':>12}{'crossrange':>12}  unit"]
         for j, (name, si_unit) in enumerate(zip(sensitivities.parameters,
-                                                 sensitivities.units)):
+                                                 sensitivities.units, strict=True)):
             shown, factor = _sensitivity_unit(si_unit, unit)
             d, c = sensitivities.jacobian[:, j] * factor
             lines.append(f"    {name:<26}{d:>12.4g}{c:>12.4g}  {shown}")

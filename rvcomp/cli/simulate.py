@@ -132,7 +132,8 @@ def summary_text(result, trajectory: dict | None = None) -> str:
     e = case.entry
     lines = [
         f"rvcomp simulate: {case.name}",
-        f"  entry      h0 = {_fmt(e.altitude, 'm', h_unit)}, u0 = {_fmt(e.speed, 'm/s', speed_unit)}, "
+        f"  entry      h0 = {_fmt(e.altitude, 'm', h_unit)}, "
+        f"u0 = {_fmt(e.speed, 'm/s', speed_unit)}, "
         f"gamma = {math.degrees(e.flight_path_angle):.4g} deg, "
         f"theta0 = {math.degrees(e.angle_of_attack):.4g} deg, "
         f"p = {_fmt(e.roll_rate, 'rad/s', 'rev/s')}, motion = {e.motion}",

@@ -107,7 +107,8 @@ def evaluate_tables(mach, knots, table_values, table_slopes) -> np.ndarray:
     interval = np.clip(np.searchsorted(x, m, side="right") - 1, 0, x.size - 2)
     t = m - x[interval]
     out = []
-    for values, slopes in zip(np.atleast_2d(table_values), np.atleast_2d(table_slopes)):
+    for values, slopes in zip(np.atleast_2d(table_values), np.atleast_2d(table_slopes),
+                              strict=True):
         c = hermite_power_coefficients(x, values, slopes)[interval]
         out.append(c[..., 0] + t * (c[..., 1] + t * (c[..., 2] + t * c[..., 3])))
     return np.array(out)
@@ -138,14 +139,14 @@ def casadi_tables(mach, knots, table_values, table_slopes) -> list:
 
     def select(per_interval):
         expression = per_interval[0]
-        for step, jump in zip(steps, np.diff(per_interval)):
+        for step, jump in zip(steps, np.diff(per_interval), strict=True):
             if jump != 0.0:
                 expression = expression + step * jump
         return expression
 
     t = clamped - select(x[:-1])
     columns = []
-    for values, slopes in zip(table_values, table_slopes):
+    for values, slopes in zip(table_values, table_slopes, strict=True):
         c = hermite_power_coefficients(x, values, slopes)
         c0, c1, c2, c3 = (select(c[:, k]) for k in range(4))
         columns.append(c0 + t * (c1 + t * (c2 + t * c3)))

@@ -34,6 +34,8 @@ __all__ = ["TRAJECTORY_PARAMETERS", "WGS84_PARAMETERS", "PARAMETER_UNITS", "Tabl
            "WindStructure", "TrajectoryStructure", "as_structure", "model_structure",
            "parameter_names", "parameter_index", "trajectory_parameters"]
 
+_FLAT = Earth()
+
 #: Names of the first entries of every trajectory parameter vector, in order (SI).
 TRAJECTORY_PARAMETERS = (
     "mass", "roll_inertia", "transverse_inertia", "static_margin", "reference_area",
@@ -233,7 +235,7 @@ def as_structure(earth, atmosphere=None) -> TrajectoryStructure:
     return TrajectoryStructure(earth, "us76" if atmosphere is None else atmosphere)
 
 
-def model_structure(case, earth: Earth = Earth()) -> TrajectoryStructure:
+def model_structure(case, earth: Earth = _FLAT) -> TrajectoryStructure:
     """The structure of a case's 3-D model on ``earth``.
 
     Parameters
@@ -276,7 +278,7 @@ def parameter_index(name: str, structure: TrajectoryStructure | None = None) -> 
                          f"{', '.join(names)}") from None
 
 
-def trajectory_parameters(case, earth: Earth = Earth(), *, heading: float = 0.0,
+def trajectory_parameters(case, earth: Earth = _FLAT, *, heading: float = 0.0,
                           impact_altitude: float = 0.0) -> np.ndarray:
     """The trajectory parameter vector of a case (:func:`parameter_names`), SI.
 

@@ -597,7 +597,9 @@ def check_descent(out, what: str) -> None:
         If a state is not finite, or the ascent measure is not zero (the
         descent rate fell below :data:`MINIMUM_DESCENT_RATE` somewhere).
     """
-    values = {name: np.asarray(v, dtype=float) for name, v in zip(IMPACT_OUTPUTS, out)}
+    # A wgs84 impact Function has one output more (impact_geodetic), not checked here.
+    values = {name: np.asarray(v, dtype=float)
+              for name, v in zip(IMPACT_OUTPUTS, out, strict=False)}
     if not all(np.all(np.isfinite(v)) for v in values.values()):
         raise SolverError("cvodes", what, "non-finite state at impact")
     refuse_ascent(values["ascent"], what)

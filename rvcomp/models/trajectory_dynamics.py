@@ -36,7 +36,7 @@ from .mach_table import casadi_tables
 from .structure import TrajectoryStructure, parameter_names
 
 __all__ = ["STATES", "STATE_SCALE", "state_slice", "named_parameters", "rotation_rate",
-           "entry_state", "air_velocity", "time_derivatives"]
+           "entry_state", "wind_components", "air_velocity", "time_derivatives"]
 
 #: States (physical = scale × scaled): time, displacement from the entry point in G (wgs84:
 #: in ECI), inertial velocity, unit axis n and its rate ṅ (inertial), and the ascent
@@ -85,7 +85,7 @@ def named_parameters(structure: TrajectoryStructure, p) -> dict:
     dict
         Name -> CasADi expression.
     """
-    return dict(zip(parameter_names(structure), ca.vertsplit(p)))
+    return dict(zip(parameter_names(structure), ca.vertsplit(p), strict=True))
 
 
 def rotation_rate(structure: TrajectoryStructure) -> float:
@@ -140,8 +140,22 @@ def entry_state(structure: TrajectoryStructure, p):
     return ca.vertcat(0, 0, 0, 0, velocity, axis, axis_rate, 0)
 
 
-def _wind_profile(wind, altitude):
-    """The two wind components at ``altitude``: linear between the rows, held beyond them."""
+def wind_components(wind, altitude):
+    """The two wind components at ``altitude``: linear between the rows, held beyond them.
+
+    Parameters
+    ----------
+    wind : WindStructure
+        The profile (constants of the graph).
+    altitude : casadi.SX or casadi.MX
+        h [m].
+
+    Returns
+    -------
+    list of casadi expressions
+        The first and second components [m/s] (east and north, or downrange and
+        crossrange), unscaled.
+    """
     h = np.asarray(wind.altitude, dtype=float)
     components = []
     for values in (wind.first, wind.second):
@@ -186,7 +200,7 @@ def air_velocity(structure: TrajectoryStructure, position, velocity, up, altitud
         velocity = velocity - _transport_velocity(structure, position)
     if structure.wind is not None:
         first_axis, second_axis = horizontal_axes(structure.earth, position, up)
-        first, second = _wind_profile(structure.wind, altitude)
+        first, second = wind_components(structure.wind, altitude)
         velocity = velocity - P["wind_scale"] * (first * first_axis + second * second_axis)
     return velocity
 
@@ -204,7 +218,7 @@ def _coefficients(structure: TrajectoryStructure, P, altitude, speed):
     mach = speed / speed_of_sound(temperature)
     tables = structure.tables
     for name, value in zip(tables.columns, casadi_tables(mach, tables.mach, tables.values,
-                                                         tables.slopes)):
+                                                         tables.slopes), strict=True):
         coefficients[name] = P[f"{name}_scale"] * value
     return coefficients, rho
 

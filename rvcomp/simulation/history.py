@@ -57,7 +57,7 @@ from ..models.trajectory import (
     trajectory_integrator,
     trajectory_model,
 )
-from .geodetic import eci_to_ecef, ecef_positions, geodetic_positions
+from .geodetic import ecef_positions, eci_to_ecef, geodetic_positions
 
 __all__ = ["HISTORY_TIME_STEP", "HISTORY_ALTITUDE_STEP", "HISTORY_FORMATS",
            "history_sigma_grid", "trajectory_states", "air_data", "transverse_velocity_of",

@@ -245,7 +245,7 @@ def physical_correction(case, variables, y) -> dict:
         Variable -> correction [rad or m/s].
     """
     return {name: float(value) * CORRECTION_UNIT * (case.entry.speed if name == "speed" else 1.0)
-            for name, value in zip(variables, np.ravel(y))}
+            for name, value in zip(variables, np.ravel(y), strict=True)}
 
 
 def corrected_parameters(p: np.ndarray, correction: dict) -> np.ndarray:

@@ -1,10 +1,10 @@
 """The [aerodynamics] section: Mach tables read in SI, every bad entry refused with its row."""
 
 import math
-import tomllib
 
 import numpy as np
 import pytest
+import tomllib
 
 from rvcomp.case import case_from_dict, paper_case_path
 from rvcomp.case.aerodynamics import MachTables

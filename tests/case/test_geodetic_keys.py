@@ -1,9 +1,9 @@
 """Geodetic entry and target keys, and the wgs84 [targeting] keys: parsed, and refused clearly."""
 
 import math
-import tomllib
 
 import pytest
+import tomllib
 
 from rvcomp.case import case_from_dict, paper_case_path
 from rvcomp.errors import CaseError

@@ -1,8 +1,7 @@
 """The [wind] section: its components must suit the Earth model; every bad entry is named."""
 
-import tomllib
-
 import pytest
+import tomllib
 
 from rvcomp.case import case_from_dict, paper_case_path
 from rvcomp.case.fields import apply_values, nominal_value

@@ -37,7 +37,7 @@ def test_casadi_and_numpy_evaluate_one_interpolant_equal_to_scipy_inside():
     # Between the second and the last-but-one knot scipy's PCHIP is the same Hermite cubic
     # (the end slopes differ by design): 3e-16 measured.
     inside = (mach >= MACH[1]) & (mach <= MACH[-2])
-    for row, values in zip(numeric, (AXIAL, SLOPE)):
+    for row, values in zip(numeric, (AXIAL, SLOPE), strict=True):
         np.testing.assert_allclose(row[inside], PchipInterpolator(MACH, values)(mach[inside]),
                                    rtol=0, atol=1e-14)
 
@@ -101,6 +101,7 @@ def mach_case():
     return table_case()
 
 
+@pytest.mark.slow
 def test_mach_table_trajectory_agrees_with_a_numpy_model(mach_case):
     reference = FlatReference(mach_case)
     nominal, _ = reference.impact(reference.entry_state(0.0, angle_of_attack=0.0))
@@ -131,8 +132,8 @@ def test_constant_tables_equal_to_the_vehicle_reproduce_it(paper_case):
                            "axial_force_coefficient": [v.axial_force_coefficient] * 2,
                            "normal_force_slope": [v.normal_force_slope] * 2,
                            "static_margin": [f"{v.static_margin} m"] * 2})
-    for settings in (None, TIGHT):
-        kwargs = {} if settings is None else {"settings": settings}
+    for integrator in (None, TIGHT):
+        kwargs = {} if integrator is None else {"settings": integrator}
         plain, tabulated = miss(paper_case, **kwargs), miss(constant, **kwargs)
         # The constant cubic is the constant exactly and the same steps follow: 0 measured.
         np.testing.assert_allclose(tabulated.vector, plain.vector, rtol=1e-9, atol=0)

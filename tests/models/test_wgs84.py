@@ -2,11 +2,11 @@
 
 import dataclasses
 import math
-import tomllib
 
 import numpy as np
 import pymap3d
 import pytest
+import tomllib
 
 from rvcomp.case import case_from_dict, paper_case_path
 from rvcomp.models.earth import Earth, GroundFrame
@@ -54,6 +54,7 @@ def rvcomp_misses(case):
                    for psi in PLANES]
 
 
+@pytest.mark.slow
 def test_nominal_impact_agrees_with_the_reference(reference, rvcomp_misses):
     earth, _ = rvcomp_misses
     origin = pymap3d.geodetic2ecef(earth.frame.latitude, earth.frame.longitude, 0.0, deg=False)
@@ -65,9 +66,10 @@ def test_nominal_impact_agrees_with_the_reference(reference, rvcomp_misses):
     assert earth.frame.azimuth == pytest.approx(reference["azimuth"], abs=1e-10)
 
 
+@pytest.mark.slow
 def test_misses_of_the_four_planes_agree_with_the_reference(reference, rvcomp_misses):
     _, misses = rvcomp_misses
-    for psi, exact, ours in zip(PLANES, reference["misses"], misses):
+    for psi, exact, ours in zip(PLANES, reference["misses"], misses, strict=True):
         gap = np.hypot(*(ours.vector - exact))
         # The issue asks 1 % or 0.05 m; at most 9.8e-7 m measured over the planes (misses
         # of 18 to 42 m). 1e-4 m keeps a margin of ~100.

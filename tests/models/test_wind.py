@@ -2,17 +2,17 @@
 
 import dataclasses
 import math
-import tomllib
 
 import casadi as ca
 import numpy as np
 import pytest
+import tomllib
 
 from rvcomp.case import case_from_dict, paper_case_path
 from rvcomp.case.wind import WindProfile
 from rvcomp.models.integration import IntegratorSettings
 from rvcomp.models.structure import WindStructure
-from rvcomp.models.trajectory_dynamics import _wind_profile
+from rvcomp.models.trajectory_dynamics import wind_components
 from rvcomp.simulation.trajectory import impact_point, miss
 from tests.reference.mach_reference import FlatReference
 
@@ -33,7 +33,7 @@ def test_profile_is_linear_between_rows_and_held_beyond_them():
     profile = WindProfile((0.0, 1e4, 2e4, 4e4), "downrange-crossrange", (5, 30, 15, 0),
                           (0, -5, 3, 0))
     h = ca.SX.sym("h")
-    f = ca.Function("w", [h], _wind_profile(WindStructure.of(profile), h))
+    f = ca.Function("w", [h], wind_components(WindStructure.of(profile), h))
     altitude = np.linspace(-5e3, 6e4, 1301)
     values = np.array([np.asarray(v).ravel() for v in f(altitude.reshape(1, -1))])
     # np.interp holds the end values too: the same function to rounding (1e-14 measured).
@@ -57,6 +57,7 @@ def test_zero_wind_changes_nothing(paper_case):
     np.testing.assert_allclose(miss(scaled).vector, plain.vector, rtol=1e-12)
 
 
+@pytest.mark.slow
 def test_wind_trajectory_agrees_with_a_numpy_model():
     case = wind_case()
     reference = FlatReference(case)

@@ -53,7 +53,8 @@ class FlatReference:
         tables = case.sections.get("aerodynamics")
         self.tables = {}
         if tables is not None:
-            for name, values, scale in zip(tables.columns, tables.values, tables.scales):
+            for name, values, scale in zip(tables.columns, tables.values, tables.scales,
+                                             strict=True):
                 self.tables[name] = (table_spline(np.array(tables.mach), np.array(values)),
                                      scale, tables.mach[0], tables.mach[-1])
         self.wind = case.sections.get("wind")

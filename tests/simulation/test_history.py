@@ -1,12 +1,12 @@
 """Time histories: the default resolution, the columns against independent computations, files."""
 
 import math
-import tomllib
 
 import numpy as np
 import pandas as pd
 import pymap3d
 import pytest
+import tomllib
 import ussa1976
 
 from rvcomp import simulation

@@ -4,10 +4,10 @@ independent model; the JSON; Mach tables and a wind; the rotation's effect on th
 import dataclasses
 import json
 import math
-import tomllib
 
 import numpy as np
 import pytest
+import tomllib
 
 from rvcomp.case import case_from_dict, paper_case_path
 from rvcomp.simulation.trajectory import impact_point, miss, resolve_ground_frame
@@ -49,6 +49,7 @@ def test_a_geodetic_target_is_hit_within_a_centimetre(result):
     assert np.degrees(result.target_geodetic) == pytest.approx([28.5, -78.99], abs=1e-12)
 
 
+@pytest.mark.slow
 def test_the_corrected_entry_hits_the_target_in_the_independent_model(result):
     # The corrected entry (γ + Δγ, azimuth + Δχ) flown by the numpy/pymap3d reference.
     case = result.case
@@ -114,5 +115,5 @@ def test_the_rotation_effect_is_the_documented_one(key):
         case = geodetic_case(latitude, azimuth, plane, {"earth_rotation": rotation})
         misses.append(miss(case, resolve_ground_frame(case, case.sections["targeting"].earth))
                       .vector)
-    for ours, documented in zip(misses, DOCUMENTED[key]):
+    for ours, documented in zip(misses, DOCUMENTED[key], strict=True):
         np.testing.assert_allclose(ours, documented, atol=2e-3)  # printed to 1 mm
