@@ -16,7 +16,13 @@ is measured along that normal (see ``docs/frames.md``).
 The inverse conversion, ECEF to geodetic, is Heikkinen's closed form
 (M. Heikkinen, "Geschlossene Formeln zur Berechnung räumlicher geodätischer
 Koordinaten aus rechtwinkligen Koordinaten", Z. Vermessungswesen 107, 1982),
-exact up to rounding: no iteration, so its derivatives are exact too.
+exact up to rounding: no iteration, so its derivatives are exact too. The
+ellipsoid's normal, which the equations of motion need at every evaluation,
+is computed more cheaply by two steps of Bowring's iteration (B. R. Bowring,
+"Transformation from spatial to geographical coordinates", Survey Review 23,
+1976) in its trigonometry-free form: from 0 to 1000 km the second step is
+already at rounding (3e-16, against 4e-11 after one), so it is exact to the
+last bit as well (``tests/models/test_geodesy.py``).
 """
 
 from __future__ import annotations
@@ -43,6 +49,7 @@ WGS84_J2 = 1.08262668e-3
 #: ω_E [rad/s], the Earth's rotation rate.
 WGS84_ROTATION_RATE = 7.292115e-5
 
+BOWRING_STEPS = 2
 _A, _B, _E2 = WGS84_SEMI_MAJOR_AXIS, WGS84_SEMI_MINOR_AXIS, WGS84_ECCENTRICITY_SQUARED
 _EP2 = (_A**2 - _B**2) / _B**2  # e'², the second eccentricity squared
 
@@ -120,7 +127,10 @@ def geodetic_normal(position):
     The geodetic height h(r) is the distance from r to the ellipsoid along
     that normal, so ∇h is exactly this unit vector and ḣ = n̂ · ṙ. It is
     invariant under rotation about the polar axis, so the same expression
-    serves ECEF and an Earth-centred inertial frame with the same z.
+    serves ECEF and an Earth-centred inertial frame with the same z. Two
+    steps of Bowring's iteration from his starting point tan β = a z / (b p):
+    tan φ = (z + e'² b sin³β) / (p − e² a cos³β), then tan β = (b/a) tan φ
+    (exact to rounding over the re-entry envelope, see the module).
 
     Parameters
     ----------
@@ -132,9 +142,18 @@ def geodetic_normal(position):
     casadi 3-vector
         (cos φ cos λ, cos φ sin λ, sin φ) in the frame of ``position`` [-].
     """
-    p, normal_z, _, _ = _heikkinen(position)
-    # tan φ = (Z + e'² z_0) / p, so the normal is (x, y, Z + e'² z_0) normalised.
-    return ca.vertcat(position[0], position[1], normal_z) / ca.sqrt(p**2 + normal_z**2)
+    x, y, z = position[0], position[1], position[2]
+    p = ca.sqrt(x**2 + y**2)
+    sine, cosine = _A * z, _B * p  # of the parametric latitude β, unnormalised
+    for _ in range(BOWRING_STEPS):
+        length = ca.sqrt(sine**2 + cosine**2)
+        s, c = sine / length, cosine / length
+        normal_z = z + _EP2 * _B * s**3  # tan φ = normal_z / normal_p
+        normal_p = p - _E2 * _A * c**3
+        sine, cosine = _B * normal_z, _A * normal_p
+    horizontal = normal_p / p
+    return ca.vertcat(x * horizontal, y * horizontal, normal_z) / ca.sqrt(normal_p**2
+                                                                           + normal_z**2)
 
 
 def enu_basis(latitude, longitude):
@@ -217,10 +236,11 @@ def j2_gravity(position, gm: float = WGS84_GM, j2: float = WGS84_J2,
         The gravitational acceleration [m/s²].
     """
     x, y, z = position[0], position[1], position[2]
-    r2 = x**2 + y**2 + z**2
-    r = ca.sqrt(r2)
-    ratio = 5.0 * z**2 / r2
-    k = 1.5 * j2 * gm * radius**2 / (r2**2 * r)
-    return (-gm / (r2 * r) * position
-            - k * ca.vertcat(x * (1.0 - ratio), y * (1.0 - ratio), z * (3.0 - ratio)))
+    inverse_r2 = 1.0 / (x**2 + y**2 + z**2)
+    ratio = 5.0 * z**2 * inverse_r2
+    k = 1.5 * j2 * radius**2 * inverse_r2
+    # −GM/r³ [(1 + k (1 − 5z²/r²)) (x, y, z) + 2 k (0, 0, z)]
+    horizontal = 1.0 + k * (1.0 - ratio)
+    factor = -gm * inverse_r2 * ca.sqrt(inverse_r2)
+    return factor * ca.vertcat(horizontal * x, horizontal * y, (horizontal + 2.0 * k) * z)
 

@@ -17,10 +17,20 @@ function of Mach everywhere). Zero end slopes keep the interpolant monotone
 (they lie inside the Fritsch-Carlson region).
 
 The slopes are computed in numpy when a case is read
-(:func:`pchip_slopes`); the CasADi evaluation (:func:`casadi_tables`) finds
-the interval by comparisons with the interior knots (SX has no table lookup
-node; N − 2 comparisons shared by every column) and evaluates the cubic of
-that interval in power form by Horner's rule.
+(:func:`pchip_slopes`). The CasADi evaluation (:func:`casadi_tables`) needs
+no interval lookup (SX graphs have no table-lookup node): a C¹ piecewise
+cubic is the first interval's cubic plus, at each interior knot x_i, the
+change of the cubic there, which for a C¹ join is A_i (x − x_i)² + B_i
+(x − x_i)³ only; so with the Mach number clamped to the table,
+
+    y(x) = c_0 + c_1 t + c_2 t² + c_3 t³ + Σ_i (x − x_i)₊² (A_i + B_i (x − x_i)₊),
+
+t = x − x_0 and u₊ = max(u, 0) (the truncated power basis). The ramps
+(x − x_i)₊ are shared by every column, each column costs four operations per
+knot, and the value is the same Hermite cubic to rounding (1e-12 relative of
+the table's values for the issue's tables; the ramps' cancellation grows with
+the number of knots to the right of x). :func:`evaluate_tables` evaluates the
+same interpolant in numpy, in the local power form of each interval.
 """
 
 from __future__ import annotations
@@ -28,7 +38,8 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-__all__ = ["pchip_slopes", "hermite_power_coefficients", "evaluate_tables", "casadi_tables"]
+__all__ = ["pchip_slopes", "hermite_power_coefficients", "truncated_power_coefficients",
+           "evaluate_tables", "casadi_tables"]
 
 
 def pchip_slopes(knots, values) -> np.ndarray:
@@ -114,6 +125,32 @@ def evaluate_tables(mach, knots, table_values, table_slopes) -> np.ndarray:
     return np.array(out)
 
 
+def truncated_power_coefficients(knots, values, slopes) -> tuple:
+    """The interpolant in the truncated power basis: the first cubic and the knots' jumps.
+
+    Parameters
+    ----------
+    knots, values, slopes : array_like, shape (N,)
+        x_k, y_k and d_k of the C¹ Hermite interpolant.
+
+    Returns
+    -------
+    first : ndarray, shape (4,)
+        (c_0, c_1, c_2, c_3) of the first interval, in powers of x − x_0.
+    quadratic, cubic : ndarray, shape (N − 2,)
+        A_i and B_i: the jumps of the coefficients of (x − x_i)² and (x − x_i)³
+        at the interior knots.
+    """
+    x = np.asarray(knots, dtype=float)
+    c = hermite_power_coefficients(x, values, slopes)
+    h = np.diff(x)
+    # The previous interval's cubic re-expanded about x_i keeps its cubic coefficient and
+    # has the quadratic one c_2 + 3 c_3 h; C¹ leaves only these two to jump.
+    quadratic = c[1:, 2] - (c[:-1, 2] + 3.0 * c[:-1, 3] * h[:-1])
+    cubic = c[1:, 3] - c[:-1, 3]
+    return c[0], quadratic, cubic
+
+
 def casadi_tables(mach, knots, table_values, table_slopes) -> list:
     """The interpolated columns as CasADi expressions of ``mach``, held constant beyond the ends.
 
@@ -133,21 +170,15 @@ def casadi_tables(mach, knots, table_values, table_slopes) -> list:
     """
     x = np.asarray(knots, dtype=float)
     clamped = ca.fmin(ca.fmax(mach, x[0]), x[-1])
-    # The interval index as a sum of steps at the interior knots: each per-interval
-    # constant is its first value plus the steps times its jumps (a telescoping sum).
-    steps = [clamped >= knot for knot in x[1:-1]]
-
-    def select(per_interval):
-        expression = per_interval[0]
-        for step, jump in zip(steps, np.diff(per_interval), strict=True):
-            if jump != 0.0:
-                expression = expression + step * jump
-        return expression
-
-    t = clamped - select(x[:-1])
+    t = clamped - x[0]
+    ramps = [ca.fmax(clamped - knot, 0.0) for knot in x[1:-1]]
+    squares = [ramp * ramp for ramp in ramps]
     columns = []
     for values, slopes in zip(table_values, table_slopes, strict=True):
-        c = hermite_power_coefficients(x, values, slopes)
-        c0, c1, c2, c3 = (select(c[:, k]) for k in range(4))
-        columns.append(c0 + t * (c1 + t * (c2 + t * c3)))
+        first, quadratic, cubic = truncated_power_coefficients(x, values, slopes)
+        expression = first[0] + t * (first[1] + t * (first[2] + t * first[3]))
+        for ramp, square, a, b in zip(ramps, squares, quadratic, cubic, strict=True):
+            if a != 0.0 or b != 0.0:
+                expression = expression + square * (a + b * ramp)
+        columns.append(expression)
     return columns

@@ -35,8 +35,9 @@ from .geodesy import WGS84_ROTATION_RATE
 from .mach_table import casadi_tables
 from .structure import TrajectoryStructure, parameter_names
 
-__all__ = ["STATES", "STATE_SCALE", "state_slice", "named_parameters", "rotation_rate",
-           "entry_state", "wind_components", "air_velocity", "time_derivatives"]
+__all__ = ["STATES", "STATE_SCALE", "state_slice", "DERIVED_PARAMETERS", "named_parameters",
+           "derived_parameters", "rotation_rate", "entry_state", "wind_components",
+           "air_velocity", "time_derivatives"]
 
 #: States (physical = scale × scaled): time, displacement from the entry point in G (wgs84:
 #: in ECI), inertial velocity, unit axis n and its rate ṅ (inertial), and the ascent
@@ -70,8 +71,36 @@ def state_slice(name: str) -> slice:
     return _STATE_SLICES[name]
 
 
+#: Constants of one integration computed once from the parameters, not at every evaluation
+#: of the right-hand side: the integrators of a structure take the parameter vector followed
+#: by these (:func:`derived_parameters`). wgs84: the entry point in ECEF [m].
+DERIVED_PARAMETERS = {"wgs84": ("entry_x", "entry_y", "entry_z")}
+
+
 def named_parameters(structure: TrajectoryStructure, p) -> dict:
     """The entries of a parameter vector by name (:func:`~rvcomp.models.structure.parameter_names`).
+
+    Parameters
+    ----------
+    structure : TrajectoryStructure
+        The model structure.
+    p : casadi column
+        The parameter vector, optionally followed by the derived parameters
+        (:data:`DERIVED_PARAMETERS`).
+
+    Returns
+    -------
+    dict
+        Name -> CasADi expression.
+    """
+    names = parameter_names(structure)
+    if p.shape[0] > len(names):
+        names = names + DERIVED_PARAMETERS.get(structure.earth, ())
+    return dict(zip(names, ca.vertsplit(p), strict=True))
+
+
+def derived_parameters(structure: TrajectoryStructure, p):
+    """The parameter vector followed by its :data:`DERIVED_PARAMETERS`, if the structure has any.
 
     Parameters
     ----------
@@ -82,10 +111,19 @@ def named_parameters(structure: TrajectoryStructure, p) -> dict:
 
     Returns
     -------
-    dict
-        Name -> CasADi expression.
+    casadi column
+        ``p`` itself, or ``p`` and the derived constants.
     """
-    return dict(zip(parameter_names(structure), ca.vertsplit(p), strict=True))
+    if structure.earth != "wgs84":
+        return p
+    return ca.vertcat(p, entry_position("wgs84", named_parameters(structure, p)))
+
+
+def _entry_point(structure: TrajectoryStructure, P):
+    """The entry point: the derived constant when it was given, else computed."""
+    if "entry_x" in P:
+        return ca.vertcat(P["entry_x"], P["entry_y"], P["entry_z"])
+    return entry_position(structure.earth, P)
 
 
 def rotation_rate(structure: TrajectoryStructure) -> float:
@@ -157,17 +195,22 @@ def wind_components(wind, altitude):
         crossrange), unscaled.
     """
     h = np.asarray(wind.altitude, dtype=float)
+    if h.size == 1:
+        return [float(wind.first[0]), float(wind.second[0])]
+    # w(h) = w_0 + Σ_k (slope_k − slope_{k−1}) (clamp(h) − h_k)₊ over the rows but the last:
+    # exact piecewise-linear, constant below the first row and above the last; the ramps are
+    # shared by both components.
+    clamped = ca.fmin(ca.fmax(altitude, h[0]), h[-1])
+    ramps = [ca.fmax(clamped - knot, 0.0) if k else clamped - knot
+             for k, knot in enumerate(h[:-1])]
     components = []
     for values in (wind.first, wind.second):
         w = np.asarray(values, dtype=float)
+        slopes = np.diff(w) / np.diff(h)
         expression = w[0]
-        # w(h) = w_0 + Σ slope_i (clamp(h, h_i, h_{i+1}) − h_i): exact piecewise-linear,
-        # constant below the first row and above the last.
-        for k in range(h.size - 1):
-            slope = (w[k + 1] - w[k]) / (h[k + 1] - h[k])
-            if slope != 0.0:
-                expression = expression + slope * (ca.fmin(ca.fmax(altitude, h[k]), h[k + 1])
-                                                   - h[k])
+        for ramp, jump in zip(ramps, np.diff(slopes, prepend=0.0), strict=True):
+            if jump != 0.0:
+                expression = expression + jump * ramp
         components.append(expression)
     return components
 
@@ -233,7 +276,7 @@ def time_derivatives(structure: TrajectoryStructure, x, p, altitude):
     x : casadi column
         The physical state (:data:`STATES`).
     p : casadi column
-        The parameter vector.
+        The parameter vector (optionally followed by the derived parameters).
     altitude : casadi.SX
         h [m], at which the atmosphere (and wind) are evaluated: the
         altitude of σ, which the integration keeps equal to that of the
@@ -249,7 +292,7 @@ def time_derivatives(structure: TrajectoryStructure, x, p, altitude):
     P = named_parameters(structure, p)
     displacement, velocity = x[_STATE_SLICES["position"]], x[_STATE_SLICES["velocity"]]
     axis, axis_rate = x[_STATE_SLICES["axis"]], x[_STATE_SLICES["axis_rate"]]
-    position = entry_position(structure.earth, P) + displacement
+    position = _entry_point(structure, P) + displacement
     up, gravity = local_up_and_gravity(structure.earth, position, P, structure.gravity)
     airflow = air_velocity(structure, position, velocity, up, altitude, P)
     speed = ca.norm_2(airflow)

@@ -32,8 +32,10 @@ def test_casadi_and_numpy_evaluate_one_interpolant_equal_to_scipy_inside():
     mach = np.linspace(0.0, 40.0, 4001)
     symbolic = np.array([np.asarray(v).ravel() for v in f(mach.reshape(1, -1))])
     numeric = evaluate_tables(mach, MACH, [AXIAL, SLOPE], slopes)
-    # Both are the same power-form cubic: 3e-16 measured.
-    np.testing.assert_allclose(symbolic, numeric, rtol=0, atol=1e-14)
+    # One cubic in two bases (truncated powers in CasADi, local powers in numpy): 1.9e-13
+    # and 6.5e-13 measured for values of 0.1 and 1.9 (the ramps' rounding, 3e-13 relative);
+    # 5e-12 relative leaves a margin of 10.
+    np.testing.assert_allclose(symbolic, numeric, rtol=5e-12, atol=0)
     # Between the second and the last-but-one knot scipy's PCHIP is the same Hermite cubic
     # (the end slopes differ by design): 3e-16 measured.
     inside = (mach >= MACH[1]) & (mach <= MACH[-2])
@@ -45,14 +47,15 @@ def test_casadi_and_numpy_evaluate_one_interpolant_equal_to_scipy_inside():
 def test_interpolant_hits_the_table_is_held_beyond_it_and_is_c1():
     f, _ = _casadi(MACH, [AXIAL])
     at_knots = np.asarray(f(MACH.reshape(1, -1))).ravel()
-    np.testing.assert_allclose(at_knots, AXIAL, rtol=0, atol=1e-15)
-    assert float(f(0.5)) == AXIAL[0] and float(f(1e3)) == pytest.approx(AXIAL[-1], abs=1e-15)
+    # The truncated-power rounding: 4.8e-14 measured at the knots, 4e-14 held beyond.
+    np.testing.assert_allclose(at_knots, AXIAL, rtol=5e-12, atol=0)
+    assert float(f(0.5)) == AXIAL[0] and float(f(1e3)) == pytest.approx(AXIAL[-1], rel=5e-12)
     m = ca.SX.sym("m")
     derivative = ca.Function("d", [m], [ca.jacobian(f(m), m)])
     for knot in MACH:
         left, right = float(derivative(knot - 1e-9)), float(derivative(knot + 1e-9))
         # C¹: the derivative jumps by nothing at a knot (the second derivative's jump
-        # times 2e-9 is all that is left, under 1e-10 here).
+        # times 2e-9 is all that is left: 6.9e-11 measured).
         assert abs(left - right) < 1e-9
     assert float(derivative(MACH[0] - 0.5)) == 0.0 and float(derivative(MACH[-1] + 0.5)) == 0.0
 

@@ -59,10 +59,10 @@ def test_nominal_impact_agrees_with_the_reference(reference, rvcomp_misses):
     earth, _ = rvcomp_misses
     origin = pymap3d.geodetic2ecef(earth.frame.latitude, earth.frame.longitude, 0.0, deg=False)
     offset = frame_offset(np.array(origin), reference["origin"], reference["azimuth"])
-    # The issue asks 1 m; 1.3e-7 m measured (DOP853 at 1e-11 against CVODES BDF at 1e-11).
-    # 1e-5 m leaves a margin of ~80 for integrator and platform noise.
+    # The issue asks 1 m; 2.4e-7 m measured (DOP853 at 1e-11 against CVODES BDF at 1e-11).
+    # 1e-5 m leaves a margin of ~40 for integrator and platform noise.
     assert np.hypot(*offset) < 1e-5
-    # The downrange direction: 5e-13 rad measured, 1e-10 allowed.
+    # The downrange direction: 7e-13 rad measured, 1e-10 allowed.
     assert earth.frame.azimuth == pytest.approx(reference["azimuth"], abs=1e-10)
 
 
@@ -71,8 +71,8 @@ def test_misses_of_the_four_planes_agree_with_the_reference(reference, rvcomp_mi
     _, misses = rvcomp_misses
     for psi, exact, ours in zip(PLANES, reference["misses"], misses, strict=True):
         gap = np.hypot(*(ours.vector - exact))
-        # The issue asks 1 % or 0.05 m; at most 9.8e-7 m measured over the planes (misses
-        # of 18 to 42 m). 1e-4 m keeps a margin of ~100.
+        # The issue asks 1 % or 0.05 m; at most 2.2e-6 m measured over the planes (misses
+        # of 18 to 42 m). 1e-4 m keeps a margin of ~50.
         assert gap < max(0.01 * np.hypot(*exact), 0.05), psi
         assert gap < 1e-4, psi
     # The paper's deflection leads the plane by 90 deg: psi0 = 0 goes left, 90 deg down-range.
@@ -109,8 +109,8 @@ def test_impact_is_at_geodetic_height_zero_and_the_grid_is_the_height(case):
     r = np.asarray(path.position) + np.array(pymap3d.geodetic2ecef(
         case.entry.latitude, case.entry.longitude, case.entry.altitude, deg=False))
     _, _, height = pymap3d.ecef2geodetic(r[:, 0], r[:, 1], r[:, 2], deg=False)
-    # 9e-9 m measured over the path (integration error of CVODES at 1e-11 and pymap3d's
-    # own); 1e-6 m keeps a margin of 100.
+    # 5e-8 m measured over the path (integration error of CVODES at 1e-11 and pymap3d's
+    # own); 1e-6 m keeps a margin of 20.
     assert np.max(np.abs(height - path.altitude)) < 1e-6
     assert abs(height[-1]) < 1e-6 and path.altitude[-1] == 0.0
 
@@ -129,7 +129,7 @@ def test_non_rotating_point_mass_ellipsoid_at_the_equator_is_the_sphere():
                                     latitude=None, longitude=None, azimuth=None)
         round_earth = miss(dataclasses.replace(equator, entry=entry, sections={}), sphere, TIGHT)
         arc = WGS84_SEMI_MAJOR_AXIS * (ours.nominal_impact_geodetic[1] - math.radians(10.0))
-        # Nominal downrange along the equator: 1.5e-7 m measured; 1e-5 m allowed.
+        # Nominal downrange along the equator: 2.1e-7 m measured; 1e-5 m allowed.
         assert arc == pytest.approx(round_earth.nominal_impact[0], abs=1e-5)
         # The misses in the frame turned by the nominal track's 2.8e-5 rad: 2.7e-7 m
         # measured; 1e-5 m allowed.

@@ -47,14 +47,19 @@ def test_zero_wind_changes_nothing(paper_case):
     calm = wind_case({"altitude": ["0 km", "30 km"], "downrange": ["0 m/s", "0 m/s"],
                       "crossrange": ["0 m/s", "0 m/s"]})
     plain, windless = miss(paper_case), miss(calm)
-    # A zero wind adds exact zeros to the air velocity: bit for bit the same (0 measured).
+    # A zero wind adds exact zeros to the air velocity and has no kink to restart at: bit for
+    # bit the same (0 measured).
     np.testing.assert_array_equal(windless.vector, plain.vector)
     np.testing.assert_array_equal(windless.nominal_impact, plain.nominal_impact)
     windy = wind_case()
     scaled = dataclasses.replace(windy, sections=dict(windy.sections,
                                                       wind=windy.wind.with_scale(0.0)))
-    # A wind scaled by 0 (the study field wind.scale): the same to rounding (0 measured).
-    np.testing.assert_allclose(miss(scaled).vector, plain.vector, rtol=1e-12)
+    # A kinked wind scaled by 0 (the study field wind.scale) is integrated in stretches
+    # between its kinks, so it differs by CVODES's error at 1e-10 alone: 3.9e-6 m measured
+    # on the nominal impact, 2.5e-6 m on the miss; 2e-5 m allowed.
+    calm = miss(scaled)
+    np.testing.assert_allclose(calm.vector, plain.vector, rtol=0, atol=2e-5)
+    np.testing.assert_allclose(calm.nominal_impact, plain.nominal_impact, rtol=0, atol=2e-5)
 
 
 @pytest.mark.slow
@@ -64,8 +69,8 @@ def test_wind_trajectory_agrees_with_a_numpy_model():
     nominal, _ = reference.impact(reference.entry_state(0.0, angle_of_attack=0.0))
     impact, _ = reference.impact(reference.entry_state(0.0))
     ours = miss(case, settings=TIGHT)
-    # Measured 1.1e-6 m for the impact (152.8 km downrange), 7e-7 m for the miss (17 m):
-    # 1e-4 m allowed, a margin of ~100 (the 1 m and 1 % or 0.05 m are far looser).
+    # Measured 2.3e-6 m for the impact (152.8 km downrange), 2.1e-6 m for the miss (17 m):
+    # 1e-4 m allowed, a margin of ~50 (the 1 m and 1 % or 0.05 m are far looser).
     assert np.hypot(*(ours.nominal_impact - nominal)) < 1e-4
     assert np.hypot(*(ours.vector - (impact - nominal))) < 1e-4
 
