@@ -147,8 +147,9 @@ __all__ = ["TRAJECTORY_PARAMETERS", "PARAMETER_UNITS", "STATES", "STATE_SCALE", 
            "parameter_names", "trajectory_parameters", "TrajectoryStructure", "as_structure",
            "model_structure", "TrajectoryModel", "trajectory_model", "trajectory_integrator",
            "grid_integrator", "integration_statistics", "IMPACT_OUTPUTS", "impact_function",
-           "nominal_parameters", "miss_function", "miss_jacobian_function", "mapped_impact_function",
-           "mapped_miss_function", "check_descent", "refuse_ascent", "DESCENT_HINT", "Earth"]
+           "nominal_parameters", "miss_function", "miss_jacobian_function",
+           "mapped_impact_function", "mapped_miss_function", "check_descent", "refuse_ascent",
+           "DESCENT_HINT", "SEGMENT_FIRST_STEP", "Earth"]
 
 #: ḣ_min [m/s]: the slowest descent the altitude-as-independent-variable form accepts.
 #: Below it (a climbing or skipping path) dt/dσ is held finite, the ascent measure grows, and
