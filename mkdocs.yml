@@ -21,6 +21,7 @@ nav:
       - Write a case file: howto/case-files.md
       - Simulate: howto/simulate.md
       - Compensate a misalignment: howto/compensate.md
+      - Target on a rotating Earth: howto/rotating-earth.md
       - Run a Monte Carlo (and on Dask): howto/montecarlo.md
       - Sweep parameters, trade the roll rate: howto/studies.md
       - Reproduce the paper: howto/paper.md

@@ -237,7 +237,9 @@ def summary_text(result, robust=None, plot: str | None = None, sensitivities=Non
         f"rvcomp compensate: {result.case.name} ({_earth_label(s.earth)} Earth; may change "
         f"{', '.join(_LABELS[v] for v in s.variables)})",
         *_geodetic_lines(result),
-        f"  target                {_pair(result.target, unit)}",
+        # On wgs84 the target is given in degrees above (the frame's origin).
+        *([] if result.earth is not None else
+          [f"  target                {_pair(result.target, unit)}"]),
         f"  uncompensated miss    {_pair(result.miss.vector, unit)}   (|miss| "
         f"{_m(result.miss.magnitude, unit).lstrip('+')})",
     ]
