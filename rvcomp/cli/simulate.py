@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 from ..case.targeting import case_targeting_settings
 from ..io import save_figure
 from ..models.structure import model_structure
 from ..simulation import simulate
 from ..simulation.history import check_history_path, write_history
-from ..simulation.trajectory import simulate_trajectory
+from ..simulation.trajectory import impact_point, simulate_trajectory
 from ..theory.ground_miss import idealised_deflection
 from ..units import ureg
 from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json, report_written
@@ -80,7 +81,8 @@ def trajectory_summary(trajectory) -> dict:
         ``earth``, ``time_of_flight_s``, ``impact_speed_m_s``, ``mach_entry`` and
         ``mach_impact`` (None without a temperature), the impact as
         ``impact`` {latitude_deg, longitude_deg} (wgs84) or ``impact_m``
-        {downrange, crossrange}.
+        {downrange, crossrange}; :func:`run` adds ``wind_shift_m`` for a case
+        with a wind.
     """
     t = trajectory
     mach = [None if not math.isfinite(m) else float(m) for m in (t.mach[0], t.mach[-1])]
@@ -96,6 +98,17 @@ def trajectory_summary(trajectory) -> dict:
     return data
 
 
+def _wind_shift(case, earth, settings) -> dict:
+    """The nominal (θ_0 = 0) impact with the case's wind minus without it [m]."""
+    nominal = case.with_entry(angle_of_attack=0.0)
+    calm = replace(nominal, sections={k: v for k, v in case.sections.items() if k != "wind"})
+    windy, still = (impact_point(c, earth, settings.integrator,
+                                 impact_altitude=settings.impact_altitude)
+                    for c in (nominal, calm))
+    return {"downrange": windy.downrange - still.downrange,
+            "crossrange": windy.crossrange - still.crossrange}
+
+
 def _trajectory_lines(data: dict) -> list:
     where = (f"latitude {data['impact']['latitude_deg']:+.6f} deg, longitude "
              f"{data['impact']['longitude_deg']:+.6f} deg" if "impact" in data else
@@ -103,9 +116,14 @@ def _trajectory_lines(data: dict) -> list:
              f"{data['impact_m']['crossrange']:.1f} m")
     mach = ("" if data["mach_entry"] is None else
             f"; Mach {data['mach_entry']:.3f} at entry, {data['mach_impact']:.3f} at impact")
-    return ["", f"  3-D trajectory to impact ({data['earth']} Earth): {where}",
-            f"    time of flight {data['time_of_flight_s']:.3f} s, impact speed "
-            f"{data['impact_speed_m_s']:.1f} m/s{mach}"]
+    lines = ["", f"  3-D trajectory to impact ({data['earth']} Earth): {where}",
+             f"    time of flight {data['time_of_flight_s']:.3f} s, impact speed "
+             f"{data['impact_speed_m_s']:.1f} m/s{mach}"]
+    if "wind_shift_m" in data:
+        shift = data["wind_shift_m"]
+        lines.append(f"    wind shift of the nominal impact: downrange "
+                     f"{shift['downrange']:+.2f} m, crossrange {shift['crossrange']:+.2f} m")
+    return lines
 
 
 def summary_text(result, trajectory: dict | None = None) -> str:
@@ -199,6 +217,8 @@ def run(args) -> int:
         path = simulate_trajectory(case, settings.earth, settings.integrator,
                                    impact_altitude=settings.impact_altitude)
         trajectory = trajectory_summary(path)
+        if case.wind is not None:
+            trajectory["wind_shift_m"] = _wind_shift(case, path.earth, settings)
         if deflection_mach is not None:
             trajectory["coefficients_at_mach"] = deflection_mach
         data["trajectory"] = trajectory

@@ -121,5 +121,6 @@ def test_simulate_reports_the_3d_trajectory_and_writes_a_history(tmp_path, capsy
     status, out, _ = run(["simulate", path, "--history", str(history)], capsys)
     assert status == 0 and "3-D trajectory to impact (wgs84 Earth)" in out
     assert "Mach 25.581 at entry" in out and "time history written" in out
+    assert "wind shift of the nominal impact: downrange +" in out
     table = pd.read_csv(history)
     assert len(table) > 3000 and table["mach"].iloc[0] == pytest.approx(25.58, abs=0.01)
