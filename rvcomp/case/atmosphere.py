@@ -20,6 +20,7 @@ Mach-dependent aerodynamics.
 
 from __future__ import annotations
 
+import dataclasses
 import importlib.resources
 import math
 from dataclasses import dataclass
@@ -375,6 +376,12 @@ class ExponentialAtmosphere(Atmosphere):
                                                    and self.temperature_k > 0):
             raise CaseError("atmosphere.temperature", self.temperature_k,
                             "must be a positive absolute temperature, e.g. '240 K'")
+
+    def __repr__(self) -> str:
+        # Without a temperature the atmosphere reads (and fingerprints studies) as it always has.
+        shown = [f"{f.name}={getattr(self, f.name)!r}" for f in dataclasses.fields(self)
+                 if f.name != "temperature_k" or self.temperature_k is not None]
+        return f"ExponentialAtmosphere({', '.join(shown)})"
 
     @property
     def has_temperature(self) -> bool:
