@@ -118,19 +118,15 @@ def test_impact_point_barely_moves_from_the_bspline_density(paper_case, monkeypa
     altitude, density = us76_table()
     settings = IntegratorSettings(method="dop853", rtol=1e-11, atol=1e-11)
     p = trajectory.trajectory_parameters(paper_case)
-    caches = (trajectory.trajectory_model, trajectory.trajectory_integrator,
-              trajectory.impact_function)
     ours = np.asarray(trajectory.impact_function("flat", "us76", settings)(p)[0]).ravel()
-    for cache in caches:
-        cache.cache_clear()
+    trajectory.clear_caches()
     monkeypatch.setattr(atmosphere, "_us76_log_density_spline", lambda: ca.interpolant(
         "us76_log_density", "bspline", [altitude.tolist()], np.log(density).tolist()))
     try:
         theirs = np.asarray(trajectory.impact_function("flat", "us76", settings)(p)[0]).ravel()
     finally:
         monkeypatch.undo()
-        for cache in caches:
-            cache.cache_clear()
+        trajectory.clear_caches()
     assert np.hypot(*(ours - theirs)) < 1e-7
 
 

@@ -1,23 +1,27 @@
-"""Atmosphere models: density against altitude, numeric and symbolic.
+"""Atmosphere models: density and temperature against altitude, numeric and symbolic.
 
 Two models are available:
 
-* :class:`US76Atmosphere`, the U.S. Standard Atmosphere 1976. Its density is
-  computed with the maintained ``ussa1976`` package by
-  ``tools/generate_us76_table.py`` and shipped as a table (0 to 200 km every
-  100 m) so that the run-time install stays light; ``ln ρ`` is interpolated by
-  the not-a-knot cubic spline (C², smooth enough for CVODES and differentiable
-  for CasADi), looked up in constant time (:mod:`rvcomp.interpolation`).
+* :class:`US76Atmosphere`, the U.S. Standard Atmosphere 1976. Its density and
+  temperature are computed with the maintained ``ussa1976`` package by
+  ``tools/generate_us76_table.py`` and shipped as tables (0 to 200 km every
+  100 m) so that the run-time install stays light; ``ln ρ`` and T are
+  interpolated by the not-a-knot cubic spline (C², smooth enough for CVODES
+  and differentiable for CasADi), looked up in constant time
+  (:mod:`rvcomp.interpolation`), and the same spline is evaluated in numpy.
 * :class:`ExponentialAtmosphere`, the paper's Eq. 12,
-  ρ = ρ_0 exp(−(h − h_ref)/H).
+  ρ = ρ_0 exp(−(h − h_ref)/H), isothermal at an optional temperature.
 
 Both give the same density to numpy (:meth:`Atmosphere.density`) and to
 CasADi expressions (:meth:`Atmosphere.casadi_density`), so the simulation and
-the closed-form theory see one atmosphere.
+the closed-form theory see one atmosphere. The temperature gives the speed
+of sound a = sqrt(γ R T) (:func:`speed_of_sound`) and so the Mach number of
+Mach-dependent aerodynamics.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import importlib.resources
 import math
 from dataclasses import dataclass
@@ -28,6 +32,70 @@ import numpy as np
 from ..caching import built_once
 from ..errors import CaseError
 from ..interpolation import UniformCubicSpline, not_a_knot_coefficients
+
+__all__ = ["Atmosphere", "US76Atmosphere", "ExponentialAtmosphere", "STANDARD_GRAVITY",
+           "HEAT_CAPACITY_RATIO", "AIR_GAS_CONSTANT", "speed_of_sound", "parse_temperature",
+           "us76_table", "us76_temperature_table"]
+
+#: γ [-], the ratio of specific heats of air (the speed of sound a = sqrt(γ R T)).
+HEAT_CAPACITY_RATIO = 1.4
+#: R [J/(kg K)], the specific gas constant of dry air of the US 1976 standard atmosphere.
+AIR_GAS_CONSTANT = 287.05287
+
+
+def speed_of_sound(temperature):
+    """A = sqrt(γ R T) [m/s] for CasADi expressions and numpy arrays alike.
+
+    Parameters
+    ----------
+    temperature : casadi.SX, casadi.MX, float or ndarray
+        T [K].
+
+    Returns
+    -------
+    same type
+        a [m/s].
+    """
+    return (HEAT_CAPACITY_RATIO * AIR_GAS_CONSTANT * temperature) ** 0.5
+
+
+def parse_temperature(value, field: str, source: str | None = None) -> float:
+    """An absolute temperature with units (``"240 K"``, ``"-33 degC"``) in kelvin.
+
+    Parameters
+    ----------
+    value : str
+        The temperature as written.
+    field : str
+        Dotted field name for errors.
+    source : str, optional
+        The case file, named in errors.
+
+    Returns
+    -------
+    float
+        T [K], positive and finite.
+
+    Raises
+    ------
+    CaseError
+        Not a temperature with units, or not above absolute zero.
+    """
+    from ..units import Quantity
+
+    allowed = "expected an absolute temperature with units, e.g. '240 K' or '-33 degC'"
+    if not isinstance(value, str) or not value.strip():
+        raise CaseError(field, value, allowed, source)
+    # pint cannot multiply a number by an offset unit (degC), so the two are read apart.
+    number, _, unit = value.strip().partition(" ")
+    try:
+        kelvin = float(Quantity(float(number), unit.strip() or "dimensionless")
+                       .to("kelvin").magnitude)
+    except Exception:  # pint raises many unrelated types for junk
+        raise CaseError(field, value, allowed, source) from None
+    if not (math.isfinite(kelvin) and kelvin > 0):
+        raise CaseError(field, value, "must be above absolute zero and finite", source)
+    return kelvin
 
 
 class Atmosphere:
@@ -45,6 +113,19 @@ class Atmosphere:
     def casadi_density(self, altitude):
         """Density [kg/m³] as a CasADi expression of ``altitude`` [m]."""
         raise NotImplementedError
+
+    @property
+    def has_temperature(self) -> bool:
+        """Whether the model gives a temperature (and so a speed of sound and a Mach number)."""
+        return True
+
+    def temperature(self, altitude):
+        """Temperature [K] at ``altitude`` [m] (scalar or array)."""
+        raise NotImplementedError
+
+    def speed_of_sound(self, altitude):
+        """A = sqrt(γ R T(h)) [m/s] at ``altitude`` [m] (scalar or array)."""
+        return speed_of_sound(self.temperature(altitude))
 
     def _functions(self) -> "_DensityFunctions":
         """The cached numeric Functions of the density shape (see :meth:`_scale`)."""
@@ -165,9 +246,16 @@ def us76_table() -> tuple[np.ndarray, np.ndarray]:
     return data[:, 0].copy(), data[:, 1].copy()
 
 
+def us76_temperature_table() -> tuple[np.ndarray, np.ndarray]:
+    """The shipped US 1976 table: altitude [m] and temperature [K]."""
+    path = importlib.resources.files("rvcomp") / "data" / "us76_temperature.csv"
+    with importlib.resources.as_file(path) as file:
+        data = np.loadtxt(file, delimiter=",", comments="#")
+    return data[:, 0].copy(), data[:, 1].copy()
+
+
 @built_once(maxsize=1)
 def _us76_log_density_spline():
-
     # The coefficients numpy evaluates (us76_log_density), looked up in the CasADi graph.
     altitude, coefficients = _us76_log_density_coefficients()
     return UniformCubicSpline("us76_log_density", altitude[0], altitude[1] - altitude[0],
@@ -178,6 +266,12 @@ def _us76_log_density_spline():
 def _us76_log_density_coefficients() -> tuple[np.ndarray, np.ndarray]:
     altitude, density = us76_table()
     return altitude, not_a_knot_coefficients(altitude[1] - altitude[0], np.log(density))
+
+
+@built_once(maxsize=1)
+def _us76_temperature_coefficients() -> tuple[np.ndarray, np.ndarray]:
+    altitude, temperature = us76_temperature_table()
+    return altitude, not_a_knot_coefficients(altitude[1] - altitude[0], temperature)
 
 
 def us76_log_density(altitude, slope: bool = False):
@@ -200,15 +294,39 @@ def us76_log_density(altitude, slope: bool = False):
         ln ρ(h) of the standard atmosphere, and with ``slope`` its derivative [1/m].
     """
     grid, coefficients = _us76_log_density_coefficients()
+    value = _evaluate_cubic(grid, coefficients, altitude)
+    if not slope:
+        return value
+    h = np.asarray(altitude, dtype=float)
+    step = (grid[-1] - grid[0]) / (len(grid) - 1)
+    index = np.clip(np.floor((h - grid[0]) / step).astype(int), 0, len(grid) - 2)
+    s = h - grid[index]
+    _, b, c, d = coefficients[index].T if h.ndim else coefficients[index]
+    return value, b + s * (2.0 * c + 3.0 * s * d)
+
+
+def _evaluate_cubic(grid, coefficients, altitude):
+    # The table's cubic on the interval of each altitude, found by index arithmetic.
     h = np.asarray(altitude, dtype=float)
     step = (grid[-1] - grid[0]) / (len(grid) - 1)
     index = np.clip(np.floor((h - grid[0]) / step).astype(int), 0, len(grid) - 2)
     s = h - grid[index]
     a, b, c, d = coefficients[index].T if h.ndim else coefficients[index]
-    value = a + s * (b + s * (c + s * d))
-    if not slope:
-        return value
-    return value, b + s * (2.0 * c + 3.0 * s * d)
+    return a + s * (b + s * (c + s * d))
+
+
+@built_once(maxsize=1)
+def _us76_air_spline():
+    # ln ρ and T through one spline of two outputs, one interval lookup for both (the Mach
+    # number of tabulated aerodynamics needs T wherever it needs ρ); each column is the
+    # not-a-knot spline of its own table, as numpy evaluates it.
+    altitude, density = us76_table()
+    altitude_t, temperature = us76_temperature_table()
+    if not np.array_equal(altitude, altitude_t):
+        raise RuntimeError("the shipped US 1976 density and temperature tables have different "
+                           "altitude grids; regenerate them with tools/generate_us76_table.py")
+    return UniformCubicSpline.through("us76_air", altitude[0], altitude[1] - altitude[0],
+                                      np.column_stack([np.log(density), temperature]))
 
 
 @dataclass(frozen=True)
@@ -256,6 +374,42 @@ class US76Atmosphere(Atmosphere):
         """
         return self.density_scale * np.exp(us76_log_density(altitude))
 
+    def casadi_density_and_temperature(self, altitude):
+        """ρ(h) [kg/m³] and T(h) [K] as CasADi expressions, through one two-output spline.
+
+        Parameters
+        ----------
+        altitude : casadi.SX or casadi.MX
+            h [m].
+
+        Returns
+        -------
+        tuple
+            ρ(h) times ``density_scale`` [kg/m³] and T(h) [K].
+        """
+        air = _us76_air_spline()(altitude)
+        return self.density_scale * ca.exp(air[0]), air[1]
+
+    def casadi_temperature(self, altitude):
+        """T(h) [K] as a CasADi expression of ``altitude`` [m] (the spline of the table)."""
+        return _us76_air_spline()(altitude)[1]
+
+    def temperature(self, altitude):
+        """T(h) [K] of the US 1976 standard atmosphere at ``altitude`` [m] (scalar or array).
+
+        Parameters
+        ----------
+        altitude : array_like
+            h [m].
+
+        Returns
+        -------
+        ndarray
+            T(h) [K], the table's spline evaluated in numpy.
+        """
+        grid, coefficients = _us76_temperature_coefficients()
+        return _evaluate_cubic(grid, coefficients, altitude)
+
     def _shape(self) -> "US76Atmosphere":
         # One cache entry serves every density scale (Monte Carlo studies vary it).
         return _STANDARD_US76
@@ -287,6 +441,10 @@ class ExponentialAtmosphere(Atmosphere):
         H [m].
     reference_altitude : float
         h_ref [m] where the density is ρ_0.
+    temperature_k : float, optional
+        T [K] of the isothermal atmosphere (the one Eq. 12 describes, with
+        H = R T / g): the speed of sound of Mach-dependent aerodynamics.
+        Without it the model has no temperature.
     """
 
     reference_density: float
@@ -294,6 +452,7 @@ class ExponentialAtmosphere(Atmosphere):
     reference_altitude: float = 0.0
     bottom_altitude: float = 0.0
     top_altitude: float = math.inf
+    temperature_k: float | None = None
 
     def __post_init__(self):
         if not (self.reference_density > 0 and math.isfinite(self.reference_density)):
@@ -302,6 +461,44 @@ class ExponentialAtmosphere(Atmosphere):
         if not (self.scale_height_m > 0 and math.isfinite(self.scale_height_m)):
             raise CaseError("atmosphere.scale_height", self.scale_height_m,
                             "must be a positive, finite length")
+        if self.temperature_k is not None and not (math.isfinite(self.temperature_k)
+                                                   and self.temperature_k > 0):
+            raise CaseError("atmosphere.temperature", self.temperature_k,
+                            "must be a positive absolute temperature, e.g. '240 K'")
+
+    def __repr__(self) -> str:
+        # Without a temperature the atmosphere reads (and fingerprints studies) as it always has.
+        shown = [f"{f.name}={getattr(self, f.name)!r}" for f in dataclasses.fields(self)
+                 if f.name != "temperature_k" or self.temperature_k is not None]
+        return f"ExponentialAtmosphere({', '.join(shown)})"
+
+    @property
+    def has_temperature(self) -> bool:
+        """Whether ``temperature_k`` was given."""
+        return self.temperature_k is not None
+
+    def temperature(self, altitude):
+        """T [K], the same at every altitude (an isothermal atmosphere).
+
+        Parameters
+        ----------
+        altitude : array_like
+            h [m].
+
+        Returns
+        -------
+        ndarray
+            T, the shape of ``altitude`` [K].
+
+        Raises
+        ------
+        CaseError
+            Without ``temperature_k``.
+        """
+        if self.temperature_k is None:
+            raise CaseError("atmosphere.temperature", "(missing)",
+                            "is required for a Mach number with model = 'exponential'")
+        return np.full(np.shape(altitude), float(self.temperature_k))
 
     def casadi_density(self, altitude):
         """ρ_0 exp(−(h − h_ref)/H) [kg/m³] as a CasADi expression of the altitude (Eq. 12).

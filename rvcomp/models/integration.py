@@ -135,7 +135,8 @@ JIT_OPTIONS = {"jit": True, "compiler": "shell",
                "jit_options": {"flags": ["-O3"], "verbose": False}, "jit_cleanup": True}
 
 
-def build_integrator(name: str, dae: dict, t_out, settings: IntegratorSettings) -> ca.Function:
+def build_integrator(name: str, dae: dict, t_out, settings: IntegratorSettings,
+                     cvodes_extra: dict | None = None) -> ca.Function:
     """The integrator of an ODE from t = 0 to the output times, as ``settings`` say.
 
     Parameters
@@ -148,6 +149,8 @@ def build_integrator(name: str, dae: dict, t_out, settings: IntegratorSettings) 
         Output times, increasing, > 0.
     settings : IntegratorSettings
         Method, tolerances, step budget, compiled code.
+    cvodes_extra : dict, optional
+        More CVODES options (e.g. ``step0``), used when the integrator is CVODES.
 
     Returns
     -------
@@ -163,7 +166,7 @@ def build_integrator(name: str, dae: dict, t_out, settings: IntegratorSettings) 
         factor = FALLBACK_TOLERANCE_FACTOR
         settings = replace(settings, method="adams", rtol=settings.rtol * factor,
                            atol=settings.atol * factor)
-    options = cvodes_options(settings)
+    options = dict(cvodes_options(settings), **(cvodes_extra or {}))
     if settings.jit:
         integrator = _compiled_cvodes(name, dae, t_out, settings.method, options)
         if integrator is not None:
