@@ -193,6 +193,7 @@ def test_warm_start_and_the_cached_solver(paper_case):
     assert targeting.compensation_solver(*key) is targeting.compensation_solver(*key)
 
 
+@pytest.mark.slow
 def test_robust_compensation_beats_both_alternatives_out_of_sample(paper_case,
                                                                    paper_compensation):
     # The plane of θ_0 known only within ±30 deg (uniform).

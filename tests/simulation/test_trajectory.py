@@ -257,7 +257,7 @@ def test_impact_agrees_with_scipy_dop853_on_an_independent_numpy_model(paper_cas
     import sys
 
     from scipy.integrate import solve_ivp
-    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "benchmarks"))
+    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "benchmarks"))
     from trajectory_numpy import make_problem
 
     rhs, y0, impact = make_problem(paper_case)
