@@ -13,7 +13,7 @@ from dataclasses import replace
 from ..errors import CaseError
 from . import ENTRY_FIELDS, VEHICLE_FIELDS, Case
 
-__all__ = ["STUDY_FIELDS", "resolve_field", "nominal_value", "apply_values"]
+__all__ = ["STUDY_FIELDS", "resolve_field", "nominal_value", "apply_values", "rejected_rows"]
 
 #: Fields a study may vary: dotted name -> unit kind (see :data:`rvcomp.units.KINDS`).
 STUDY_FIELDS = {
@@ -117,3 +117,67 @@ def apply_values(case: Case, values: dict) -> Case:
                                      reference_density=case.atmosphere.reference_density * value)
     return replace(case, entry=replace(case.entry, **entry),
                    vehicle=replace(case.vehicle, **vehicle), atmosphere=atmosphere)
+
+
+#: Vehicle fields that must be positive (:meth:`rvcomp.case.vehicle.Vehicle.validate`).
+_POSITIVE_VEHICLE_FIELDS = ("mass", "roll_inertia", "transverse_inertia", "static_margin",
+                            "reference_area", "reference_diameter", "normal_force_slope")
+
+
+def rejected_rows(case: Case, columns: dict):
+    """Which rows of study-field columns the case would reject, checked column by column.
+
+    The range checks of :meth:`Case.validate <rvcomp.case.Case.validate>` (and of
+    the entry and vehicle it holds), applied to whole columns at once so that a
+    million sampled rows are checked without building a Case per row; a field
+    without a column keeps its value in ``case``. The message of a rejected row
+    comes from building that one row's Case (:func:`apply_values`).
+
+    Parameters
+    ----------
+    case : Case
+        The nominal case.
+    columns : dict
+        Keys of :data:`STUDY_FIELDS` -> arrays of values [SI], all of one length.
+
+    Returns
+    -------
+    ndarray of bool
+        True where the row is outside what the case accepts.
+    """
+    import numpy as np
+
+    length = len(next(iter(columns.values()))) if columns else 0
+
+    def value(name):
+        if name in columns:
+            return np.asarray(columns[name], dtype=float)
+        return np.full(length, nominal_value(case, name))
+
+    bad = np.zeros(length, dtype=bool)
+    for values in columns.values():
+        bad |= ~np.isfinite(np.asarray(values, dtype=float))
+    with np.errstate(invalid="ignore"):
+        if "entry.altitude" in columns:
+            h = value("entry.altitude")
+            atmosphere = case.atmosphere
+            bad |= ~((h > 0) & (h >= atmosphere.bottom_altitude)
+                     & (h <= atmosphere.top_altitude) & (h > case.simulation.stop_altitude))
+        if "entry.speed" in columns:
+            bad |= ~(value("entry.speed") > 0)
+        if "entry.flight_path_angle" in columns:
+            gamma = value("entry.flight_path_angle")
+            bad |= ~((gamma > 0) & (gamma <= math.pi / 2))
+        if "entry.angle_of_attack" in columns:
+            theta = value("entry.angle_of_attack")
+            bad |= ~((theta >= 0) & (theta < math.pi / 2))
+        for name in _POSITIVE_VEHICLE_FIELDS:
+            if f"vehicle.{name}" in columns:
+                bad |= ~(value(f"vehicle.{name}") > 0)
+        if "vehicle.roll_inertia" in columns or "vehicle.transverse_inertia" in columns:
+            bad |= ~(value("vehicle.roll_inertia") < 2 * value("vehicle.transverse_inertia"))
+        if "vehicle.axial_force_coefficient" in columns:
+            bad |= ~(value("vehicle.axial_force_coefficient") >= 0)
+        if "atmosphere.density_scale" in columns:
+            bad |= ~(value("atmosphere.density_scale") > 0)
+    return bad

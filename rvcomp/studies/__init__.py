@@ -13,6 +13,10 @@ Modules
     :mod:`~rvcomp.studies.runner`
         Chunks of rows evaluated in this process, in worker processes or on
         Dask, each stored as it completes so that a run resumes.
+    :mod:`~rvcomp.studies.store`
+        The finished chunks on disk: a partitioned Parquet dataset, or the
+        parts of a CSV; what makes a study resumable and a finished one
+        complete.
     :mod:`~rvcomp.studies.batch`
         One CasADi ``Function.map`` call per chunk (straight-path states,
         impact points, ground misses), the failing row named.
@@ -44,14 +48,22 @@ from .montecarlo import (
     monte_carlo_integrator,
     monte_carlo_study,
 )
-from .runner import ChunkStore, default_chunk_size, run_chunks, study_fingerprint
-from .sampling import check_rows, draw_samples, field_stream
+from .runner import (
+    StudyInterrupted,
+    StudyTable,
+    default_chunk_size,
+    run_chunks,
+    run_study,
+    study_fingerprint,
+)
+from .sampling import SampleSource, check_rows, draw_samples, field_stream, sample_source
 from .statistics import (
     chi2_2dof_radius,
     circular_error_probable,
     covariance_ellipse,
     impact_statistics,
 )
+from .store import ChunkStore
 from .sweep import (
     StraightPathStudy,
     closed_form_summary,
@@ -66,7 +78,7 @@ from .tables import read_table, write_table
 __all__ = [
     # the [uncertainty] section (rvcomp.case.uncertainty) and sampling
     "Distribution", "Uncertainty", "parse_uncertainty_section", "draw_samples", "field_stream",
-    "check_rows",
+    "check_rows", "SampleSource", "sample_source",
     # sweeps
     "sweep", "sweep_grid", "parse_sweep_parameter", "parse_quantity_range", "StraightPathStudy",
     "summarise_straight_path", "closed_form_summary",
@@ -76,6 +88,7 @@ __all__ = [
     # statistics
     "circular_error_probable", "chi2_2dof_radius", "covariance_ellipse", "impact_statistics",
     # running, batches and tables
-    "run_chunks", "default_chunk_size", "study_fingerprint", "ChunkStore", "integrate_batch",
+    "run_study", "run_chunks", "StudyTable", "StudyInterrupted", "default_chunk_size",
+    "study_fingerprint", "ChunkStore", "integrate_batch",
     "ground_misses", "read_table", "write_table",
 ]

@@ -11,11 +11,13 @@ the fixed compensation of the nominal vehicle (:func:`rvcomp.targeting.compensat
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, replace
+import warnings
+from dataclasses import dataclass, field, replace
 
 import casadi as ca
 import numpy as np
 
+from .. import simulation
 from ..caching import built_once
 from ..case import Case
 from ..case.fields import apply_values
@@ -27,12 +29,14 @@ from ..models.integration import IntegratorSettings, cvodes_error
 from ..models.parameters import atmosphere_kind
 from ..targeting.compensation import compensate
 from .batch import impact_batch
-from .runner import run_chunks
-from .sampling import draw_samples
-from .statistics import impact_statistics
+from .columns import parameter_matrix
+from .runner import run_study
+from .sampling import sample_source
+from .statistics import streamed_impact_statistics
 
-__all__ = ["KNOWN_MISALIGNMENT", "CORRECTION_PARAMETERS", "MonteCarloStudy",
-           "monte_carlo_study", "monte_carlo_integrator", "monte_carlo", "MonteCarloResult"]
+__all__ = ["KNOWN_MISALIGNMENT", "CORRECTION_PARAMETERS", "DEFAULT_MAX_RESIDUAL",
+           "IMPACT_SETS", "MonteCarloStudy", "monte_carlo_study", "monte_carlo_integrator",
+           "monte_carlo", "warn_like_simulate", "MonteCarloResult"]
 
 #: The fields a targeting model knows for each vehicle when it compensates deterministically.
 KNOWN_MISALIGNMENT = ("entry.angle_of_attack", "entry.misalignment_orientation")
@@ -150,11 +154,9 @@ class MonteCarloStudy:
         impact = impact_batch(function, params, threads, labels, "Monte Carlo to impact")
         return impact - np.asarray(self.target)[:, None]
 
-    def _entries(self, records) -> np.ndarray:
-        """Trajectory parameters (n_p, N) of the nominal case with each record's fields."""
-        return np.column_stack([trajectory.trajectory_parameters(
-            apply_values(self.case, r), self.earth, impact_altitude=self.impact_altitude)
-            for r in records])
+    def _entries(self, columns: dict, count: int | None = None) -> np.ndarray:
+        """Trajectory parameters (n_p, N) of the nominal case with each row's fields."""
+        return parameter_matrix(self.case, columns, self.earth, self.impact_altitude, count)
 
     def _corrected(self, params: np.ndarray, delta) -> np.ndarray:
         """``params`` with the entry corrections ``delta`` (2, N) or (2,) added [rad]."""
@@ -224,10 +226,10 @@ class MonteCarloStudy:
         import pandas as pd
 
         labels = list(inputs.index)
-        records = inputs.to_dict("records")
-        true = self._entries(records)
-        known = self._entries([{k: v for k, v in r.items() if k in KNOWN_MISALIGNMENT}
-                               for r in records])
+        columns = {c: inputs[c].to_numpy(dtype=float) for c in inputs.columns}
+        true = self._entries(columns)
+        known = self._entries({k: v for k, v in columns.items() if k in KNOWN_MISALIGNMENT},
+                              len(inputs))
         delta, known_misses = self.compensate(known, threads, labels)
         uncompensated = self._impacts(true, threads, labels)
         if np.array_equal(known, true):
@@ -352,12 +354,28 @@ def monte_carlo_integrator():
     return IntegratorSettings(method="adams", rtol=1e-7, atol=1e-7)
 
 
+#: Largest aim residual [m] of a sample whose compensation counts as converged (1 cm).
+#: Two chord-Newton steps leave at most 2.3 mm on the paper case with θ_0 up to 85 deg
+#: (measured, 48 samples; a median of 15 µm), and the Monte Carlo integrator is itself
+#: good to about 1.3 mm: a centimetre is four times what converged samples show, while a
+#: compensation that failed (a nearly neutral vehicle, a target out of reach) misses by
+#: metres to kilometres.
+DEFAULT_MAX_RESIDUAL = 0.01
+
+
 def monte_carlo(case: Case, samples: int | None = None, seed: int | None = None, *,
                 uncertainty: Uncertainty | None = None, out=None, workers: int = 1,
                 threads: int = 1, client=None, chunk_size: int | None = None,
                 progress: bool = True, earth=None, settings=None, iterations: int = 2,
-                mp_context=None):
+                mp_context=None, max_residual: float = DEFAULT_MAX_RESIDUAL,
+                force: bool = False, notify=None):
     """A Monte Carlo study of the impact points, with and without compensation.
+
+    The samples are checked (column by column) and the physics warnings of
+    :func:`rvcomp.simulate` given for the nominal case and the most extreme
+    samples before any integration; the samples are then drawn again chunk
+    by chunk as the chunks are evaluated, so memory does not grow with their
+    number.
 
     Parameters
     ----------
@@ -367,29 +385,94 @@ def monte_carlo(case: Case, samples: int | None = None, seed: int | None = None,
         Default from the section (seed 0 if none).
     uncertainty : Uncertainty, optional
         The distributions (:mod:`rvcomp.case.uncertainty`).
-    out, workers, threads, client, chunk_size, progress, mp_context
-        See :func:`rvcomp.studies.runner.run_chunks`.
+    out, workers, threads, client, chunk_size, progress, mp_context, force, notify
+        See :func:`rvcomp.studies.runner.run_study`. With ``out`` a
+        ``.parquet`` path, the table is a partitioned dataset folder and is
+        never gathered in memory (:mod:`rvcomp.studies.store`).
     earth, settings, iterations
         See :func:`monte_carlo_study`.
+    max_residual : float
+        Aim residual [m] above which a sample's compensation has not
+        converged (:data:`DEFAULT_MAX_RESIDUAL`): such samples are counted
+        and left out of the compensated statistics.
 
     Returns
     -------
     MonteCarloResult
+
+    Raises
+    ------
+    CaseError
+        For a sample the case rejects, a bad option, or an ``out`` that holds
+        another study's table.
+    StudyInterrupted
+        On Ctrl-C, the chunks done so far stored in ``out``.
     """
     started = time.perf_counter()
-    inputs = draw_samples(case, uncertainty, samples, seed)
+    if not (isinstance(max_residual, (int, float)) and max_residual > 0):
+        raise CaseError("--max-residual", max_residual, "must be a positive length")
+    source = sample_source(case, uncertainty, samples, seed)
+    extremes = source.check()
+    impact_altitude = case_targeting_settings(case).impact_altitude
+    warn_like_simulate(case, extremes, impact_altitude)
     study = monte_carlo_study(case, earth=earth, settings=settings, iterations=iterations)
-    table = run_chunks(study, inputs, chunk_size=chunk_size, workers=workers, threads=threads,
-                       client=client, out=out, progress=progress, label="monte carlo",
-                       mp_context=mp_context)
-    return MonteCarloResult(table=table, study=study,
-                            seed=seed if seed is not None else _section_seed(case, uncertainty),
-                            wall_time=time.perf_counter() - started)
+    run = run_study(study, source, chunk_size=chunk_size, workers=workers, threads=threads,
+                    client=client, out=out, progress=progress, label="monte carlo",
+                    command="montecarlo", force=force, mp_context=mp_context, notify=notify)
+    return MonteCarloResult(run, study, source.seed, time.perf_counter() - started,
+                            float(max_residual))
 
 
-def _section_seed(case, uncertainty) -> int:
-    u = uncertainty if uncertainty is not None else case.sections.get("uncertainty")
-    return u.seed if u is not None and u.seed is not None else 0
+def warn_like_simulate(case: Case, extremes, impact_altitude: float = 0.0) -> None:
+    """The checks and physics warnings of :func:`rvcomp.simulate`, for a Monte Carlo.
+
+    The nominal case is checked as ``simulate`` checks it
+    (:func:`rvcomp.simulation.check_tractable`, down to the impact altitude,
+    and :func:`rvcomp.simulation.warn_on_approximations`), then the samples
+    at the extremes of each sampled field: a warning of a sample names it,
+    once per kind of warning.
+
+    Parameters
+    ----------
+    case : Case
+        The nominal case.
+    extremes : pandas.DataFrame
+        Samples at each column's smallest and largest value
+        (:meth:`~rvcomp.studies.sampling.SampleSource.check`).
+    impact_altitude : float
+        Where the trajectories end [m].
+
+    Raises
+    ------
+    CaseError
+        If the nominal case or an extreme sample has too many oscillations
+        to integrate.
+    """
+    simulation.check_tractable(case, stop_altitude=impact_altitude)
+    with warnings.catch_warnings(record=True) as nominal:
+        warnings.simplefilter("always")
+        simulation.warn_on_approximations(case)
+    seen = set()
+    for w in nominal:
+        seen.add(str(w.message).split(" ", 1)[0])
+        warnings.warn(w.message, w.category, stacklevel=2)
+    for label, row in zip(extremes.index, extremes.to_dict("records"), strict=True):
+        sample = apply_values(case, row)
+        simulation.check_tractable(sample, stop_altitude=impact_altitude)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            simulation.warn_on_approximations(sample)
+        for w in caught:
+            kind = str(w.message).split(" ", 1)[0]
+            if kind not in seen:
+                seen.add(kind)
+                warnings.warn(f"Monte Carlo sample {label}: {w.message} (the sample at the "
+                              "extreme of its distribution; others may be affected too)",
+                              w.category, stacklevel=2)
+
+
+#: The impact sets of a Monte Carlo, in the order reports list them.
+IMPACT_SETS = ("uncompensated", "compensated", "fixed")
 
 
 @dataclass
@@ -398,20 +481,65 @@ class MonteCarloResult:
 
     Attributes
     ----------
-    table : pandas.DataFrame
-        One row per sample: the sampled fields, then the misses relative to
-        the target (``uncompensated_*``, ``compensated_*``, ``fixed_*``
-        downrange and crossrange [m]), the entry correction and the aim residual.
+    run : rvcomp.studies.runner.StudyTable
+        The table, chunk by chunk (on disk with an output, else in memory).
     study : MonteCarloStudy
     seed : int
     wall_time : float
         [s], sampling, preparation and integration.
+    max_residual : float
+        Aim residual [m] above which a sample's compensation has not converged.
     """
 
-    table: object
+    run: object
     study: MonteCarloStudy
     seed: int
     wall_time: float = 0.0
+    max_residual: float = DEFAULT_MAX_RESIDUAL
+    _cache: dict = field(default_factory=dict, repr=False, compare=False)
+
+    @property
+    def samples(self) -> int:
+        """Number of samples."""
+        return self.run.rows
+
+    @property
+    def table(self):
+        """The whole table in memory (read from the output's chunks when it has one).
+
+        One row per sample: the sampled fields, then the misses relative to
+        the target (``uncompensated_*``, ``compensated_*``, ``fixed_*``
+        downrange and crossrange [m]), the entry correction and the aim residual.
+        """
+        if "table" not in self._cache:
+            self._cache["table"] = self.run.frame()
+        return self._cache["table"]
+
+    def _column_chunks(self, columns):
+        if "table" in self._cache:
+            return lambda: iter([self._cache["table"][list(columns)]])
+        return lambda: self.run.frames(columns)
+
+    def convergence(self) -> dict:
+        """How many samples' compensation converged (aim residual ≤ ``max_residual``).
+
+        Returns
+        -------
+        dict
+            ``unconverged`` (count), ``largest_residual_m`` [m] and
+            ``max_residual_m`` [m].
+        """
+        if "convergence" not in self._cache:
+            unconverged, largest = 0, 0.0
+            for frame in self._column_chunks(["aim_residual_m"])():
+                residual = frame["aim_residual_m"].to_numpy()
+                # NaN counts as not converged: it is not below the limit.
+                unconverged += int(np.count_nonzero(~(residual <= self.max_residual)))
+                largest = max(largest, float(np.nanmax(residual)) if residual.size else 0.0)
+            self._cache["convergence"] = {"unconverged": unconverged,
+                                          "largest_residual_m": largest,
+                                          "max_residual_m": self.max_residual}
+        return self._cache["convergence"]
 
     def statistics(self, which: str = "uncompensated", probability: float = 0.5) -> dict:
         """:func:`~rvcomp.studies.statistics.impact_statistics` of one set of impacts.
@@ -420,24 +548,41 @@ class MonteCarloResult:
         ----------
         which : {"uncompensated", "compensated", "fixed"}
             The impacts: as aimed, compensated for each sample's known
-            misalignment, or with the nominal case's fixed compensation.
+            misalignment (the samples whose compensation converged only, see
+            :meth:`convergence`), or with the nominal case's fixed compensation.
         probability : float
             Fraction held by the covariance ellipse.
 
         Returns
         -------
         dict
-            As :func:`~rvcomp.studies.statistics.impact_statistics` [m, m²].
+            As :func:`~rvcomp.studies.statistics.impact_statistics` [m, m²],
+            with ``samples``, the number of impacts it is computed from.
         """
-        return impact_statistics(self.table[f"{which}_downrange_m"],
-                                 self.table[f"{which}_crossrange_m"], probability)
+        if which not in IMPACT_SETS:
+            raise ValueError(f"which must be one of {IMPACT_SETS}")
+        key = ("statistics", which, probability)
+        if key not in self._cache:
+            x, y = f"{which}_downrange_m", f"{which}_crossrange_m"
+            columns = [x, y, "aim_residual_m"] if which == "compensated" else [x, y]
+            chunks = self._column_chunks(columns)
+
+            def points():
+                for frame in chunks():
+                    if which == "compensated":
+                        frame = frame[frame["aim_residual_m"] <= self.max_residual]
+                    yield frame[x].to_numpy(), frame[y].to_numpy()
+
+            self._cache[key] = streamed_impact_statistics(points, probability)
+        return self._cache[key]
 
     def to_dict(self) -> dict:
         """The summary ``rvcomp montecarlo --json`` prints (SI)."""
-        stats = {k: self.statistics(k) for k in ("uncompensated", "compensated", "fixed")}
+        stats = {k: self.statistics(k) for k in IMPACT_SETS}
         un = stats["uncompensated"]
+        convergence = self.convergence()
         return {
-            "samples": int(len(self.table)),
+            "samples": int(self.samples),
             "seed": int(self.seed),
             "cep_m": {k: s["cep_m"] for k, s in stats.items()},
             "mean_miss_m": un["mean_miss_m"],
@@ -446,12 +591,15 @@ class MonteCarloResult:
                                "semi_axes_m": s["ellipse"]["semi_axes_m"],
                                "angle_rad": s["ellipse"]["angle_rad"]}
                            for k, s in stats.items()},
-            "statistics": {k: {"cep_m": s["cep_m"], "cep_about_mean_m": s["cep_about_mean_m"],
+            "statistics": {k: {"samples": s["samples"], "cep_m": s["cep_m"],
+                               "cep_about_mean_m": s["cep_about_mean_m"],
                                "mean_miss_m": s["mean_miss_m"],
                                "covariance_m2": s["covariance_m2"]} for k, s in stats.items()},
             "target_m": {"downrange": self.study.target[0], "crossrange": self.study.target[1]},
             "fixed_correction": {"flight_path_angle_rad": self.study.fixed_correction[0],
                                  "heading_rad": self.study.fixed_correction[1]},
-            "max_aim_residual_m": float(self.table["aim_residual_m"].max()),
+            "max_aim_residual_m": convergence["largest_residual_m"],
+            "max_residual_m": self.max_residual,
+            "unconverged_samples": convergence["unconverged"],
             "wall_s": self.wall_time,
         }

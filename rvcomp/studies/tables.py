@@ -1,23 +1,33 @@
-"""Study tables on disk: CSV or Parquet, chosen by the file's extension, written atomically."""
+"""Study tables on disk: CSV or Parquet, chosen by the file's extension, written atomically.
+
+A Parquet study table written chunk by chunk (:mod:`rvcomp.studies.store`)
+is a dataset folder of ``part-NNNNN.parquet`` files; :func:`read_table`
+reads it, like a single file, as one table.
+"""
 
 from __future__ import annotations
 
 import pathlib
 
 from ..errors import CaseError
-from ..io import atomic_write
+from ..io import TABLE_FORMATS, atomic_write
 
-__all__ = ["write_table", "read_table"]
-
-#: File extensions of the table formats: CSV, and Parquet (two spellings).
-_FORMATS = {".csv": "csv", ".parquet": "parquet", ".pq": "parquet"}
+__all__ = ["write_table", "read_table", "read_csv_options"]
 
 
 def _table_format(path: pathlib.Path) -> str:
     try:
-        return _FORMATS[path.suffix.lower()]
+        return TABLE_FORMATS[path.suffix.lower()]
     except KeyError:
         raise CaseError("--out", str(path), "must end in .csv or .parquet") from None
+
+
+def read_csv_options() -> dict:
+    """Options of :func:`pandas.read_csv` that parse floats exactly as written."""
+    import pandas as pd
+
+    # pandas 3 parses floats exactly by default (and deprecates the option).
+    return {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
 
 
 def write_table(table, path) -> None:
@@ -35,27 +45,27 @@ def write_table(table, path) -> None:
     CaseError
         For another extension, or Parquet without pyarrow (``pip install rvcomp[parquet]``).
     """
+    from .store import require_parquet
+
     path = pathlib.Path(path)
     if _table_format(path) == "csv":
         with atomic_write(path) as file:
             table.to_csv(file, float_format="%.17g")
         return
-    import importlib.util
-
-    if importlib.util.find_spec("pyarrow") is None:
-        raise CaseError("--out", str(path), "Parquet needs pyarrow: pip install "
-                        "'rvcomp[parquet]' (or write .csv)")
+    require_parquet("--out", path)
     with atomic_write(path, "wb") as file:
         table.to_parquet(file)
 
 
-def read_table(path):
-    """Read a table written by :func:`write_table` (the format from the extension).
+def read_table(path, columns=None):
+    """Read a table written by :func:`write_table` or a study (the format from the extension).
 
     Parameters
     ----------
     path : str or os.PathLike
-        A ``.csv``, ``.parquet`` or ``.pq`` file.
+        A ``.csv``, ``.parquet`` or ``.pq`` file, or a Parquet dataset folder.
+    columns : sequence of str, optional
+        Only these columns.
 
     Returns
     -------
@@ -66,7 +76,6 @@ def read_table(path):
 
     path = pathlib.Path(path)
     if _table_format(path) == "csv":
-        # pandas 3 parses floats exactly by default (and deprecates the option).
-        exact = {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
-        return pd.read_csv(path, index_col=0, **exact)
-    return pd.read_parquet(path)
+        table = pd.read_csv(path, index_col=0, **read_csv_options())
+        return table if columns is None else table[list(columns)]
+    return pd.read_parquet(path, columns=None if columns is None else list(columns))
