@@ -43,7 +43,7 @@ from .errors import CaseError
 __all__ = ["atomic_write", "to_jsonable", "dumps_json", "write_json", "save_figure",
            "MARKER_FILE", "TABLE_FORMATS", "JSON_FORMATS", "DATASET_MANIFEST", "OutputPath",
            "output_format", "figure_formats", "check_output_path", "record_output",
-           "written_by", "file_digest"]
+           "written_by", "file_digest", "require_parquet"]
 
 #: The hidden file in each folder that records what rvcomp wrote there (the marker).
 MARKER_FILE = ".rvcomp-outputs.json"
@@ -303,12 +303,14 @@ def check_output_path(option: str, path, kinds, force: bool = False,
     Raises
     ------
     CaseError
-        An unknown extension, a missing folder, an existing folder where a
-        file is expected, or an existing file this command did not write
-        (without ``force``); each names ``option``.
+        An unknown extension (or Parquet without pyarrow), a missing folder,
+        an existing folder where a file is expected, or an existing file this
+        command did not write (without ``force``); each names ``option``.
     """
     path = pathlib.Path(path)
     kind, fmt = output_format(option, path, kinds)
+    if fmt == "parquet":
+        require_parquet(option, path)
     folder = path.parent
     if not folder.is_dir():
         raise CaseError(option, str(path), f"the folder {str(folder)!r} does not exist; create "
@@ -326,6 +328,23 @@ def check_output_path(option: str, path, kinds, force: bool = False,
             raise CaseError(option, str(path), f"{who}; pass --force to replace it, or choose "
                             "another name")
     return OutputPath(path, kind, fmt, previous, path.exists(), force)
+
+
+def require_parquet(option: str, path) -> None:
+    """Refuse Parquet output without pyarrow, naming the option (``pip install 'rvcomp[parquet]'``).
+
+    Parameters
+    ----------
+    option : str
+        The option that named ``path``.
+    path : str or os.PathLike
+        The Parquet output.
+    """
+    import importlib.util
+
+    if importlib.util.find_spec("pyarrow") is None:
+        raise CaseError(option, str(path), "Parquet needs pyarrow: pip install "
+                        "'rvcomp[parquet]' (or write .csv)")
 
 
 def file_digest(path) -> str:

@@ -12,6 +12,7 @@ import argparse
 import importlib
 import importlib.util
 import os
+import shlex
 import sys
 import warnings
 
@@ -60,18 +61,43 @@ def main(argv=None) -> int:
         when interrupted.
     """
     parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)
     # Warnings print as one line each while the command runs; the caller's hook (a test
     # runner's, a notebook's) is restored afterwards.
     previous = warnings.showwarning
     warnings.showwarning = _show_warning
     try:
-        return _run(args)
+        return _run(args, argv)
     finally:
         warnings.showwarning = previous
 
 
-def _run(args) -> int:
+def interrupted_message(exc: KeyboardInterrupt, argv) -> str:
+    """The one line printed on Ctrl-C: for a study, what was saved and how to resume.
+
+    Parameters
+    ----------
+    exc : KeyboardInterrupt
+        The interrupt (a :class:`rvcomp.studies.StudyInterrupted` for a study).
+    argv : list of str
+        The command's arguments, repeated as the command that resumes.
+
+    Returns
+    -------
+    str
+    """
+    done, chunks, out = (getattr(exc, name, None) for name in ("done", "chunks", "out"))
+    if chunks is None:
+        return "rvcomp: interrupted"
+    if out is None:
+        return ("rvcomp: interrupted; nothing was saved (give --out FILE to make a study "
+                "resumable)")
+    return (f"rvcomp: interrupted with {done} of {chunks} chunks saved in {out}; resume with: "
+            f"{shlex.join(['rvcomp', *argv])}")
+
+
+def _run(args, argv) -> int:
     try:
         status = args.func(args)
     except CaseError as exc:
@@ -93,8 +119,8 @@ def _run(args) -> int:
         where = f" {exc.filename!r}" if getattr(exc, "filename", None) else ""
         print(f"rvcomp: error: cannot access{where}: {exc.strerror or exc}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("rvcomp: interrupted", file=sys.stderr)
+    except KeyboardInterrupt as exc:
+        print(interrupted_message(exc, argv), file=sys.stderr)
         return 130
     return int(status or 0)
 

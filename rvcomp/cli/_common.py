@@ -1,4 +1,13 @@
-"""Helpers shared by the sub-commands: the case argument and output options."""
+"""Helpers shared by the sub-commands: the case argument and the output options.
+
+Output files follow one policy in every command (:mod:`rvcomp.io`): the
+format is the extension's, a missing folder is refused, a file the command
+did not write is replaced only with ``--force``, and a folder given as a
+file is named. A command adopts it in three calls: :func:`add_force_argument`
+when it builds its parser, :func:`check_outputs` first thing in ``run`` (before
+any work), and :func:`save_plot` / :func:`emit_json` with the command to
+write, which mark the files as the command's own.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +16,7 @@ import sys
 import textwrap
 
 from ..case import Case, load_case, paper_case
-from ..io import dumps_json, write_json
+from ..io import check_output_path, dumps_json, save_figure, write_json
 
 
 def add_case_argument(parser: argparse.ArgumentParser) -> None:
@@ -21,7 +30,61 @@ def case_from_args(args) -> Case:
     return load_case(args.case) if args.case else paper_case()
 
 
-def emit_json(obj, out: str | None = None) -> None:
+def add_force_argument(parser: argparse.ArgumentParser) -> None:
+    """``--force``: replace output files the command did not write (or wrote for other inputs)."""
+    parser.add_argument("--force", action="store_true",
+                        help="replace output files this command did not write, or a finished "
+                             "study table of other inputs (never a folder rvcomp did not write)")
+
+
+def check_outputs(args, **kinds) -> dict:
+    """Check the output options given, before any work (:func:`rvcomp.io.check_output_path`).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line (its ``command`` and ``force``).
+    **kinds
+        Attribute of ``args`` -> kind of output, e.g. ``out="table", plot="figure"``;
+        the option named in errors is ``--<attribute>``.
+
+    Returns
+    -------
+    dict
+        Attribute -> :class:`rvcomp.io.OutputPath`, for the options given.
+
+    Raises
+    ------
+    CaseError
+        Naming the first option whose path is refused (exit status 2).
+    """
+    checked = {}
+    for name, kind in kinds.items():
+        path = getattr(args, name, None)
+        if path:
+            checked[name] = check_output_path(f"--{name.replace('_', '-')}", path, kind,
+                                              force=getattr(args, "force", False),
+                                              command=getattr(args, "command", None))
+    return checked
+
+
+def save_plot(args, figure, name: str = "plot") -> None:
+    """Write ``figure`` to the path of option ``--<name>``, marked as the command's.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    figure : matplotlib.figure.Figure
+        The figure; its format is the path's extension's.
+    name : str
+        The attribute of ``args`` holding the path.
+    """
+    save_figure(figure, getattr(args, name), option=f"--{name.replace('_', '-')}",
+                command=getattr(args, "command", None))
+
+
+def emit_json(obj, out: str | None = None, command: str | None = None) -> None:
     """Print ``obj`` as JSON, or write it atomically to ``out``.
 
     Parameters
@@ -30,11 +93,26 @@ def emit_json(obj, out: str | None = None) -> None:
         What :func:`rvcomp.io.to_jsonable` converts; quantities in SI.
     out : str, optional
         File to write; None or empty prints to standard output.
+    command : str, optional
+        The command writing ``out``, marked as its own (:func:`rvcomp.io.record_output`).
     """
     if out:
-        write_json(obj, out)
+        write_json(obj, out, command=command)
     else:
         sys.stdout.write(dumps_json(obj) + "\n")
+
+
+def notice(args, message: str) -> None:
+    """One line on standard error: ``rvcomp <command>: <message>``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    message : str
+        What to say.
+    """
+    print(f"rvcomp {getattr(args, 'command', '')}: {message}", file=sys.stderr)
 
 
 def report_written(*outputs) -> None:

@@ -3,22 +3,35 @@
 from __future__ import annotations
 
 import math
+import sys
 import time
 
 from ..errors import CaseError
-from ..io import save_figure
-from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json, report_written
+from ._common import (
+    HelpFormatter,
+    add_case_argument,
+    add_force_argument,
+    case_from_args,
+    check_outputs,
+    emit_json,
+    notice,
+    report_written,
+    save_plot,
+)
 
 EXAMPLES = """\
 examples:
   rvcomp montecarlo --samples 1000 --workers 2   # paper case: theta0 about 20 deg, any plane
   rvcomp montecarlo my_case.toml --seed 3 --json # distributions of its [uncertainty] section
   rvcomp montecarlo --out mc.csv --plot mc.png   # per-sample table (resumable), the scatter
+  rvcomp montecarlo --samples 1000000 --workers 2 --out mc.parquet   # a dataset folder
   rvcomp montecarlo --scheduler tcp://host:8786  # on a Dask cluster (pip install 'rvcomp[dask]')
 
 Without an [uncertainty] section the misalignment theta0 is Rayleigh-distributed
 with the case's theta0 as its mean, in a plane uniform over 360 deg.
-An interrupted run with --out resumes where it stopped when run again.
+An interrupted run with --out resumes where it stopped when run again; a finished
+one is found complete. An existing file is replaced only if this command wrote it
+for the same inputs, or with --force; folders are never created.
 """
 
 
@@ -50,18 +63,27 @@ def register(subparsers) -> None:
     parser.add_argument("--workers", type=int, default=1, metavar="W",
                         help="local worker processes")
     parser.add_argument("--threads", type=int, default=1, metavar="T",
-                        help="threads of CasADi's Function.map inside each batch (measured no faster "
-                             "than 1 on two cores; use --workers)")
+                        help="threads of CasADi's Function.map inside each batch (measured no "
+                             "faster than 1 on two cores; use --workers)")
     parser.add_argument("--scheduler", metavar="ADDRESS",
                         help="submit the batches to this Dask scheduler, e.g. tcp://host:8786")
     parser.add_argument("--chunk-size", type=int, metavar="N",
-                        help="samples per batch (default: a few batches per worker, at most 64)")
+                        help="samples per chunk, the unit of work, of storage and of resumption "
+                             "(default: a few chunks per worker, at most 8192)")
     parser.add_argument("--iterations", type=int, default=2, metavar="N",
                         help="chord-Newton steps of the deterministic compensation")
-    parser.add_argument("--out", metavar="FILE", help="write the per-sample table (.csv or "
-                                                      ".parquet); a rerun resumes it")
-    parser.add_argument("--plot", metavar="FILE.png",
-                        help="draw the impact points, 50%% ellipses and CEP circles")
+    parser.add_argument("--max-residual", default="1 cm", metavar="LENGTH",
+                        help="aim residual above which a sample's compensation has not "
+                             "converged: such samples are counted and left out of the "
+                             "compensated statistics")
+    parser.add_argument("--out", metavar="FILE",
+                        help="write the per-sample table: .parquet (a partitioned dataset "
+                             "folder, for large runs; needs pyarrow) or .csv; a rerun resumes "
+                             "it, or finds it complete")
+    parser.add_argument("--plot", metavar="FILE",
+                        help="draw the impact points, 50%% ellipses and CEP circles (.png, "
+                             ".pdf, .svg, .jpg, ...: the extension's format)")
+    add_force_argument(parser)
     parser.add_argument("--json", action="store_true", help="print the summary as JSON (SI)")
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(func=run)
@@ -164,8 +186,10 @@ def summary_text(result, uncertainty, wall: float) -> str:
         The lines printed by ``rvcomp montecarlo``; the miss statistics in m.
     """
     d = result.to_dict()
+    how = ("read from the complete table" if result.run.was_complete
+           else f"to impact in {wall:.2f} s")
     lines = [f"rvcomp montecarlo: {result.study.case.name}, {d['samples']} samples "
-             f"(seed {d['seed']}) to impact in {wall:.2f} s",
+             f"(seed {d['seed']}) {how}",
              *[f"  {_describe(u, result.study.case)}" for u in uncertainty.distributions],
              f"  target: downrange {d['target_m']['downrange']:.1f} m, crossrange "
              f"{d['target_m']['crossrange']:.3f} m ({result.study.earth.model} Earth)",
@@ -185,7 +209,33 @@ def summary_text(result, uncertainty, wall: float) -> str:
                      f"{math.degrees(e['angle_rad']):>15.4g}")
     lines.append(f"  largest aim residual of the deterministic compensation: "
                  f"{d['max_aim_residual_m']:.3g} m")
+    if d["unconverged_samples"]:
+        lines.append(f"  compensation not converged (aim residual above "
+                     f"{d['max_residual_m']:.3g} m) for {d['unconverged_samples']} of "
+                     f"{d['samples']} samples: left out of the compensated statistics "
+                     f"({d['statistics']['compensated']['samples']} samples)")
     return "\n".join(lines)
+
+
+def unconverged_warning(result) -> str | None:
+    """The warning printed when some samples' compensation did not converge, else None.
+
+    Parameters
+    ----------
+    result : MonteCarloResult
+        The study.
+
+    Returns
+    -------
+    str or None
+    """
+    c = result.convergence()
+    if not c["unconverged"]:
+        return None
+    return (f"the compensation did not converge for {c['unconverged']} of {result.samples} "
+            f"samples (aim residual above --max-residual {c['max_residual_m']:.3g} m; largest "
+            f"{c['largest_residual_m']:.3g} m): their compensated impacts are left out of the "
+            "compensated statistics")
 
 
 def run(args) -> int:
@@ -199,11 +249,17 @@ def run(args) -> int:
     Returns
     -------
     int
-        Exit status 0 (bad input raises :class:`~rvcomp.errors.CaseError`, exit 2).
+        Exit status 0, also when some samples' compensation did not converge
+        (they are counted, warned about and left out of the compensated
+        statistics; their uncompensated and fixed impacts stand); bad input
+        raises :class:`~rvcomp.errors.CaseError`, exit 2.
     """
     from .. import studies
+    from ..units import parse_quantity
 
     started = time.perf_counter()
+    check_outputs(args, out="table", plot="figure")
+    max_residual = parse_quantity(args.max_residual, "length", "--max-residual")
     case = case_from_args(args)
     uncertainty = case.sections.get("uncertainty")
     if uncertainty is None or not uncertainty.distributions:
@@ -216,20 +272,26 @@ def run(args) -> int:
         raise CaseError("--seed", seed, "must be a non-negative integer")
     if args.chunk_size is not None and args.chunk_size < 1:
         raise CaseError("--chunk-size", args.chunk_size, "must be a positive integer")
+    if not max_residual > 0:
+        raise CaseError("--max-residual", args.max_residual, "must be a positive length")
     client = connect(args.scheduler) if args.scheduler else None
     try:
         result = studies.monte_carlo(
             case, samples, seed, uncertainty=uncertainty, out=args.out, workers=args.workers,
             threads=args.threads, client=client, chunk_size=args.chunk_size,
-            progress=not args.quiet, iterations=args.iterations)
+            progress=not args.quiet, iterations=args.iterations, max_residual=max_residual,
+            force=args.force, notify=lambda message: notice(args, message))
     finally:
         if client is not None:
             client.close()
     wall = time.perf_counter() - started
     result.wall_time = wall
+    warning = unconverged_warning(result)
+    if warning:
+        print(f"rvcomp: warning: {warning}", file=sys.stderr)
     if args.plot:
         from ..plotting import plot_monte_carlo
-        save_figure(plot_monte_carlo(result), args.plot)
+        save_plot(args, plot_monte_carlo(result))
     if args.json:
         emit_json(result.to_dict())
     else:

@@ -4,9 +4,18 @@ from __future__ import annotations
 
 import math
 
-from ..io import save_figure
 from ..units import FOOT, KILOFOOT, KINDS, convert
-from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json, report_written
+from ._common import (
+    HelpFormatter,
+    add_case_argument,
+    add_force_argument,
+    case_from_args,
+    check_outputs,
+    emit_json,
+    notice,
+    report_written,
+    save_plot,
+)
 
 EXAMPLES = """\
 examples:
@@ -48,9 +57,13 @@ def register(subparsers) -> None:
                         help="skip the ground miss (the 3-D trajectories to impact)")
     parser.add_argument("--workers", type=int, default=1, metavar="W",
                         help="local worker processes")
-    parser.add_argument("--out", metavar="FILE", help="write the table (.csv or .parquet)")
-    parser.add_argument("--plot", metavar="FILE.png", help="draw the results against the first "
-                                                           "parameter")
+    parser.add_argument("--out", metavar="FILE",
+                        help="write the table (.csv, or .parquet: a dataset folder; needs "
+                             "pyarrow); a rerun of the same sweep finds it complete")
+    parser.add_argument("--plot", metavar="FILE",
+                        help="draw the results against the first parameter (.png, .pdf, .svg, "
+                             ".jpg, ...: the extension's format)")
+    add_force_argument(parser)
     parser.add_argument("--json", action="store_true", help="print the table as JSON (SI)")
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(func=run)
@@ -123,17 +136,19 @@ def run(args) -> int:
     from ..case.fields import STUDY_FIELDS
     from ..errors import CaseError
 
+    check_outputs(args, out="table", plot="figure")
     case = case_from_args(args)
     parameters = dict(studies.parse_sweep_parameter(text) for text in args.param)
     if len(parameters) != len(args.param):
         raise CaseError("--param", args.param, "names the same field twice")
     table = studies.sweep(case, parameters, miss=not args.no_miss, out=args.out,
-                          workers=args.workers, progress=not args.quiet)
+                          workers=args.workers, progress=not args.quiet, force=args.force,
+                          notify=lambda message: notice(args, message))
     names = list(parameters)
     if args.plot:
         from ..plotting import plot_sweep
         units = {n: DISPLAY_UNITS.get(STUDY_FIELDS[n]) for n in names}
-        save_figure(plot_sweep(table, names, {k: v for k, v in units.items() if v}), args.plot)
+        save_plot(args, plot_sweep(table, names, {k: v for k, v in units.items() if v}))
     if args.json:
         emit_json({"case": case.name, "parameters": names,
                    "rows": table.reset_index().to_dict("records")})

@@ -35,31 +35,15 @@ from ..io import (
     TABLE_FORMATS,
     atomic_write,
     record_output,
+    require_parquet,
     write_json,
     written_by,
 )
 
-__all__ = ["ChunkStore", "stored_chunk_size", "require_parquet"]
+__all__ = ["ChunkStore", "stored_chunk_size"]
 
 #: The manifest of the chunks of a CSV study, in ``<out>.parts/``.
 _PARTS_MANIFEST = "manifest.json"
-
-
-def require_parquet(option: str, path) -> None:
-    """Refuse Parquet output without pyarrow, naming the option (``pip install 'rvcomp[parquet]'``).
-
-    Parameters
-    ----------
-    option : str
-        The option that named ``path``.
-    path : str or os.PathLike
-        The Parquet output.
-    """
-    import importlib.util
-
-    if importlib.util.find_spec("pyarrow") is None:
-        raise CaseError(option, str(path), "Parquet needs pyarrow: pip install "
-                        "'rvcomp[parquet]' (or write .csv)")
 
 
 def _layout(out: pathlib.Path) -> tuple[str, pathlib.Path, pathlib.Path]:

@@ -313,7 +313,7 @@ class StraightPathStudy:
 
 def sweep(case: Case, parameters: dict, *, miss: bool = True, out=None, workers: int = 1,
           threads: int = 1, client=None, chunk_size: int | None = None, progress: bool = True,
-          mp_context=None):
+          mp_context=None, force: bool = False, notify=None):
     """V̄ and the deflection altitude against one or two fields, exact beside closed form.
 
     Parameters
@@ -326,8 +326,9 @@ def sweep(case: Case, parameters: dict, *, miss: bool = True, out=None, workers:
         e.g. ``{"roll_rate": np.linspace(2, 25, 6)}``. Two fields give their grid.
     miss : bool
         Also the ground miss of the 3-D trajectory to impact.
-    out, workers, threads, client, chunk_size, progress, mp_context
-        See :func:`rvcomp.studies.runner.run_chunks`.
+    out, workers, threads, client, chunk_size, progress, mp_context, force, notify
+        See :func:`rvcomp.studies.runner.run_study`; a rerun of the same sweep
+        with ``out`` finds it complete and reads it back.
 
     Returns
     -------
@@ -348,4 +349,4 @@ def sweep(case: Case, parameters: dict, *, miss: bool = True, out=None, workers:
     check_rows(case, grid, "--param")
     return run_chunks(StraightPathStudy(case, miss), grid, chunk_size=chunk_size, workers=workers,
                       threads=threads, client=client, out=out, progress=progress, label="sweep",
-                      mp_context=mp_context)
+                      command="sweep", force=force, mp_context=mp_context, notify=notify)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import pathlib
 
 from ..errors import CaseError
-from ..io import TABLE_FORMATS, atomic_write
+from ..io import TABLE_FORMATS, atomic_write, require_parquet
 
 __all__ = ["write_table", "read_table", "read_csv_options"]
 
@@ -45,8 +45,6 @@ def write_table(table, path) -> None:
     CaseError
         For another extension, or Parquet without pyarrow (``pip install rvcomp[parquet]``).
     """
-    from .store import require_parquet
-
     path = pathlib.Path(path)
     if _table_format(path) == "csv":
         with atomic_write(path) as file:

@@ -105,3 +105,143 @@ def test_bad_montecarlo_options_exit_2(argv, field, capsys, tmp_path, monkeypatc
     monkeypatch.chdir(tmp_path)
     assert main(["montecarlo", "--quiet", *argv]) == 2
     assert field in capsys.readouterr().err
+
+
+def _run(argv, capsys):
+    status = main(argv)
+    captured = capsys.readouterr()
+    return status, captured.out, captured.err
+
+
+def test_a_rerun_with_the_same_inputs_is_complete_and_another_seed_needs_force(
+        case_file, tmp_path, capsys):
+    out = tmp_path / "mc.parquet"
+    argv = ["montecarlo", str(case_file), "--quiet", "--samples", "4", "--out", str(out)]
+    status, first, _ = _run(argv, capsys)
+    assert status == 0
+    parts = {p: p.stat().st_mtime_ns for p in out.iterdir()}
+    status, again, err = _run(argv, capsys)
+    assert status == 0 and f"{out} is complete" in err
+    assert "read from the complete table" in again
+    assert again.splitlines()[1:] == first.splitlines()[1:]      # the same summary
+    assert {p: p.stat().st_mtime_ns for p in out.iterdir()} == parts   # nothing rewritten
+    status, _, err = _run([*argv, "--seed", "6"], capsys)
+    assert status == 2 and "--out" in err and "--force" in err
+    assert {p: p.stat().st_mtime_ns for p in out.iterdir()} == parts
+    before = studies.read_table(out)
+    status, _, _ = _run([*argv, "--seed", "6", "--force"], capsys)
+    assert status == 0
+    after = studies.read_table(out)
+    assert len(after) == 4 and not np.array_equal(after.to_numpy(), before.to_numpy())
+
+
+@pytest.mark.parametrize("option, name, words", [
+    ("--out", "mc.xlsx", ["--out", ".csv", ".parquet"]),
+    ("--out", "noext", ["--out", "no extension"]),
+    ("--plot", "mc.docx", ["--plot", ".png"]),
+    ("--plot", "noext", ["--plot", "no extension"]),
+    ("--out", "missing/mc.csv", ["--out", "missing", "does not exist"]),
+    ("--plot", "missing/mc.png", ["--plot", "missing", "does not exist"]),
+])
+def test_output_paths_are_checked_before_any_work(option, name, words, tmp_path, capsys):
+    status, out, err = _run(["montecarlo", "--quiet", "--samples", "2", option,
+                             str(tmp_path / name)], capsys)
+    assert status == 2 and out == ""
+    assert all(w in err for w in words), err
+    assert list(tmp_path.iterdir()) == []       # no folder created, nothing written
+
+
+def test_a_file_it_did_not_write_is_replaced_only_with_force(tmp_path, capsys):
+    plot, out = tmp_path / "mine.png", tmp_path / "mine.csv"
+    plot.write_bytes(b"my picture")
+    status, _, err = _run(["montecarlo", "--quiet", "--samples", "2", "--plot", str(plot)],
+                          capsys)
+    assert status == 2 and "--plot" in err and "not written by rvcomp" in err
+    assert plot.read_bytes() == b"my picture"
+    out.write_text("my table\n")
+    status, _, err = _run(["montecarlo", "--quiet", "--samples", "2", "--out", str(out)],
+                          capsys)
+    assert status == 2 and "--out" in err and out.read_text() == "my table\n"
+    status, _, _ = _run(["montecarlo", "--quiet", "--samples", "2", "--out", str(out),
+                         "--plot", str(plot), "--force"], capsys)
+    assert status == 0 and len(studies.read_table(out)) == 2
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_an_existing_folder_as_out_is_named(tmp_path, capsys):
+    folder = tmp_path / "results.csv"
+    folder.mkdir()
+    status, _, err = _run(["montecarlo", "--quiet", "--samples", "2", "--out", str(folder)],
+                          capsys)
+    assert status == 2 and f"'{folder}'" in err and "existing folder" in err
+    assert ".tmp" not in err
+
+
+def test_the_plot_is_in_the_format_its_extension_names(tmp_path, capsys):
+    jpg, pdf = tmp_path / "mc.jpg", tmp_path / "mc.pdf"
+    assert _run(["montecarlo", "--quiet", "--samples", "3", "--plot", str(jpg)], capsys)[0] == 0
+    assert jpg.read_bytes()[:3] == b"\xff\xd8\xff"      # JPEG, not PNG bytes
+    # A rerun replaces the command's own figure without --force.
+    assert _run(["montecarlo", "--quiet", "--samples", "3", "--plot", str(jpg)], capsys)[0] == 0
+    assert _run(["montecarlo", "--quiet", "--samples", "3", "--plot", str(pdf)], capsys)[0] == 0
+    assert pdf.read_bytes()[:5] == b"%PDF-"
+
+
+def test_an_unconverged_compensation_is_flagged_and_counted(tmp_path, capsys):
+    # One chord-Newton step leaves millimetres (2.4 mm median at theta0 < 30 deg, measured):
+    # above a 0.1 mm limit most samples are flagged.
+    out = tmp_path / "mc.csv"
+    status, printed, err = _run(["montecarlo", "--quiet", "--samples", "6", "--iterations", "1",
+                                 "--max-residual", "0.1 mm", "--json", "--out", str(out)],
+                                capsys)
+    assert status == 0
+    data = json.loads(printed)
+    flagged = int((studies.read_table(out)["aim_residual_m"] > 1e-4).sum())
+    assert flagged > 0 and data["unconverged_samples"] == flagged
+    assert data["max_residual_m"] == pytest.approx(1e-4)
+    assert data["statistics"]["compensated"]["samples"] == 6 - flagged
+    assert f"did not converge for {flagged} of 6 samples" in err
+    status, printed, _ = _run(["montecarlo", "--quiet", "--samples", "6", "--iterations", "1",
+                               "--max-residual", "0.1 mm", "--out", str(out)], capsys)
+    assert f"for {flagged} of 6 samples: left out of the compensated statistics" in printed
+    assert _run(["montecarlo", "--quiet", "--max-residual", "-1 mm"], capsys)[0] == 2
+
+
+def _interrupt_after_first_chunk(argv, folder, marker):
+    """Run ``rvcomp`` in its own session; Ctrl-C (SIGINT to the group) once ``marker`` exists."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    process = subprocess.Popen([sys.executable, "-m", "rvcomp.cli", *argv], cwd=folder,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               env=env, start_new_session=True)
+    deadline = time.monotonic() + 120
+    while not marker.exists() and process.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.02)
+    if process.poll() is None:
+        os.killpg(process.pid, signal.SIGINT)
+    out, err = process.communicate(timeout=300)
+    return process.returncode, out, err
+
+
+@pytest.mark.parametrize("workers", [1, pytest.param(2, marks=pytest.mark.slow)])
+def test_ctrl_c_prints_one_line_and_the_rerun_resumes(workers, tmp_path):
+    import shlex
+    argv = ["montecarlo", "--quiet", "--samples", "48", "--chunk-size", "4", "--workers",
+            str(workers), "--out", "mc.parquet"]
+    status, out, err = _interrupt_after_first_chunk(argv, tmp_path,
+                                                    tmp_path / "mc.parquet" / "part-00000.parquet")
+    assert status == 130 and out == ""
+    lines = err.splitlines()
+    assert len(lines) == 1, err             # no CasADi dump, no traceback
+    assert lines[0].endswith(f"resume with: {shlex.join(['rvcomp', *argv])}")
+    done = len(list((tmp_path / "mc.parquet").glob("part-*.parquet")))
+    assert f"with {done} of 12 chunks saved in mc.parquet" in lines[0]
+    assert done < 12
+    status, out, err = _interrupt_after_first_chunk(argv, tmp_path, tmp_path / "never")
+    assert status == 0, err
+    assert f"resuming: {done} of 12 chunks done" in err

@@ -1,6 +1,7 @@
 """Monte Carlo to impact: statistics against the table, misses against independent impacts,
 the compensations against the targeting NLP, the same table on every backend."""
 
+import json
 import math
 
 import numpy as np
@@ -10,6 +11,7 @@ import pytest
 import rvcomp
 from rvcomp import studies, targeting
 from rvcomp.case import loads_case
+from rvcomp.errors import PhysicsWarning
 from rvcomp.models.integration import REFERENCE_INTEGRATOR, IntegratorSettings
 from rvcomp.simulation.trajectory import impact_point
 
@@ -80,16 +82,80 @@ def test_monte_carlo_same_seed_same_table_with_more_workers(uncertain_case, mont
     pd.testing.assert_frame_equal(again.table, monte_carlo_result.table, check_exact=True)
 
 
+def test_a_parquet_dataset_resumed_is_the_local_table(uncertain_case, monte_carlo_result,
+                                                      tmp_path):
+    out = tmp_path / "mc.parquet"
+    first = studies.monte_carlo(uncertain_case, 16, 7, out=out, chunk_size=5, workers=2,
+                                progress=False)
+    assert sorted(p.name for p in out.glob("part-*")) == [f"part-0000{k}.parquet"
+                                                          for k in range(4)]
+    assert first.to_dict()["cep_m"] == monte_carlo_result.to_dict()["cep_m"]
+    # As if interrupted in chunk 2: the rerun computes only that chunk, in this process.
+    (out / "part-00002.parquet").unlink()
+    manifest = json.loads((out / "_rvcomp.json").read_text())
+    (out / "_rvcomp.json").write_text(json.dumps({**manifest, "complete": False}))
+    messages = []
+    resumed = studies.monte_carlo(uncertain_case, 16, 7, out=out, progress=False,
+                                  notify=messages.append)
+    assert messages == [f"resuming: 3 of 4 chunks done ({out})"]
+    pd.testing.assert_frame_equal(resumed.table, monte_carlo_result.table, check_exact=True,
+                                  check_index_type=False)
+    assert resumed.to_dict()["statistics"] == monte_carlo_result.to_dict()["statistics"]
+
+
 @pytest.mark.slow
-def test_monte_carlo_on_dask_is_identical(uncertain_case, monte_carlo_result):
+def test_monte_carlo_on_dask_is_identical(uncertain_case, monte_carlo_result, tmp_path):
     import distributed
 
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
         remote = studies.monte_carlo(uncertain_case, 16, 7, client=client, chunk_size=4,
-                                     progress=False)
-    pd.testing.assert_frame_equal(remote.table, monte_carlo_result.table, check_exact=True)
+                                     progress=False, out=tmp_path / "dask.parquet")
+    pd.testing.assert_frame_equal(remote.table, monte_carlo_result.table, check_exact=True,
+                                  check_index_type=False)
+    assert remote.to_dict()["statistics"] == monte_carlo_result.to_dict()["statistics"]
+
+
+def test_a_compensation_that_did_not_converge_is_counted_and_left_out(uncertain_case):
+    # One chord-Newton step leaves 3-15 cm at theta0 = 60-85 deg (measured, 48 samples):
+    # above a 1 cm limit, those samples are counted, and the compensated statistics are
+    # those of the others.
+    u = studies.parse_uncertainty_section({
+        "angle_of_attack": {"dist": "uniform", "low": "5 deg", "high": "85 deg"},
+        "misalignment_orientation": {"dist": "uniform", "low": "0 deg", "high": "360 deg"}})
+    with pytest.warns(PhysicsWarning, match="sample 4: entry.angle_of_attack = 79.09 deg"):
+        r = studies.monte_carlo(uncertain_case, 8, 3, uncertainty=u, iterations=1,
+                                progress=False, max_residual=0.01)
+    residual = r.table["aim_residual_m"].to_numpy()
+    bad = residual > 0.01
+    assert 0 < bad.sum() < 8
+    summary = r.to_dict()
+    assert summary["unconverged_samples"] == bad.sum() and summary["max_residual_m"] == 0.01
+    assert summary["max_aim_residual_m"] == residual.max()
+    kept = r.table[~bad]
+    x, y = kept["compensated_downrange_m"], kept["compensated_crossrange_m"]
+    assert summary["statistics"]["compensated"]["samples"] == (~bad).sum()
+    assert summary["cep_m"]["compensated"] == float(np.median(np.hypot(x, y)))
+    assert summary["statistics"]["uncompensated"]["samples"] == 8
+    with pytest.raises(rvcomp.errors.CaseError, match="--max-residual"):
+        studies.monte_carlo(uncertain_case, 2, 3, max_residual=0.0, progress=False)
+
+
+def test_a_monte_carlo_warns_as_simulate_does(uncertain_case):
+    # A nearly neutral vehicle: simulate's warning, before the compensation NLP fails.
+    neutral = uncertain_case.with_vehicle(static_margin=1e-9 * 0.3048)
+    with pytest.warns(PhysicsWarning, match="static_margin"), \
+            pytest.raises(rvcomp.errors.SolverError, match="ipopt"):
+        studies.monte_carlo(neutral, 2, 1, progress=False)
+    # A sample beyond the small-angle range the paper checked (60 deg): named, once.
+    u = studies.parse_uncertainty_section({"angle_of_attack": {"dist": "uniform",
+                                                               "low": "50 deg",
+                                                               "high": "64 deg"}})
+    with pytest.warns(PhysicsWarning, match=r"Monte Carlo sample \d+: entry.angle_of_attack"
+                      ) as caught:
+        studies.monte_carlo(uncertain_case, 6, 2, uncertainty=u, progress=False)
+    assert sum("angle_of_attack" in str(w.message) for w in caught) == 1
 
 
 def test_fixed_and_deterministic_compensation_are_the_targeting_nlps(paper_case):

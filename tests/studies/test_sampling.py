@@ -9,9 +9,11 @@ import math
 import zlib
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from rvcomp import studies
+from rvcomp.case.fields import STUDY_FIELDS, apply_values, nominal_value, rejected_rows
 from rvcomp.case.uncertainty import Distribution
 from rvcomp.errors import CaseError
 from rvcomp.studies import sampling
@@ -100,3 +102,70 @@ def test_sampling_needs_distributions_and_a_count(paper_case):
         studies.draw_samples(paper_case, u, 0)
     with pytest.raises(CaseError, match="--seed"):
         studies.draw_samples(paper_case, u, 3, -1)
+
+
+def test_samples_drawn_in_chunks_are_the_samples_drawn_at_once(paper_case):
+    u = studies.parse_uncertainty_section({
+        "angle_of_attack": {"dist": "rayleigh", "scale": "3 deg"},
+        "roll_rate": {"dist": "normal", "std": "0.1 rev/s"},
+        "density_scale": {"dist": "lognormal", "sigma": 0.1},
+        "misalignment_orientation": {"dist": "uniform", "low": "0 deg", "high": "360 deg"}})
+    source = studies.sample_source(paper_case, u, 1000, 4)
+    whole = studies.draw_samples(paper_case, u, 1000, 4)
+    chunks = list(source.chunks(77))
+    assert [len(c) for c in chunks] == [77] * 12 + [76]
+    pd.testing.assert_frame_equal(pd.concat(chunks), whole, check_exact=True)
+    assert source.fingerprint() != studies.sample_source(paper_case, u, 1000, 5).fingerprint()
+
+
+def test_rows_are_checked_without_a_case_per_row(paper_case, monkeypatch):
+    # 20,000 rows, two fields: the column rules check them all; Cases are built only for
+    # each column's extreme rows (at most 4 here). Before, one Case per row was built: 87 s
+    # for a million samples.
+    built = []
+    real = sampling.apply_values
+    monkeypatch.setattr(sampling, "apply_values", lambda c, v: built.append(1) or real(c, v))
+    u = studies.parse_uncertainty_section({
+        "angle_of_attack": {"dist": "rayleigh", "scale": "3 deg"},
+        "static_margin": {"dist": "normal", "std": "0.01 ft"}})
+    extremes = studies.sample_source(paper_case, u, N, 3).check(size=5000)
+    assert len(built) <= 4 * 4          # four chunks of 5000 rows
+    assert len(extremes) <= 4
+    table = studies.draw_samples(paper_case, u, N, 3)
+    for column in table.columns:
+        assert table[column].max() in extremes[column].to_numpy()
+        assert table[column].min() in extremes[column].to_numpy()
+
+
+def _case_accepts(case, name, value):
+    try:
+        apply_values(case, {name: value})
+    except CaseError:
+        return False
+    return True
+
+
+@pytest.mark.parametrize("name", sorted(STUDY_FIELDS))
+def test_the_column_rules_are_the_cases_rules(paper_case, name):
+    # Each field over values in and out of its range, compared with building the Case:
+    # the column rules must reject exactly what the Case rejects.
+    nominal = nominal_value(paper_case, name)
+    scale = abs(nominal) or 1.0
+    values = np.array([nominal, 0.0, -scale, 2 * scale, 1e-300, -1e-300, math.pi / 2,
+                       math.pi / 2 - 1e-12, math.pi, 1e9, 1e-3 * scale, float("nan"),
+                       float("inf"), -float("inf"), 2 * paper_case.vehicle.transverse_inertia,
+                       1.999 * paper_case.vehicle.transverse_inertia,
+                       paper_case.simulation.stop_altitude, 200e3, 200e3 + 1])
+    expected = [not _case_accepts(paper_case, name, v) for v in values]
+    np.testing.assert_array_equal(rejected_rows(paper_case, {name: values}), expected)
+
+
+def test_a_rule_the_columns_miss_is_caught_at_the_extremes(paper_case, monkeypatch):
+    # Were a Case check missing from the column rules, the extreme rows (built as Cases)
+    # still catch it, naming the row.
+    monkeypatch.setattr(sampling, "rejected_rows", lambda case, columns: np.zeros(
+        len(next(iter(columns.values()))), dtype=bool))
+    u = studies.parse_uncertainty_section({"static_margin": {"dist": "normal", "std": "1 ft"}})
+    with pytest.raises(CaseError, match="row") as info:
+        studies.draw_samples(paper_case, u, 100, 0)
+    assert info.value.field == "uncertainty.vehicle.static_margin"

@@ -81,3 +81,43 @@ def test_impact_statistics_collects_them():
     assert s["cep_about_mean_m"] == pytest.approx(np.median(np.hypot(x - 1.0, y - 0.375)))
     assert s["mean_miss_m"] == pytest.approx({"downrange": 1.0, "crossrange": 0.375})
     np.testing.assert_allclose(s["covariance_m2"], np.cov(x, y), rtol=1e-14)
+
+
+@pytest.mark.parametrize("count", [1, 2, 5, 16, 1001, 70000])
+def test_streamed_median_is_numpys_median_for_any_chunking(count, monkeypatch):
+    from rvcomp.studies import statistics
+    # A small budget makes the counting passes run on a few thousand values.
+    monkeypatch.setattr(statistics, "_MEDIAN_BUDGET", 64)
+    rng = np.random.default_rng(count)
+    values = np.abs(rng.normal(0.0, 20.0, count))
+    values[::7] = values[0]                  # ties
+    expected = float(np.median(values))
+    for size in (1, 3, 999, count):
+        chunks = [values[i:i + size] for i in range(0, count, size)]
+        assert statistics.streamed_median(lambda c=chunks: iter(c)) == expected
+
+
+def test_streamed_median_of_equal_values_and_of_nothing():
+    from rvcomp.studies import statistics
+    values = np.zeros(200000)
+    assert statistics.streamed_median(lambda: iter([values[:7], values[7:]])) == 0.0
+    assert math.isnan(statistics.streamed_median(lambda: iter([])))
+
+
+def test_streamed_statistics_do_not_depend_on_the_chunking():
+    # Correctly rounded sums and exact medians: the same numbers, bit for bit, whatever the
+    # chunk size (the chunk size follows the worker count), and the moments agree with
+    # numpy's to its rounding.
+    from rvcomp.studies import statistics
+    rng = np.random.default_rng(2)
+    x, y = rng.normal(-7.0, 30.0, 5003), rng.normal(1.7, 12.0, 5003)
+    results = []
+    for size in (5003, 64, 1000, 4999):
+        chunks = [(x[i:i + size], y[i:i + size]) for i in range(0, len(x), size)]
+        results.append(statistics.streamed_impact_statistics(lambda c=chunks: iter(c)))
+    assert all(r == results[0] for r in results[1:])
+    r = results[0]
+    assert r["samples"] == 5003
+    assert r["mean_miss_m"]["downrange"] == pytest.approx(x.mean(), rel=1e-14)
+    np.testing.assert_allclose(r["covariance_m2"], np.cov(x, y), rtol=1e-12)
+    assert r["cep_m"] == float(np.median(np.hypot(x, y)))
