@@ -44,3 +44,27 @@ def test_two_parameter_sweep_table_and_plot(tmp_path, capsys):
 def test_bad_sweep_parameter_exits_2(param, capsys):
     assert main(["sweep", "--param", param, "--quiet", "--no-miss"]) == 2
     assert "--param" in capsys.readouterr().err
+
+
+def test_sweep_outputs_follow_the_output_policy(tmp_path, capsys):
+    argv = ["sweep", "--param", "roll_rate=1:2 rev/s:2", "--no-miss", "--quiet"]
+    out, plot = tmp_path / "s.parquet", tmp_path / "s.pdf"
+    assert main([*argv, "--out", str(out), "--plot", str(plot)]) == 0
+    assert plot.read_bytes()[:5] == b"%PDF-"            # the extension's format
+    assert len(studies.read_table(out)) == 2 and (out / "_rvcomp.json").exists()
+    capsys.readouterr()
+    # The same sweep again: complete, read back; its own figure replaced.
+    assert main([*argv, "--out", str(out), "--plot", str(plot)]) == 0
+    assert "is complete" in capsys.readouterr().err
+    # Another sweep over the finished table, or over a file of the user's: refused.
+    assert main(["sweep", "--param", "roll_rate=1:3 rev/s:2", "--no-miss", "--quiet",
+                 "--out", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err
+    mine = tmp_path / "mine.png"
+    mine.write_bytes(b"mine")
+    assert main([*argv, "--plot", str(mine)]) == 2
+    assert mine.read_bytes() == b"mine"
+    assert main([*argv, "--plot", str(tmp_path / "x.docx")]) == 2
+    assert main([*argv, "--out", str(tmp_path / "no" / "s.csv")]) == 2
+    err = capsys.readouterr().err
+    assert "--plot" in err and "does not exist" in err
