@@ -51,16 +51,21 @@ SIZES = (10**4, 10**5, 10**6)
 class StubStudy(MonteCarloStudy):
     """The Monte Carlo study with its integrations replaced by a closed-form stub.
 
-    The impact points (2, N) are a smooth function of the entry parameters, so
-    every column of the table is computed (and differs per sample) exactly as
-    in the real study; only the CVODES integrations are gone.
+    The impact point is linear in the entry corrections, with the study's own
+    aim Jacobian J_f, plus a miss that grows with θ_0 in the plane ψ_0: the
+    chord-Newton steps then converge (every sample counts in the compensated
+    statistics) and every column of the table is computed, and differs per
+    sample, exactly as in the real study; only the CVODES integrations are gone.
     """
 
     def _impacts(self, params, threads, labels):
+        jacobian = np.linalg.inv(np.asarray(self.aim_inverse))
+        d_gamma = params[12] - self.case.entry.flight_path_angle - self.fixed_correction[0]
+        d_chi = params[13] - self.fixed_correction[1]
         theta, psi = params[15], params[16]
-        gamma, chi = params[12], params[13]
-        return np.vstack([30.0 * np.sin(theta) * np.cos(psi) + 1e4 * (gamma - 0.3),
-                          15.0 * np.sin(theta) * np.sin(psi) + 1e4 * chi])
+        return np.vstack([
+            jacobian[0, 0] * d_gamma + jacobian[0, 1] * d_chi + 30.0 * np.sin(theta) * np.cos(psi),
+            jacobian[1, 0] * d_gamma + jacobian[1, 1] * d_chi + 15.0 * np.sin(theta) * np.sin(psi)])
 
 
 def bookkeeping(samples: int, folder: str) -> dict:
@@ -79,6 +84,7 @@ def bookkeeping(samples: int, folder: str) -> dict:
                             command="montecarlo")
     t2 = time.perf_counter()
     summary = MonteCarloResult(run, study, 2026).to_dict()
+    assert summary["unconverged_samples"] == 0
     t3 = time.perf_counter()
     files = len([p for p in os.listdir(out) if p.startswith("part-")])
     size = sum(os.path.getsize(os.path.join(out, p)) for p in os.listdir(out))

@@ -85,12 +85,8 @@ def streamed_median(chunks) -> float:
     if count == 0:
         return math.nan
     ranks = ((count - 1) // 2, count // 2)
-    below = 0                           # values < low
-    while True:
-        inside = sum(int(np.count_nonzero((c >= low) & (c <= high)))
-                     for c in map(np.asarray, chunks()))
-        if inside <= _MEDIAN_BUDGET or low == high:
-            break
+    below, inside = 0, count            # values < low, and in [low, high]
+    while inside > _MEDIAN_BUDGET and low < high:
         edges = np.linspace(low, high, _MEDIAN_BINS + 1)
         counts = np.zeros(_MEDIAN_BINS, dtype=np.int64)
         for chunk in map(np.asarray, chunks()):
@@ -103,7 +99,11 @@ def streamed_median(chunks) -> float:
         window = (float(edges[first]), float(edges[last + 1]))
         if window == (low, high):
             break                       # no narrower window in floats: gather it as it is
+        # The window [edges[first], edges[last + 1]] holds bins first..last, and may hold
+        # values equal to its upper edge from the next bin: counted when gathered.
         below = int(cumulative[first - 1]) if first else below
+        inside = int(counts[first:last + 1].sum()) + (
+            int(counts[last + 1]) if last + 1 < _MEDIAN_BINS else 0)
         low, high = window
     if low == high:
         middle = [low, low]
@@ -116,21 +116,29 @@ def streamed_median(chunks) -> float:
 
 def _moments(chunks):
     """Count, correctly rounded mean and unbiased covariance of (x, y) chunks."""
-    def column(j, center=0.0):
-        return itertools.chain.from_iterable((np.asarray(c[j], dtype=float) - center).tolist()
-                                             for c in chunks())
+    count = [0]
 
-    count = sum(len(c[0]) for c in chunks())
-    mean = (math.fsum(column(0)) / count, math.fsum(column(1)) / count)
-    products = ((0, 0), (0, 1), (1, 1))
+    def values(j, counted=False):
+        for chunk in chunks():
+            column = np.asarray(chunk[j], dtype=float)
+            if counted:
+                count[0] += column.size
+            yield column
+
+    def fsum(arrays):
+        return math.fsum(itertools.chain.from_iterable(a.tolist() for a in arrays))
+
+    sum_x = fsum(values(0, counted=True))
+    n = count[0]
+    mean = (sum_x / n, fsum(values(1)) / n)
     sums = {}
-    for i, j in products:
-        sums[i, j] = math.fsum(a * b for a, b in zip(column(i, mean[i]), column(j, mean[j]),
-                                                     strict=True))
-    denominator = count - 1 if count > 1 else math.nan
+    for i, j in ((0, 0), (0, 1), (1, 1)):
+        sums[i, j] = fsum((np.asarray(c[i], dtype=float) - mean[i])
+                          * (np.asarray(c[j], dtype=float) - mean[j]) for c in chunks())
+    denominator = n - 1 if n > 1 else math.nan
     cov = [[sums[0, 0] / denominator, sums[0, 1] / denominator],
            [sums[0, 1] / denominator, sums[1, 1] / denominator]]
-    return count, mean, cov
+    return n, mean, cov
 
 
 def _ellipse(center, cov, probability: float) -> dict:

@@ -253,7 +253,7 @@ class ChunkStore:
         index : int
             Chunk number.
         columns : sequence of str, optional
-            Only these columns.
+            Only these columns (then without the row index, for speed).
 
         Returns
         -------
@@ -262,7 +262,14 @@ class ChunkStore:
         import pandas as pd
 
         if self.format == "parquet":
-            return pd.read_parquet(self.path(index), columns=columns)
+            if columns is not None:
+                # A few columns straight from pyarrow: a tenth of pandas's per-file cost, which
+                # counts when statistics read every chunk several times.
+                import pyarrow.parquet as pq
+
+                table = pq.read_table(self.path(index), columns=list(columns))
+                return pd.DataFrame({c: table.column(c).to_numpy() for c in columns})
+            return pd.read_parquet(self.path(index))
         with np.load(self.path(index), allow_pickle=False) as data:
             names = list(data["__columns__"])
             wanted = names if columns is None else list(columns)
