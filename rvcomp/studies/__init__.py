@@ -17,6 +17,9 @@ Modules
         The finished chunks on disk: a partitioned Parquet dataset, or the
         parts of a CSV; what makes a study resumable and a finished one
         complete.
+    :mod:`~rvcomp.studies.columns`
+        Trajectory parameters of many rows built from the study-field
+        columns, without a Case per row.
     :mod:`~rvcomp.studies.batch`
         One CasADi ``Function.map`` call per chunk (straight-path states,
         impact points, ground misses), the failing row named.

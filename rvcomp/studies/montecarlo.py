@@ -413,8 +413,7 @@ def monte_carlo(case: Case, samples: int | None = None, seed: int | None = None,
         raise CaseError("--max-residual", max_residual, "must be a positive length")
     source = sample_source(case, uncertainty, samples, seed)
     extremes = source.check()
-    impact_altitude = case_targeting_settings(case).impact_altitude
-    warn_like_simulate(case, extremes, impact_altitude)
+    warn_like_simulate(case, extremes)
     study = monte_carlo_study(case, earth=earth, settings=settings, iterations=iterations)
     run = run_study(study, source, chunk_size=chunk_size, workers=workers, threads=threads,
                     client=client, out=out, progress=progress, label="monte carlo",
@@ -423,14 +422,14 @@ def monte_carlo(case: Case, samples: int | None = None, seed: int | None = None,
                             float(max_residual))
 
 
-def warn_like_simulate(case: Case, extremes, impact_altitude: float = 0.0) -> None:
+def warn_like_simulate(case: Case, extremes) -> None:
     """The checks and physics warnings of :func:`rvcomp.simulate`, for a Monte Carlo.
 
     The nominal case is checked as ``simulate`` checks it
-    (:func:`rvcomp.simulation.check_tractable`, down to the impact altitude,
-    and :func:`rvcomp.simulation.warn_on_approximations`), then the samples
-    at the extremes of each sampled field: a warning of a sample names it,
-    once per kind of warning.
+    (:func:`rvcomp.simulation.check_tractable` and
+    :func:`rvcomp.simulation.warn_on_approximations`), then the samples at
+    the extremes of each sampled field: a warning of a sample names it, once
+    per kind of warning.
 
     Parameters
     ----------
@@ -439,8 +438,6 @@ def warn_like_simulate(case: Case, extremes, impact_altitude: float = 0.0) -> No
     extremes : pandas.DataFrame
         Samples at each column's smallest and largest value
         (:meth:`~rvcomp.studies.sampling.SampleSource.check`).
-    impact_altitude : float
-        Where the trajectories end [m].
 
     Raises
     ------
@@ -448,7 +445,7 @@ def warn_like_simulate(case: Case, extremes, impact_altitude: float = 0.0) -> No
         If the nominal case or an extreme sample has too many oscillations
         to integrate.
     """
-    simulation.check_tractable(case, stop_altitude=impact_altitude)
+    simulation.check_tractable(case)
     with warnings.catch_warnings(record=True) as nominal:
         warnings.simplefilter("always")
         simulation.warn_on_approximations(case)
@@ -458,7 +455,7 @@ def warn_like_simulate(case: Case, extremes, impact_altitude: float = 0.0) -> No
         warnings.warn(w.message, w.category, stacklevel=2)
     for label, row in zip(extremes.index, extremes.to_dict("records"), strict=True):
         sample = apply_values(case, row)
-        simulation.check_tractable(sample, stop_altitude=impact_altitude)
+        simulation.check_tractable(sample)
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             simulation.warn_on_approximations(sample)

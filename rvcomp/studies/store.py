@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import json
 import pathlib
+import re
 
 import numpy as np
 
@@ -213,7 +214,10 @@ class ChunkStore:
         return ".parquet" if self.format == "parquet" else ".npz"
 
     def _part_files(self):
-        return sorted(self.folder.glob(f"part-[0-9][0-9][0-9][0-9][0-9]{self._suffix}"))
+        """The chunk files in the folder (``part-`` and five or more digits)."""
+        pattern = re.compile(rf"part-\d{{5,}}{re.escape(self._suffix)}")
+        return sorted(p for p in self.folder.glob(f"part-*{self._suffix}")
+                      if pattern.fullmatch(p.name))
 
     def path(self, index: int) -> pathlib.Path:
         """The file of chunk ``index``: ``part-NNNNN.parquet`` or ``.npz``."""
@@ -223,7 +227,8 @@ class ChunkStore:
         """Indices of the chunks already stored."""
         if self.complete:
             return set(range(self.chunks))
-        return {int(p.name[5:10]) for p in self._part_files()} & set(range(self.chunks))
+        return {int(p.name[5:-len(self._suffix)]) for p in self._part_files()} & set(
+            range(self.chunks))
 
     def write(self, index: int, table) -> None:
         """Store chunk ``index`` atomically, its columns exactly.

@@ -245,3 +245,14 @@ def test_ctrl_c_prints_one_line_and_the_rerun_resumes(workers, tmp_path):
     status, out, err = _interrupt_after_first_chunk(argv, tmp_path, tmp_path / "never")
     assert status == 0, err
     assert f"resuming: {done} of 12 chunks done" in err
+
+
+def test_the_interrupt_line_without_an_output_says_nothing_was_saved():
+    from rvcomp.cli import interrupted_message
+    from rvcomp.studies import StudyInterrupted
+    assert interrupted_message(KeyboardInterrupt(), ["simulate"]) == "rvcomp: interrupted"
+    line = interrupted_message(StudyInterrupted(0, 5, None), ["montecarlo"])
+    assert "nothing was saved" in line and "--out" in line
+    line = interrupted_message(StudyInterrupted(2, 5, "a b.csv"), ["montecarlo", "--out",
+                                                                  "a b.csv"])
+    assert line.endswith("resume with: rvcomp montecarlo --out 'a b.csv'")

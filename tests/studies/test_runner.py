@@ -217,3 +217,12 @@ def test_bad_counts_are_refused(short_case, grid, options, field):
 def test_a_study_without_rows_is_refused(short_case, grid):
     with pytest.raises(CaseError, match="no rows"):
         studies.run_chunks(studies.StraightPathStudy(short_case), grid.iloc[:0], progress=False)
+
+
+def test_more_than_99999_chunks_are_found(tmp_path):
+    store = studies.ChunkStore(tmp_path / "t.parquet", "f", 1, 123456)
+    frame = pd.DataFrame({"x": [1.0]}, index=pd.RangeIndex(100000, 100001, name="sample"))
+    store.write(100000, frame)
+    store.write(3, frame)
+    assert store.path(100000).name == "part-100000.parquet"
+    assert store.done() == {3, 100000}
