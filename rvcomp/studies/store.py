@@ -153,7 +153,11 @@ class ChunkStore:
                                 "not write; choose another name (rvcomp never deletes a "
                                 "folder it did not write)")
             if previous.get("fingerprint") == self.fingerprint:
-                return bool(previous.get("complete"))
+                if previous.get("complete"):
+                    # Read it as it was chunked, whatever chunk size this run asked for.
+                    self.chunk_size, self.chunks = previous["chunk_size"], previous["chunks"]
+                    return True
+                return False
             if not previous.get("complete"):
                 return False    # another study's chunks: _open_chunks decides
             if not self.force:

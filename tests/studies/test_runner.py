@@ -80,7 +80,7 @@ def test_a_complete_table_is_not_recomputed(short_case, grid, reference_table, t
     messages = []
     # Another chunk size and worker count: the same study, so the same table.
     again = studies.run_study(CountingStudy(short_case), grid, out=out, progress=False,
-                              notify=messages.append)
+                              chunk_size=5, notify=messages.append)
     assert CountingStudy.calls == [] and again.was_complete
     assert "is complete" in messages[0]
     pd.testing.assert_frame_equal(again.frame(), reference_table, check_exact=True,
