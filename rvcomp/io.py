@@ -12,9 +12,11 @@ The output-file policy
       ``.csv`` or ``.parquet``, a figure's ``.png``, ``.pdf``, ``.svg``,
       ``.jpg``, ... as matplotlib writes them); an unknown or missing
       extension is refused, naming the option.
-    * **Missing folders are refused**, naming the folder: rvcomp never
-      creates folders for an output file (a mistyped folder would otherwise
-      silently appear, at the filesystem root in one case seen).
+    * **Missing folders are refused**, naming the folder: rvcomp does not
+      create folders for an output file (a mistyped folder would otherwise
+      silently appear, at the filesystem root in one case seen). Until every
+      command checks its outputs, :func:`atomic_write` still creates them
+      for the commands that do not.
     * **No overwrite of a file the command did not write**, unless
       ``force``. rvcomp marks what it writes in one hidden file per folder,
       :data:`MARKER_FILE` (:func:`record_output`): the command, a SHA-256
@@ -66,8 +68,9 @@ def atomic_write(path, mode: str = "w", encoding: str | None = "utf-8"):
     Parameters
     ----------
     path : str or os.PathLike
-        The destination file; its folder must exist (rvcomp does not create
-        folders for output files).
+        The destination file. A missing folder is created (for the commands
+        that have not adopted the output policy yet; :func:`check_output_path`
+        refuses it before any work).
     mode : str
         ``"w"`` for text or ``"wb"`` for bytes.
     encoding : str, optional
@@ -81,20 +84,17 @@ def atomic_write(path, mode: str = "w", encoding: str | None = "utf-8"):
 
     Raises
     ------
-    FileNotFoundError
-        If the folder does not exist (naming the folder).
     IsADirectoryError
         If ``path`` is an existing folder (naming it, not the temporary file).
     """
     path = pathlib.Path(path)
-    folder = path.parent
-    if not folder.is_dir():
-        raise FileNotFoundError(errno.ENOENT, "no such folder (rvcomp does not create "
-                                "folders for output files)", str(folder))
     if path.is_dir():
         raise IsADirectoryError(errno.EISDIR, "is a folder, not a file", str(path))
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
+        # Commands that follow the output policy have refused a missing folder already
+        # (check_output_path); the others still create it, until they adopt the policy.
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     except OSError as exc:
         # Name the file the user asked for, not the temporary one.
         raise OSError(exc.errno, exc.strerror, str(path)) from None

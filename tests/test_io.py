@@ -37,14 +37,6 @@ def test_json_has_no_nan_and_takes_numpy():
 # --- the output-file policy ----------------------------------------------------------------
 
 
-def test_atomic_write_refuses_a_missing_folder_naming_it(tmp_path):
-    with pytest.raises(FileNotFoundError) as info:
-        with atomic_write(tmp_path / "nowhere" / "out.json") as file:
-            file.write("{}")
-    assert info.value.filename == str(tmp_path / "nowhere")
-    assert not (tmp_path / "nowhere").exists()
-
-
 def test_atomic_write_names_a_folder_not_its_temporary_file(tmp_path):
     folder = tmp_path / "paper.json"
     folder.mkdir()
