@@ -45,7 +45,8 @@ from .errors import CaseError
 __all__ = ["atomic_write", "to_jsonable", "dumps_json", "write_json", "save_figure",
            "MARKER_FILE", "TABLE_FORMATS", "JSON_FORMATS", "DATASET_MANIFEST", "OutputPath",
            "output_format", "figure_formats", "check_output_path", "record_output",
-           "written_by", "file_digest", "require_parquet"]
+           "written_by", "file_digest", "require_parquet", "LATEX_FORMATS",
+           "check_output_folder"]
 
 #: The hidden file in each folder that records what rvcomp wrote there (the marker).
 MARKER_FILE = ".rvcomp-outputs.json"
@@ -59,6 +60,9 @@ TABLE_FORMATS = {".csv": "csv", ".parquet": "parquet", ".pq": "parquet"}
 
 #: JSON documents.
 JSON_FORMATS = {".json": "json"}
+
+#: LaTeX sources (``rvcomp verify --latex``).
+LATEX_FORMATS = {".tex": "latex"}
 
 
 @contextlib.contextmanager
@@ -241,6 +245,8 @@ def _formats(kind: str) -> dict:
         return TABLE_FORMATS
     if kind == "json":
         return JSON_FORMATS
+    if kind == "latex":
+        return LATEX_FORMATS
     if kind == "figure":
         return figure_formats()
     raise ValueError(f"unknown output kind {kind!r}")
@@ -256,7 +262,7 @@ def output_format(option: str, path, kinds) -> tuple[str, str]:
     path : str or os.PathLike
         The output path.
     kinds : str or sequence of str
-        The kinds accepted: ``"table"``, ``"figure"``, ``"json"``.
+        The kinds accepted: ``"table"``, ``"figure"``, ``"json"``, ``"latex"``.
 
     Returns
     -------
@@ -328,6 +334,38 @@ def check_output_path(option: str, path, kinds, force: bool = False,
             raise CaseError(option, str(path), f"{who}; pass --force to replace it, or choose "
                             "another name")
     return OutputPath(path, kind, fmt, previous, path.exists(), force)
+
+
+def check_output_folder(option: str, path) -> pathlib.Path:
+    """Check a folder a command writes its files into (``rvcomp paper --out DIR``).
+
+    The folder itself may be created by the command, but not its parent; a
+    file at ``path`` is refused. Each file written into it is then checked
+    with :func:`check_output_path`.
+
+    Parameters
+    ----------
+    option : str
+        The option that gave ``path``, named in errors.
+    path : str or os.PathLike
+        The folder.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    CaseError
+        A missing parent folder, or a file where the folder should be.
+    """
+    path = pathlib.Path(path)
+    if not path.parent.is_dir():
+        raise CaseError(option, str(path), f"the folder {str(path.parent)!r} does not exist; "
+                        "create it first (rvcomp does not create folders)")
+    if path.exists() and not path.is_dir():
+        raise CaseError(option, str(path), "is an existing file, not a folder")
+    return path
 
 
 def require_parquet(option: str, path) -> None:

@@ -112,3 +112,13 @@ def test_a_figure_is_saved_in_its_extensions_format(tmp_path):
     with pytest.raises(CaseError, match="--plot"):
         save_figure(figure, tmp_path / "f")
     plt.close(figure)
+
+
+def test_an_output_folder_may_be_new_but_not_its_parent(tmp_path):
+    assert io.check_output_folder("--out", tmp_path / "report") == tmp_path / "report"
+    with pytest.raises(CaseError, match="does not exist"):
+        io.check_output_folder("--out", tmp_path / "a" / "report")
+    (tmp_path / "f").write_text("x")
+    with pytest.raises(CaseError, match="existing file"):
+        io.check_output_folder("--out", tmp_path / "f")
+    assert io.output_format("--latex", "d.tex", "latex") == ("latex", "latex")
