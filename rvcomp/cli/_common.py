@@ -18,6 +18,9 @@ import textwrap
 from ..case import Case, load_case, paper_case
 from ..io import check_output_path, dumps_json, save_figure, write_json
 
+__all__ = ["add_case_argument", "case_from_args", "add_force_argument", "check_outputs",
+           "save_plot", "emit_json", "notice", "report_written", "HelpFormatter"]
+
 
 def add_case_argument(parser: argparse.ArgumentParser) -> None:
     """The optional positional CASE.toml (the paper's case when omitted)."""

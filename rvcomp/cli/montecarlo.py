@@ -19,6 +19,9 @@ from ._common import (
     save_plot,
 )
 
+__all__ = ["EXAMPLES", "register", "default_uncertainty", "connect", "display_unit_of",
+           "summary_text", "unconverged_warning", "run"]
+
 EXAMPLES = """\
 examples:
   rvcomp montecarlo --samples 1000 --workers 2   # paper case: theta0 about 20 deg, any plane

@@ -17,6 +17,8 @@ from ._common import (
     save_plot,
 )
 
+__all__ = ["EXAMPLES", "DISPLAY_UNITS", "register", "summary_text", "run"]
+
 EXAMPLES = """\
 examples:
   rvcomp sweep --param "roll_rate=0.5:4 rev/s:8"                  # one parameter
