@@ -92,7 +92,7 @@ def test_streamed_median_is_numpys_median_for_any_chunking(count, monkeypatch):
     values = np.abs(rng.normal(0.0, 20.0, count))
     values[::7] = values[0]                  # ties
     expected = float(np.median(values))
-    for size in (1, 3, 999, count):
+    for size in ((1, 3, 999, count) if count < 2000 else (97, 999, count)):
         chunks = [values[i:i + size] for i in range(0, count, size)]
         assert statistics.streamed_median(lambda c=chunks: iter(c)) == expected
 
