@@ -162,7 +162,7 @@ class Entry:
 
     @property
     def descent_rate(self) -> float:
-        """u sin γ [m/s] at entry."""
+        """U sin γ [m/s] at entry."""
         return self.speed * math.sin(self.flight_path_angle)
 
 
@@ -294,8 +294,10 @@ class Case:
 
     @property
     def aerodynamics(self):
-        """The ``[aerodynamics]`` Mach tables (:class:`~rvcomp.case.aerodynamics.MachTables`)
-        or None."""
+        """The ``[aerodynamics]`` Mach tables, or None.
+
+        A :class:`~rvcomp.case.aerodynamics.MachTables`.
+        """
         return self.sections.get("aerodynamics")
 
     @property

@@ -21,8 +21,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..errors import CaseError
-from ..models.mach_table import evaluate_tables, pchip_slopes
 from ..units import parse_quantity
+from .mach_table import evaluate_tables, pchip_slopes
 
 __all__ = ["TABLE_COLUMNS", "MachTables", "parse_aerodynamics_section"]
 

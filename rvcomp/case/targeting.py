@@ -10,10 +10,10 @@ import math
 from dataclasses import dataclass, field
 
 from ..errors import CaseError
-from ..models.earth import EARTH_MODELS, GRAVITY_MODELS, MEAN_EARTH_RADIUS, Earth
-from ..models.integration import DEFAULT_INTEGRATOR, VERIFICATION_INTEGRATOR, IntegratorSettings
 from ..units import parse_quantity, registry
 from .atmosphere import STANDARD_GRAVITY
+from .earth import EARTH_MODELS, GRAVITY_MODELS, MEAN_EARTH_RADIUS, Earth
+from .integrator import DEFAULT_INTEGRATOR, VERIFICATION_INTEGRATOR, IntegratorSettings
 
 __all__ = ["CORRECTION_VARIABLES", "DEFAULT_ANGLE_BOUND", "DEFAULT_SPEED_FRACTION",
            "DISTRIBUTIONS", "TARGETING_KEYS", "ROBUST_KEYS", "RobustSettings",

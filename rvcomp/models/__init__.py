@@ -13,7 +13,6 @@ The modules:
   J2 gravity, in CasADi;
 - ``earth``: the Earth models of the 3-D trajectory (flat, spherical, WGS-84):
   frames, gravity and the ground point;
-- ``mach_table``: Mach-dependent coefficients, a monotone C¹ cubic in the Mach number;
 - ``structure``: what a 3-D model is built for (Earth, gravity, rotation,
   atmosphere, tables, wind) and its parameter vector;
 - ``trajectory_dynamics``: the entry state and the time derivatives of the 3-D model;

@@ -34,20 +34,15 @@ __all__ = ["WGS84_SEMI_MAJOR_AXIS", "WGS84_FLATTENING", "WGS84_SEMI_MINOR_AXIS",
            "geodetic_to_ecef", "ecef_to_geodetic", "geodetic_normal", "enu_basis",
            "rotation_to_ecef", "point_mass_gravity", "j2_gravity"]
 
-#: a [m], the equatorial radius of the WGS-84 ellipsoid.
-WGS84_SEMI_MAJOR_AXIS = 6_378_137.0
-#: f [-], the flattening of the WGS-84 ellipsoid.
-WGS84_FLATTENING = 1.0 / 298.257223563
-#: b = a (1 − f) [m], the polar radius.
-WGS84_SEMI_MINOR_AXIS = WGS84_SEMI_MAJOR_AXIS * (1.0 - WGS84_FLATTENING)
-#: e² = f (2 − f) [-], the first eccentricity squared.
-WGS84_ECCENTRICITY_SQUARED = WGS84_FLATTENING * (2.0 - WGS84_FLATTENING)
-#: GM [m³/s²], the Earth's gravitational parameter (atmosphere included).
-WGS84_GM = 3.986004418e14
-#: J2 [-], the second zonal harmonic (unnormalised): the Earth's oblateness in its gravity.
-WGS84_J2 = 1.08262668e-3
-#: ω_E [rad/s], the Earth's rotation rate.
-WGS84_ROTATION_RATE = 7.292115e-5
+from ..case.earth import (  # noqa: F401  (the WGS-84 constants)
+    WGS84_ECCENTRICITY_SQUARED,
+    WGS84_FLATTENING,
+    WGS84_GM,
+    WGS84_J2,
+    WGS84_ROTATION_RATE,
+    WGS84_SEMI_MAJOR_AXIS,
+    WGS84_SEMI_MINOR_AXIS,
+)
 
 BOWRING_STEPS = 2
 _A, _B, _E2 = WGS84_SEMI_MAJOR_AXIS, WGS84_SEMI_MINOR_AXIS, WGS84_ECCENTRICITY_SQUARED

@@ -23,6 +23,7 @@ import casadi as ca
 import numpy as np
 
 from ..case.atmosphere import speed_of_sound
+from ..case.mach_table import casadi_tables
 from . import aerodynamics, angular_motion, parameters
 from .earth import (
     entry_frame,
@@ -32,7 +33,6 @@ from .earth import (
     local_up_and_gravity,
 )
 from .geodesy import WGS84_ROTATION_RATE
-from .mach_table import casadi_tables
 from .structure import TrajectoryStructure, parameter_names
 
 __all__ = ["STATES", "STATE_SCALE", "state_slice", "DERIVED_PARAMETERS", "named_parameters",

@@ -31,13 +31,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..models import aerodynamics, parameters, straight_path
-
 from .. import theory
 from ..errors import CaseError, PhysicsWarning, SolverError
+from ..models import aerodynamics, parameters, straight_path
 from ..models.integration import cvodes_error
-from .cycles import (Cycle, net_dispersion_velocity, output_altitudes, precession_cycles,
-                     unwrapped_precession)
+from .cycles import (
+    Cycle,
+    net_dispersion_velocity,
+    output_altitudes,
+    precession_cycles,
+    unwrapped_precession,
+)
 
 __all__ = ["Cycle", "SimulationResult", "simulate", "initial_rates", "initial_state",
            "MAX_OSCILLATIONS", "estimated_oscillations", "check_tractable",

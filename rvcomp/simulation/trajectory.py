@@ -23,8 +23,12 @@ import numpy as np
 
 from ..errors import SolverError
 from ..models.earth import Earth, GroundFrame
-from ..models.integration import (DEFAULT_INTEGRATOR, IMPACT_INTEGRATOR, IntegratorSettings,
-                                  call_cvodes)
+from ..models.integration import (
+    DEFAULT_INTEGRATOR,
+    IMPACT_INTEGRATOR,
+    IntegratorSettings,
+    call_cvodes,
+)
 from ..models.structure import (
     PARAMETER_UNITS,
     TrajectoryStructure,

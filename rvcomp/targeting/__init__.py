@@ -54,8 +54,7 @@ from .compensation import (
                               corrected_parameters,
                               correction_bounds,
 )
-from .orientation import (OrientationSweep, deflection_lead_angle, miss_lead_angle,
-                          orientation_sweep)
+from .orientation import OrientationSweep, deflection_lead_angle, miss_lead_angle, orientation_sweep
 from .robust import (
                               ROBUST_REGULARISATION,
                               RobustCompensationResult,

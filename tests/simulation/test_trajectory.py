@@ -8,15 +8,19 @@ import pytest
 
 import rvcomp
 from rvcomp import simulation, theory
-from rvcomp.models import parameters, straight_path
-from rvcomp.models import trajectory
 from rvcomp.case.atmosphere import ExponentialAtmosphere
 from rvcomp.errors import CaseError, SolverError
+from rvcomp.models import parameters, straight_path, trajectory
 from rvcomp.models.earth import Earth, entry_frame
-from rvcomp.models.integration import DEFAULT_INTEGRATOR, IntegratorSettings, REFERENCE_INTEGRATOR
-from rvcomp.simulation.trajectory import impact_point, impact_points, miss, miss_sensitivities, simulate_trajectory
+from rvcomp.models.integration import DEFAULT_INTEGRATOR, REFERENCE_INTEGRATOR, IntegratorSettings
+from rvcomp.simulation.trajectory import (
+    impact_point,
+    impact_points,
+    miss,
+    miss_sensitivities,
+    simulate_trajectory,
+)
 from rvcomp.theory.ground_miss import closed_form_miss
-
 
 TIGHT = IntegratorSettings(method="bdf", rtol=1e-12, atol=1e-12)
 #: Accurate sensitivities: Adams at 1e-13 (CVODES controls the sensitivity error too).

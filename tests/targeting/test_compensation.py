@@ -8,14 +8,13 @@ import pytest
 
 import rvcomp
 from rvcomp import targeting
-from rvcomp.models import trajectory
 from rvcomp.case import paper_case_path
 from rvcomp.errors import CaseError, SolverError
-from rvcomp.targeting import RobustSettings, TargetingSettings
+from rvcomp.models import trajectory
 from rvcomp.models.earth import Earth
 from rvcomp.models.integration import DEFAULT_INTEGRATOR, IntegratorSettings
 from rvcomp.simulation.trajectory import impact_point, miss
-
+from rvcomp.targeting import RobustSettings, TargetingSettings
 
 #: A third integrator, neither the NLP's nor the result's, to check the residuals.
 CHECK = IntegratorSettings(method="bdf", rtol=1e-12, atol=1e-12)

@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.interpolate import PchipInterpolator
 
-from rvcomp.models.mach_table import casadi_tables, evaluate_tables, pchip_slopes
+from rvcomp.case.mach_table import casadi_tables, evaluate_tables, pchip_slopes
 
 MACH = np.array([2, 3, 5, 8, 12, 16, 20, 25, 30.0])
 AXIAL = np.array([0.16, 0.145, 0.13, 0.118, 0.11, 0.105, 0.102, 0.1, 0.1])
