@@ -1,5 +1,7 @@
-"""Benchmark: one trajectory to impact on the rotating WGS-84 Earth with Mach tables and a wind,
-against today's flat-Earth cost, in the same run.
+"""Benchmark: the 3-D trajectory on the real Earth against the flat Earth, in one run.
+
+One trajectory to impact on the rotating WGS-84 Earth with Mach tables and a
+wind, against today's flat-Earth cost.
 
 Both are the paper's vehicle and entry integrated to impact by the cached
 ``impact_function`` (CVODES Adams, rtol = atol = 1e-10, the integrator of the

@@ -22,7 +22,7 @@ def make_rhs(case):
     v, e = case.vehicle, case.entry
     altitude, density = us76_table()
     log_rho = CubicSpline(altitude, np.log(density))
-    m, S, xst, I = v.mass, v.reference_area, v.static_margin, v.transverse_inertia
+    m, S, xst, I = v.mass, v.reference_area, v.static_margin, v.transverse_inertia  # noqa: E741
     cna, ca_, gamma = v.normal_force_slope, v.axial_force_coefficient, e.flight_path_angle
     mu_p = v.inertia_ratio * e.roll_rate
     sin_g = math.sin(gamma)

@@ -21,7 +21,7 @@ def make_problem(case):
     v, e = case.vehicle, case.entry
     altitude, density = us76_table()
     spline = CubicSpline(altitude, np.log(density))
-    m, S, xst, I = v.mass, v.reference_area, v.static_margin, v.transverse_inertia
+    m, S, xst, I = v.mass, v.reference_area, v.static_margin, v.transverse_inertia  # noqa: E741
     cna, ca_ = v.normal_force_slope, v.axial_force_coefficient
     mu_p = v.inertia_ratio * e.roll_rate
     h0 = e.altitude

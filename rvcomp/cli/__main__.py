@@ -1,3 +1,5 @@
+"""``python -m rvcomp.cli``: the ``rvcomp`` command."""
+
 import sys
 
 from . import main

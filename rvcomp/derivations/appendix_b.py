@@ -135,7 +135,7 @@ def _complex_angle_equation(r: DerivationRecord):
 
 
 def _damping_rates_on_the_modes(r: DerivationRecord, imag_part) -> dict:
-    """d ln θ/dt on each quasi-steady mode: −(1/(2x)) dx/dt and the damping −(ν/2)(1 ± 1/x).
+    """D ln θ/dt on each quasi-steady mode: −(1/(2x)) dx/dt and the damping −(ν/2)(1 ± 1/x).
 
     Returns the damping part by mode.
     """

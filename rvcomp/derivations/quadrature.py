@@ -64,7 +64,7 @@ def dispersion_integral(K_: float, upper: float, amplitude=None) -> complex:
 
 
 def _solve_psi(K_, target):
-    """y ≥ 0 where ψ(y) = target (ψ decreases monotonically from 0)."""
+    """Y ≥ 0 where ψ(y) = target (ψ decreases monotonically from 0)."""
     return mpmath.findroot(lambda y_: psi_negative(K_, y_) - target,
                            (0, 4 * abs(target) / K_ + 4), solver="illinois")
 

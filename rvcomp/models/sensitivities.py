@@ -244,7 +244,7 @@ class _ForwardDerivative(ca.Callback):
         return ca.Sparsity.dense(2, self._directions)
 
     def eval(self, arg):
-        """d impact · dp."""
+        """D impact · dp."""
         p = np.asarray(arg[0], dtype=float).ravel()
         dp = np.asarray(arg[2], dtype=float).reshape(len(TRAJECTORY_PARAMETERS),
                                                       self._directions)

@@ -71,8 +71,9 @@ PARAMETER_UNITS = {
 
 @dataclass(frozen=True)
 class TableStructure:
-    """Mach tables as constants of a model graph (:class:`~rvcomp.case.aerodynamics.MachTables`
-    without its scales).
+    """Mach tables as constants of a model graph.
+
+    A :class:`~rvcomp.case.aerodynamics.MachTables` without its scales.
 
     Parameters
     ----------
@@ -99,8 +100,9 @@ class TableStructure:
 
 @dataclass(frozen=True)
 class WindStructure:
-    """A wind profile as constants of a model graph
-    (:class:`~rvcomp.case.wind.WindProfile` without its scale).
+    """A wind profile as constants of a model graph.
+
+    A :class:`~rvcomp.case.wind.WindProfile` without its scale.
 
     Parameters
     ----------

@@ -97,7 +97,7 @@ def trim_state_index(name: str) -> int:
 
 
 def aerodynamic_axis(axis, body_direction, trim_angle):
-    """a = cos θ_T n + sin θ_T e: the body axis along which the static moment vanishes.
+    """A = cos θ_T n + sin θ_T e: the body axis along which the static moment vanishes.
 
     ``body_direction`` is re-projected normal to n and normalised, so the
     round-off of its integration never tilts the trim.

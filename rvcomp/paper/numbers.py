@@ -1,5 +1,6 @@
-"""What the paper states: its worked case's numbers, Table 1, and the record that pairs each
-stated number with rvcomp's value.
+"""What the paper states: its worked case's numbers and Table 1.
+
+Also the record that pairs each stated number with rvcomp's value.
 
 Every constant is in SI; the paper's own unit is named beside it.
 """
@@ -108,7 +109,7 @@ class PaperNumber:
 
     @property
     def difference(self) -> float:
-        """rvcomp − paper [unit]."""
+        """Rvcomp − paper [unit]."""
         return self.rvcomp - self.paper
 
     @property

@@ -186,9 +186,11 @@ def _velocity_per_unit_average(case) -> float:
 
 
 def _averages(case) -> dict:
-    """Ḡ at the paper's K = 1.68 in three estimates, with and without the Eq. 25 factor, its
-    K-dependence, the inflection-point values, both modes of Figs. 5-6, and Appendix B's
-    damped Ḡ."""
+    """Ḡ at the paper's K = 1.68 in three estimates, and what the report shows beside it.
+
+    With and without the Eq. 25 factor, its K-dependence, the inflection-point
+    values, both modes of Figs. 5-6, and Appendix B's damped Ḡ.
+    """
     theta0, a = case.entry.angle_of_attack, _axial_over_normal(case)
     corrected = {m: theory.dispersion_integral_average(PAPER_K, "negative", m, theta0=theta0,
                                                         axial_over_normal=a)

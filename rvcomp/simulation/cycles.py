@@ -168,7 +168,8 @@ def precession_angle(states: np.ndarray, formulation: str, psi0: float) -> np.nd
     from ..models.straight_path import state_index
 
     if formulation == "complex":
-        zeta = states[state_index("complex", "zeta_re")] + 1j * states[state_index("complex", "zeta_im")]
+        zeta = (states[state_index("complex", "zeta_re")]
+                + 1j * states[state_index("complex", "zeta_im")])
         return unwrapped_precession(zeta, psi0)[0]
     return states[state_index("euler", "psi")]
 

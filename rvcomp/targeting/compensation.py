@@ -111,7 +111,6 @@ def ipopt_options(warm_start: bool, tol: float) -> dict:
 
     Notes
     -----
-
     ``tol`` (on the constraints in metres and the scaled corrections) sits above the noise
     of the adaptive integration, a few micrometres of impact point: below it IPOPT would
     only chase that noise. The residual miss is checked independently anyway.

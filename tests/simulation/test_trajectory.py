@@ -103,7 +103,8 @@ def test_entry_axis_is_in_the_documented_plane(paper_case):
 def test_transverse_velocity_matches_the_straight_path_model(paper_case):
     # Without gravity the nominal velocity keeps its direction, so the 3-D transverse velocity
     # in the entry cross plane, turned by -90 deg (V = -i ΔV_phys), is the straight-path
-    # model's V (rvcomp.models.straight_path, also run without gravity). What separates them is what the
+    # model's V (rvcomp.models.straight_path, also run without gravity). What separates them
+    # is what the
     # straight path leaves out: the lift turning the velocity frame, and through it damping
     # the angle of attack; both are negligible above 200 kft, past the deflection.
     case = paper_case.with_entry(misalignment_orientation=0.7)
