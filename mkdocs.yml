@@ -34,7 +34,7 @@ nav:
   - API reference:
       - Cases and vehicles: api/case.md
       - Atmosphere: api/atmosphere.md
-      - Dynamics: api/dynamics.md
+      - The models (CasADi): api/dynamics.md
       - Simulation: api/simulation.md
       - Theory: api/theory.md
       - Derivations: api/derivations.md
@@ -44,7 +44,7 @@ nav:
       - Studies and statistics: api/studies.md
       - Trim asymmetry and the roll-rate trade: api/trade.md
       - Plotting: api/plotting.md
-      - Errors, units and files: api/support.md
+      - Errors, units, files and caches: api/support.md
 plugins:
   - search
   - mkdocstrings:
