@@ -14,9 +14,8 @@ The output-file policy
       extension is refused, naming the option.
     * **Missing folders are refused**, naming the folder: rvcomp does not
       create folders for an output file (a mistyped folder would otherwise
-      silently appear, at the filesystem root in one case seen). Until every
-      command checks its outputs, :func:`atomic_write` still creates them
-      for the commands that do not.
+      silently appear, at the filesystem root in one case seen), and
+      :func:`atomic_write` never creates them.
     * **No overwrite of a file the command did not write**, unless
       ``force``. rvcomp marks what it writes in one hidden file per folder,
       :data:`MARKER_FILE` (:func:`record_output`): the command, a SHA-256
@@ -72,9 +71,8 @@ def atomic_write(path, mode: str = "w", encoding: str | None = "utf-8"):
     Parameters
     ----------
     path : str or os.PathLike
-        The destination file. A missing folder is created (for the commands
-        that have not adopted the output policy yet; :func:`check_output_path`
-        refuses it before any work).
+        The destination file, in a folder that exists (a missing folder is
+        an error here; :func:`check_output_path` refuses it before any work).
     mode : str
         ``"w"`` for text or ``"wb"`` for bytes.
     encoding : str, optional
@@ -95,9 +93,6 @@ def atomic_write(path, mode: str = "w", encoding: str | None = "utf-8"):
     if path.is_dir():
         raise IsADirectoryError(errno.EISDIR, "is a folder, not a file", str(path))
     try:
-        # Commands that follow the output policy have refused a missing folder already
-        # (check_output_path); the others still create it, until they adopt the policy.
-        path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     except OSError as exc:
         # Name the file the user asked for, not the temporary one.

@@ -5,18 +5,17 @@ from __future__ import annotations
 import math
 
 from ..errors import CaseError
-from ..io import save_figure
 from ..models.structure import model_structure
-from ..simulation.history import check_history_path, write_history
-from ..simulation.trajectory import miss_sensitivities, simulate_trajectory
-from ..targeting import (
-    case_targeting_settings,
-    compensate,
-    orientation_sweep,
-    robust_compensate,
-)
 from ..units import FOOT, KILOFOOT
-from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json
+from ._common import (
+    HelpFormatter,
+    add_case_argument,
+    add_force_argument,
+    case_from_args,
+    check_outputs,
+    emit_json,
+    save_plot,
+)
 
 EXAMPLES = """\
 examples:
@@ -92,9 +91,10 @@ def register(subparsers) -> None:
                         help="also minimise the expected squared miss over N scenarios of the "
                              "uncertain plane, magnitude and roll rate ([targeting.robust]; "
                              "default: plane uniform within +-30 deg) and compare out of sample")
-    parser.add_argument("--plot", metavar="FILE.png",
+    parser.add_argument("--plot", metavar="FILE",
                         help="draw the miss on the ground as the misalignment plane turns "
-                             "through 360 deg, beside the closed form")
+                             "through 360 deg, beside the closed form (.png, .pdf, .svg, "
+                             ".jpg, ...: the extension's format)")
     parser.add_argument("--sensitivities", action="store_true",
                         help="also the linear correction coefficients: the Jacobian of the miss "
                              "with respect to theta0, its plane, the roll rate, the static "
@@ -107,6 +107,7 @@ def register(subparsers) -> None:
                         help="write the time history of the corrected, misaligned trajectory "
                              "(.csv or .parquet; SI, the unit in each column name; a row every "
                              "~0.01 s and at most 100 m of altitude apart)")
+    add_force_argument(parser)
     parser.set_defaults(func=run)
 
 
@@ -122,8 +123,11 @@ def _plain(case, settings) -> bool:
     return model_structure(case, settings.earth).is_plain
 
 
-def _write_history(case, result, path: str) -> None:
+def _write_history(case, result, path: str, command: str | None = None) -> None:
     """The corrected, misaligned trajectory's time history."""
+    from ..simulation.history import write_history
+    from ..simulation.trajectory import simulate_trajectory
+
     s = result.settings
     correction = result.correction
     entry = {"flight_path_angle": case.entry.flight_path_angle
@@ -132,15 +136,12 @@ def _write_history(case, result, path: str) -> None:
     trajectory = simulate_trajectory(case.with_entry(**entry), result.earth or s.earth,
                                      s.integrator, heading=correction.get("heading", 0.0),
                                      impact_altitude=s.impact_altitude)
-    write_history(trajectory, path)
+    write_history(trajectory, path, command=command)
 
 
 def _length_unit(case) -> str:
     """Lengths are shown in feet for a case written in feet, else in metres."""
     return "ft" if "ft" in case.units.get("entry.altitude", "") else "m"
-
-
-#: Metres per foot.
 
 
 def _length_scale(unit: str) -> float:
@@ -208,6 +209,19 @@ def _geodetic_lines(result) -> list:
     return lines
 
 
+def _lead_angle(result) -> float:
+    """The closed form's lead angle λ of the deflection over the misalignment plane [deg].
+
+    Defined in docs/frames.md: from the plane ψ_0 to the deflection, positive
+    in the sense of increasing ψ.
+    """
+    from ..targeting.orientation import deflection_lead_angle
+
+    direction = result.closed_form.deflection_direction
+    return math.degrees(deflection_lead_angle(complex(math.cos(direction), math.sin(direction)),
+                                              result.case.entry.misalignment_orientation))
+
+
 def summary_text(result, robust=None, plot: str | None = None, sensitivities=None) -> str:
     """The readable summary: lengths in the case's unit (ft or m), angles in µrad and deg.
 
@@ -249,7 +263,7 @@ def summary_text(result, robust=None, plot: str | None = None, sensitivities=Non
     if cf is not None:
         lines.append(
             f"  closed form           {_pair(cf.vector, unit)}   (Eq. 27 with h1 = "
-            f"{altitude} of Eq. 30; the deflection leads the plane by 90 deg)")
+            f"{altitude} of Eq. 30; lead angle λ = {_lead_angle(result):+.1f} deg)")
     else:
         lines.append("  closed form           (only for zero-coning entries)")
     lines += [
@@ -307,14 +321,25 @@ def run(args) -> int:
         Exit status 0 (errors raise :class:`~rvcomp.errors.CaseError`, exit 2,
         or :class:`~rvcomp.errors.SolverError`, exit 1).
     """
+    check_outputs(args, plot="figure", out="json")
     if args.robust is not None and not 2 <= args.robust <= 4096:
         raise CaseError("--robust", args.robust, "must be a number of scenarios from 2 to 4096")
     if not 4 <= args.sweep_points <= 3600:
         raise CaseError("--sweep-points", args.sweep_points, "must be from 4 to 3600")
+    # Imported here, not at module level: building the command line imports every command.
+    from ..simulation.history import check_history_path
+    from ..simulation.trajectory import miss_sensitivities
+    from ..targeting import (
+        case_targeting_settings,
+        compensate,
+        orientation_sweep,
+        robust_compensate,
+    )
+
+    if args.history:
+        check_history_path(args.history, force=args.force, command=args.command)
     case = case_from_args(args)
     settings = case_targeting_settings(case)
-    if args.history:
-        check_history_path(args.history)
     for option, wanted in (("--robust", args.robust is not None), ("--plot", args.plot)):
         if wanted and not _plain(case, settings):
             raise CaseError(option, "wgs84, Mach tables or wind",
@@ -336,7 +361,7 @@ def run(args) -> int:
     if args.plot:
         from ..plotting import plot_orientation_sweep
         sweep = orientation_sweep(case, settings, points=args.sweep_points)
-        save_figure(plot_orientation_sweep(sweep), args.plot)
+        save_plot(args, plot_orientation_sweep(sweep))
         data["orientation_sweep"] = {
             "orientations_rad": sweep.orientations,
             "miss_m": sweep.miss,
@@ -345,9 +370,9 @@ def run(args) -> int:
             "plane_independent_miss_m": sweep.plane_independent_part,
         }
     if args.history:
-        _write_history(case, result, args.history)
+        _write_history(case, result, args.history, args.command)
     if args.out:
-        emit_json(data, args.out)
+        emit_json(data, args.out, command=args.command)
     if args.json:
         emit_json(data)
     else:

@@ -2,10 +2,8 @@
 
 from __future__ import annotations
 
-import pathlib
-
 from ..errors import CaseError
-from ._common import HelpFormatter, emit_json
+from ._common import HelpFormatter, add_force_argument, emit_json
 
 EXAMPLES = """\
 examples:
@@ -46,6 +44,7 @@ def register(subparsers) -> None:
     parser.add_argument("--json", action="store_true",
                         help="print the results as JSON (SI, unit-suffixed keys) instead of "
                              "the report")
+    add_force_argument(parser)
     parser.set_defaults(func=run)
 
 
@@ -65,13 +64,12 @@ def run(args) -> int:
     """
     # Imported here so that building the command line (every command's start) stays light.
     from ..paper import report_markdown, reproduce_paper, write_paper
+    from ..paper.write import check_paper_folder
 
-    out = pathlib.Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise CaseError("--out", args.out, "must be a folder (it is an existing file)",
-                        "command line")
+    # Before the work: the folder's parent exists, and nothing of the user's is replaced.
+    out = check_paper_folder(args.out, args.force)
     try:
-        rep = write_paper(out, reproduce_paper())
+        rep = write_paper(out, reproduce_paper(), force=args.force)
     except OSError as exc:
         raise CaseError("--out", args.out, f"cannot be written: {exc.strerror or exc}",
                         "command line") from None

@@ -5,15 +5,19 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
-from ..case.targeting import case_targeting_settings
-from ..io import save_figure
-from ..models.structure import model_structure
-from ..simulation import simulate
-from ..simulation.history import check_history_path, write_history
-from ..simulation.trajectory import impact_point, simulate_trajectory
-from ..theory.ground_miss import idealised_deflection
 from ..units import convert
-from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json, report_written
+from ._common import (
+    HelpFormatter,
+    add_case_argument,
+    add_force_argument,
+    case_from_args,
+    check_outputs,
+    emit_json,
+    report_written,
+    save_plot,
+)
+
+__all__ = ["EXAMPLES", "register", "trajectory_summary", "summary_text", "run"]
 
 EXAMPLES = """\
 examples:
@@ -45,12 +49,15 @@ def register(subparsers) -> None:
         epilog=EXAMPLES, formatter_class=HelpFormatter)
     add_case_argument(parser)
     parser.add_argument("--json", action="store_true", help="print the results as JSON (SI)")
-    parser.add_argument("--plot", metavar="FILE.png", help="draw v and w against altitude")
+    parser.add_argument("--plot", metavar="FILE",
+                        help="draw v and w against altitude (.png, .pdf, .svg, .jpg, ...: the "
+                             "extension's format)")
     parser.add_argument("--out", metavar="FILE.json", help="write the JSON results to a file")
     parser.add_argument("--history", metavar="FILE",
                         help="write the time history of the 3-D trajectory to impact (.csv or "
                              ".parquet; SI, the unit in each column name; a row every ~0.01 s "
                              "and at most 100 m of altitude apart)")
+    add_force_argument(parser)
     parser.set_defaults(func=run)
 
 
@@ -64,6 +71,9 @@ def _fmt(value_si: float, si_unit: str, unit: str, digits: int = 4) -> str:
 
 def _has_new_features(case) -> bool:
     """Whether the case's 3-D model has Mach tables, a wind or the wgs84 Earth."""
+    from ..case.targeting import case_targeting_settings
+    from ..models.structure import model_structure
+
     return not model_structure(case, case_targeting_settings(case).earth).is_plain
 
 
@@ -100,6 +110,8 @@ def trajectory_summary(trajectory) -> dict:
 
 def _wind_shift(case, earth, settings) -> dict:
     """The nominal (θ_0 = 0) impact with the case's wind minus without it [m]."""
+    from ..simulation.trajectory import impact_point
+
     nominal = case.with_entry(angle_of_attack=0.0)
     calm = replace(nominal, sections={k: v for k, v in case.sections.items() if k != "wind"})
     windy, still = (impact_point(c, earth, settings.integrator,
@@ -205,9 +217,18 @@ def run(args) -> int:
         Exit status 0 (bad input raises :class:`~rvcomp.errors.CaseError`, exit 2;
         a failed integration :class:`~rvcomp.errors.SolverError`, exit 1).
     """
-    case = case_from_args(args)
+    check_outputs(args, plot="figure", out="json")
+    # Imported here, not at module level: building the command line imports every command.
+    from ..simulation.history import check_history_path, write_history
+
     if args.history:
-        check_history_path(args.history)
+        check_history_path(args.history, force=args.force, command=args.command)
+    from ..case.targeting import case_targeting_settings
+    from ..simulation import simulate
+    from ..simulation.trajectory import simulate_trajectory
+    from ..theory.ground_miss import idealised_deflection
+
+    case = case_from_args(args)
     ideal, _, deflection_mach = idealised_deflection(case)
     result = simulate(ideal)
     data = result.to_dict()
@@ -223,12 +244,12 @@ def run(args) -> int:
             trajectory["coefficients_at_mach"] = deflection_mach
         data["trajectory"] = trajectory
         if args.history:
-            write_history(path, args.history)
+            write_history(path, args.history, command=args.command)
     if args.plot:
         from ..plotting import plot_transverse_velocity
-        save_figure(plot_transverse_velocity(result), args.plot)
+        save_plot(args, plot_transverse_velocity(result))
     if args.out:
-        emit_json(data, args.out)
+        emit_json(data, args.out, command=args.command)
     if args.json:
         emit_json(data)
     else:

@@ -5,9 +5,17 @@ from __future__ import annotations
 import math
 
 from ..errors import CaseError
-from ..io import save_figure
 from ..units import FOOT, parse_quantity
-from ._common import HelpFormatter, add_case_argument, case_from_args, emit_json, report_written
+from ._common import (
+    HelpFormatter,
+    add_case_argument,
+    add_force_argument,
+    case_from_args,
+    check_outputs,
+    emit_json,
+    report_written,
+    save_plot,
+)
 
 EXAMPLES = """\
 examples:
@@ -52,10 +60,12 @@ def register(subparsers) -> None:
                         help="altitude band over which the dispersion velocities are measured")
     parser.add_argument("--points", type=int, default=9, metavar="N",
                         help="roll rates of the sweep shown beside the optimum")
-    parser.add_argument("--plot", metavar="FILE.png",
-                        help="draw both dispersions and their RSS against the roll rate")
+    parser.add_argument("--plot", metavar="FILE",
+                        help="draw both dispersions and their RSS against the roll rate (.png, "
+                             ".pdf, .svg, .jpg, ...: the extension's format)")
     parser.add_argument("--json", action="store_true", help="print the results as JSON (SI)")
     parser.add_argument("--out", metavar="FILE.json", help="also write the JSON to a file")
+    add_force_argument(parser)
     parser.set_defaults(func=run)
 
 
@@ -115,6 +125,7 @@ def run(args) -> int:
         Exit status 0 (bad input raises :class:`~rvcomp.errors.CaseError`, exit 2;
         a failed solve :class:`~rvcomp.errors.SolverError`, exit 1).
     """
+    check_outputs(args, plot="figure", out="json")
     # Imported here so that building the command line (every command's start) stays light.
     from ..studies import parse_quantity_range
     from ..studies.trade import TradeWindow, roll_rate_trade
@@ -133,9 +144,9 @@ def run(args) -> int:
                              window=TradeWindow(low, high), sweep_points=args.points)
     if args.plot:
         from ..plotting import plot_roll_rate_trade
-        save_figure(plot_roll_rate_trade(result, case=case), args.plot)
+        save_plot(args, plot_roll_rate_trade(result, case=case))
     if args.out:
-        emit_json(result.to_dict(), args.out)
+        emit_json(result.to_dict(), args.out, command=args.command)
     if args.json:
         emit_json(result.to_dict())
     else:

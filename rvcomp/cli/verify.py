@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import time
 
+from .. import io
 from ..errors import CaseError
-from ..io import atomic_write
-from ._common import HelpFormatter, emit_json
+from ._common import HelpFormatter, add_force_argument, check_outputs, emit_json
 
 EXAMPLES = """\
 examples:
@@ -52,6 +52,7 @@ def register(subparsers) -> None:
                         help="list the derivations and the equations each covers, and exit")
     parser.add_argument("-v", "--verbose", action="store_true",
                         help="list every check with its residual or error, and the notes")
+    add_force_argument(parser)
     parser.set_defaults(func=run)
 
 
@@ -121,6 +122,7 @@ def run(args) -> int:
         0 if every derivation selected is verified, else 1 (an unknown name raises
         :class:`~rvcomp.errors.CaseError`, exit 2).
     """
+    check_outputs(args, latex="latex")
     from ..derivations import DERIVATIONS, derivation_names, latex_document, verify_all
     if args.list:
         width = max(len(name) for name in DERIVATIONS)
@@ -135,8 +137,9 @@ def run(args) -> int:
     results = verify_all(args.names or None)
     wall = time.perf_counter() - start
     if args.latex:
-        with atomic_write(args.latex) as file:
+        with io.atomic_write(args.latex) as file:
             file.write(latex_document(results))
+        io.record_output(args.latex, args.command)
     if args.json:
         emit_json([r.to_dict() for r in results])
     else:

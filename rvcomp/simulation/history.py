@@ -48,6 +48,7 @@ import numpy as np
 import pymap3d
 
 from ..errors import CaseError, SolverError
+from ..io import atomic_write, check_output_path, record_output
 from ..models.integration import IntegratorSettings, call_cvodes
 from ..models.structure import TrajectoryStructure, parameter_index
 from ..models.trajectory import (
@@ -300,13 +301,24 @@ def trajectory_dataframe(trajectory):
     return pd.DataFrame(columns)
 
 
-def check_history_path(path) -> pathlib.Path:
-    """Refuse a history file that :func:`write_history` could not write, before the work.
+def check_history_path(path, *, force: bool = False, command: str | None = None,
+                       option: str = "--history") -> pathlib.Path:
+    """Refuse a history file that :func:`write_history` could not or should not write.
+
+    The output-file policy of :func:`rvcomp.io.check_output_path`, before the
+    work: the format by the suffix, a missing folder refused, and a file the
+    command did not write kept unless ``force``.
 
     Parameters
     ----------
     path : str or os.PathLike
         Must end in ``.csv`` or ``.parquet``, in a folder that exists.
+    force : bool
+        Replace a file rvcomp did not write (``--force``).
+    command : str, optional
+        The rvcomp command that will write it; a history it wrote may be replaced.
+    option : str
+        The option named in errors.
 
     Returns
     -------
@@ -315,19 +327,20 @@ def check_history_path(path) -> pathlib.Path:
     Raises
     ------
     CaseError
-        Naming ``--history``, the path and what is allowed.
+        Naming ``option``, the path and what is allowed.
     """
     path = pathlib.Path(path)
     if path.suffix.lower() not in HISTORY_FORMATS:
-        raise CaseError("--history", str(path),
+        raise CaseError(option, str(path),
                         "must end in .csv or .parquet (the format is chosen by the suffix)")
-    if not path.parent.is_dir():
-        raise CaseError("--history", str(path), "its folder does not exist")
-    return path
+    return check_output_path(option, path, "table", force=force, command=command).path
 
 
-def write_history(table, path) -> pathlib.Path:
+def write_history(table, path, *, command: str | None = None) -> pathlib.Path:
     """Write a history table (or a Trajectory's) as CSV or Parquet, by the file's suffix.
+
+    The file is written atomically (:func:`rvcomp.io.atomic_write`); whoever
+    calls it has checked the path (:func:`check_history_path`) before the work.
 
     Parameters
     ----------
@@ -335,6 +348,8 @@ def write_history(table, path) -> pathlib.Path:
         The history (:func:`trajectory_dataframe`).
     path : str or os.PathLike
         Ends in ``.csv`` or ``.parquet``.
+    command : str, optional
+        The rvcomp command writing it, marked as its own (:func:`rvcomp.io.record_output`).
 
     Returns
     -------
@@ -346,12 +361,15 @@ def write_history(table, path) -> pathlib.Path:
     CaseError
         For another suffix, or a folder that does not exist.
     """
-    path = check_history_path(path)
-    suffix = path.suffix.lower()
+    path = check_history_path(path, force=True)
     if hasattr(table, "to_dataframe"):
         table = table.to_dataframe()
-    if suffix == ".csv":
-        table.to_csv(path, index=False, float_format="%.10g")
+    if path.suffix.lower() == ".csv":
+        with atomic_write(path) as file:
+            table.to_csv(file, index=False, float_format="%.10g")
     else:
-        table.to_parquet(path, index=False)
+        with atomic_write(path, "wb") as file:
+            table.to_parquet(file, index=False)
+    if command:
+        record_output(path, command)
     return path

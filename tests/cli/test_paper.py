@@ -24,7 +24,7 @@ def test_paper_prints_the_report_and_writes_files(tmp_path, capsys):
 
 def test_paper_json_in_si(tmp_path, capsys, monkeypatch):
     # The figures are the text run's; here only what --json prints (the writing is skipped).
-    monkeypatch.setattr(rvcomp.paper, "write_paper", lambda out, rep: rep)
+    monkeypatch.setattr(rvcomp.paper, "write_paper", lambda out, rep, **options: rep)
     assert main(["paper", "--out", str(tmp_path), "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     rows = data["table1"]

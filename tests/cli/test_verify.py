@@ -43,6 +43,7 @@ def test_verify_json(capsys):
 
 def test_verify_latex(tmp_path, capsys):
     tex = tmp_path / "sub" / "derivations.tex"
+    tex.parent.mkdir()      # rvcomp refuses a missing folder (tests/cli/test_output_policy.py)
     assert main(["verify", "appendix_a_inflection_points", "--latex", str(tex)]) == 0
     assert f"LaTeX written to {tex}" in capsys.readouterr().out
     text = tex.read_text()
