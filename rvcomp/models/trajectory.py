@@ -60,8 +60,7 @@ real and imaginary axes (:mod:`rvcomp.models.straight_path` uses the same right-
 related to the paper's V by V = −i ΔV_phys (the −i of Eq. 1): v is the
 crossrange (rightward) component and w is minus the upward one. The paper's
 V̄ < 0 for p > 0 is therefore a deflection to the left when ψ_0 = 0: the
-deflection leads the misalignment plane by 90 deg in the sense of the
-negative precession (ψ decreasing for p > 0).
+closed form's lead angle λ = −90 deg (docs/frames.md).
 
 Entry angular rates: with ``"zero-coning"`` the axis is at rest in inertial
 space (no exoatmospheric coning); ``"symmetric-coning"`` cones about the
