@@ -40,6 +40,7 @@ def test_unknown_option_exits_2(capsys):
 
 
 def test_unwritable_output_exits_2_naming_the_file(capsys):
-    assert main(["simulate", "--plot", "/proc/rvcomp-cannot-write-here/fig.png"]) == 2
+    # /proc exists (the folder check passes) but no file can be created in it.
+    assert main(["simulate", "--plot", "/proc/fig.png"]) == 2
     err = capsys.readouterr().err
-    assert err.startswith("rvcomp: error: cannot access '/proc/rvcomp-cannot-write-here/fig.png'")
+    assert err.startswith("rvcomp: error: cannot access '/proc/fig.png'")
