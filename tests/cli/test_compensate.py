@@ -132,3 +132,23 @@ def test_bad_targeting_key_exits_2(tmp_path, capsys):
 def test_bad_robust_count_exits_2(capsys):
     assert main(["compensate", "--robust", "1"]) == 2
     assert "--robust" in capsys.readouterr().err
+
+
+def _lead_and_crossrange(summary: str) -> tuple[float, float]:
+    (line,) = [ln for ln in summary.splitlines() if ln.startswith("  closed form")]
+    crossrange = float(line.split("crossrange ")[1].split()[0])
+    lead = float(line.split("lead angle λ = ")[1].split()[0])
+    return lead, crossrange
+
+
+def test_the_closed_form_lead_angle_is_computed(paper_summary, tmp_path):
+    # docs/frames.md: λ from the plane ψ_0 toward the deflection, positive toward e_3
+    # (rightward). With ψ_0 = 0 a deflection to the left (crossrange < 0) is λ = -90 deg;
+    # reversing the roll mirrors it to the right, λ = +90 deg.
+    lead, crossrange = _lead_and_crossrange(paper_summary)
+    assert lead == -90.0 and crossrange < 0
+    mirrored = tmp_path / "mirrored.toml"
+    mirrored.write_text(paper_case_path().read_text().replace('roll_rate = "2 rev/s"',
+                                                              'roll_rate = "-2 rev/s"'))
+    lead, crossrange = _lead_and_crossrange(_run(["compensate", str(mirrored)]))
+    assert lead == 90.0 and crossrange > 0

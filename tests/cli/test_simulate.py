@@ -44,3 +44,14 @@ def test_unwritable_output_exits_2_naming_the_file(capsys):
     assert main(["simulate", "--plot", "/proc/fig.png"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("rvcomp: error: cannot access '/proc/fig.png'")
+
+
+def test_building_the_parser_imports_no_simulation_or_targeting():
+    # Every command's start builds the whole parser: the commands import their work in run.
+    heavy = ("rvcomp.targeting", "rvcomp.theory", "rvcomp.simulation", "rvcomp.plotting",
+             "pymap3d", "scipy", "pandas", "matplotlib")
+    code = ("import sys; from rvcomp.cli import build_parser; build_parser(); "
+            f"print([m for m in {heavy!r} if m in sys.modules])")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=True)
+    assert proc.stdout.strip() == "[]"
