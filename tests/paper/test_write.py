@@ -4,6 +4,7 @@ import json
 
 import pytest
 
+import rvcomp.io
 from rvcomp import paper
 from rvcomp.io import dumps_json
 
@@ -17,7 +18,9 @@ def written(rep, tmp_path_factory):
 def test_every_file_is_written(written):
     out, rep = written
     assert [f.name for f in rep.files] == list(paper.FIGURES) + ["report.md", "paper.json"]
-    assert sorted(p.name for p in out.iterdir()) == sorted(f.name for f in rep.files)
+    assert sorted(p.name for p in out.iterdir() if p.name != rvcomp.io.MARKER_FILE) == sorted(
+        f.name for f in rep.files)
+    assert all(rvcomp.io.written_by(f)["command"] == "paper" for f in rep.files)
     for name in paper.FIGURES:
         data = (out / name).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 30_000, name
