@@ -6,6 +6,7 @@ import pytest
 from rvcomp import studies
 from rvcomp.case import ExponentialAtmosphere
 from rvcomp.case.fields import STUDY_FIELDS, nominal_value
+from rvcomp.errors import CaseError
 from rvcomp.models import trajectory
 from rvcomp.models.earth import Earth
 from rvcomp.studies import columns as cols
@@ -14,10 +15,22 @@ from rvcomp.studies import columns as cols
 SPREAD = 0.05
 
 
+def fields_of(case):
+    """The study fields the case has (a flat-Earth case has no geodetic entry, tables, wind)."""
+    names = []
+    for name in STUDY_FIELDS:
+        try:
+            nominal_value(case, name)
+        except CaseError:
+            continue
+        names.append(name)
+    return names
+
+
 def _columns(case, rows=40, seed=3):
     rng = np.random.default_rng(seed)
     table = {}
-    for name in STUDY_FIELDS:
+    for name in fields_of(case):
         nominal = nominal_value(case, name)
         if name == "entry.angle_of_attack":
             table[name] = rng.uniform(0.0, 1.2, rows)

@@ -145,7 +145,22 @@ def _case_accepts(case, name, value):
     return True
 
 
-@pytest.mark.parametrize("name", sorted(STUDY_FIELDS))
+def _paper_fields():
+    from rvcomp.case import paper_case
+
+    case = paper_case()
+    return sorted(n for n in STUDY_FIELDS if _has_field(case, n))
+
+
+def _has_field(case, name):
+    try:
+        nominal_value(case, name)
+    except CaseError:
+        return False
+    return True
+
+
+@pytest.mark.parametrize("name", _paper_fields())
 def test_the_column_rules_are_the_cases_rules(paper_case, name):
     # Each field over values in and out of its range, compared with building the Case:
     # the column rules must reject exactly what the Case rejects.
