@@ -25,8 +25,14 @@ from ..case.targeting import case_targeting_settings
 from ..case.uncertainty import Uncertainty
 from ..errors import CaseError, SolverError
 from ..models import trajectory
-from ..models.integration import IntegratorSettings, cvodes_error
+from ..models.integration import (
+    DEFAULT_INTEGRATOR,
+    IMPACT_INTEGRATOR,
+    IntegratorSettings,
+    cvodes_error,
+)
 from ..models.parameters import atmosphere_kind
+from ..models.sensitivities import impact_sensitivity_function
 from ..targeting.compensation import compensate
 from .batch import impact_batch
 from .columns import parameter_matrix
@@ -36,6 +42,7 @@ from .statistics import streamed_impact_statistics
 
 __all__ = ["KNOWN_MISALIGNMENT", "CORRECTION_PARAMETERS", "DEFAULT_MAX_RESIDUAL",
            "IMPACT_SETS", "MonteCarloStudy", "monte_carlo_study", "monte_carlo_integrator",
+           "jacobian_integrator",
            "monte_carlo", "warn_like_simulate", "MonteCarloResult"]
 
 #: The fields a targeting model knows for each vehicle when it compensates deterministically.
@@ -46,24 +53,56 @@ CORRECTION_PARAMETERS = ("flight_path_angle", "heading")
 
 
 @built_once(maxsize=16)
-def _impact_jacobian_function(earth: str, atmosphere: str, settings):
+def _impact_jacobian_function(structure, settings):
     """``(p, Δ) -> (impact, ∂impact/∂Δ)``, Δ = (Δγ, Δχ) added to the entry angles of ``p``.
 
-    The Jacobian of the impact point itself, by CVODES forward sensitivities.
+    The Jacobian of the impact point itself, by CVODES forward sensitivities
+    (``settings`` must be a CVODES method: DOP853 has none). For a plain
+    structure it is one augmented CVODES pass with the two corrected entry
+    angles as directions (:func:`rvcomp.models.sensitivities.impact_sensitivity_function`);
+    with tables or a wind, CasADi's Jacobian of the impact Function.
     :func:`rvcomp.models.trajectory.miss_jacobian_function` differentiates the
     *miss* (misaligned minus θ_0 = 0 impact) instead, which leaves out the
     nominal path's own dependence on the entry angles: the part the aim
     equations need.
     """
-    impact = trajectory.impact_function(earth, atmosphere, settings)
-    selector = np.zeros((len(trajectory.TRAJECTORY_PARAMETERS), len(CORRECTION_PARAMETERS)))
+    count = len(structure.parameter_names)
+    selector = np.zeros((count, len(CORRECTION_PARAMETERS)))
     for j, name in enumerate(CORRECTION_PARAMETERS):
         selector[trajectory.parameter_index(name), j] = 1.0
-    p = ca.MX.sym("p", len(trajectory.TRAJECTORY_PARAMETERS))
+    p = ca.MX.sym("p", count)
     delta = ca.MX.sym("delta", len(CORRECTION_PARAMETERS))
-    point = impact(p=p + ca.mtimes(ca.DM(selector), delta))["impact"]
-    return ca.Function("impact_jacobian", [p, delta], [point, ca.jacobian(point, delta)],
+    corrected = p + ca.mtimes(ca.DM(selector), delta)
+    if structure.is_plain:
+        sensitivity = impact_sensitivity_function(structure.earth, structure.atmosphere,
+                                                  settings, len(CORRECTION_PARAMETERS))
+        point, jacobian = sensitivity(corrected, ca.DM(selector))
+    else:
+        point = trajectory.impact_function(structure, None, settings)(p=corrected)["impact"]
+        jacobian = ca.jacobian(point, delta)
+    return ca.Function("impact_jacobian", [p, delta], [point, jacobian],
                        ["p", "delta"], ["impact", "jacobian"])
+
+
+def jacobian_integrator(settings: IntegratorSettings) -> IntegratorSettings:
+    """The CVODES settings of the aim Jacobian J_f: ``settings``, or the default for DOP853.
+
+    DOP853 has no sensitivities, so with the Monte Carlo's DOP853 impacts
+    (:func:`monte_carlo_integrator`) J_f comes from
+    :data:`~rvcomp.models.integration.DEFAULT_INTEGRATOR` (CVODES Adams). The
+    chord-Newton steps need J_f only to converge, not to be exact: the
+    residual they leave is the DOP853 impact's.
+
+    Parameters
+    ----------
+    settings : IntegratorSettings
+        The Monte Carlo's impact settings.
+
+    Returns
+    -------
+    IntegratorSettings
+    """
+    return DEFAULT_INTEGRATOR if settings.method == "dop853" else settings
 
 
 def _correction_rows() -> list[int]:
@@ -328,7 +367,8 @@ def _aimed_point(case: Case, earth, settings, entry: np.ndarray) -> np.ndarray:
 
 def _aim_jacobian(case: Case, earth, settings, entry: np.ndarray, delta: np.ndarray):
     """J_f: ∂impact/∂(γ, χ) at the entry corrected by Δ_f, refused if singular."""
-    aim = _impact_jacobian_function(earth.model, atmosphere_kind(case.atmosphere), settings)
+    aim = _impact_jacobian_function(trajectory.model_structure(case, earth),
+                                    jacobian_integrator(settings))
     where = f"Monte Carlo compensation of {case.name}"
     try:
         jacobian = np.asarray(aim(entry, delta)[1], dtype=float)
@@ -341,23 +381,24 @@ def _aim_jacobian(case: Case, earth, settings, entry: np.ndarray, delta: np.ndar
     return jacobian
 
 
-def monte_carlo_integrator():
-    """CVODES settings of Monte Carlo impacts: Adams, rtol = atol = 1e-7.
+def monte_carlo_integrator() -> IntegratorSettings:
+    """Settings of Monte Carlo impacts: compiled DOP853, rtol = atol = 1e-7.
 
-    Against rtol = atol = 1e-11 they move the impact points of the paper case
-    with θ_0 up to 10 deg by at most 1.3 mm (the 1e-10 default of
-    :mod:`rvcomp.models.trajectory`: 3 µm), and take half the time (measured, 64
-    samples: 6.5 against 13.7 ms per impact). ``IntegratorSettings(jit=True)``
-    passed as ``settings`` compiles the model with the system C compiler, about
-    20 % faster here.
+    :data:`~rvcomp.models.integration.IMPACT_INTEGRATOR`, the settings of
+    :func:`rvcomp.simulation.trajectory.impact_point`: within 0.30 mm of a
+    tight solution (BDF, 1e-12) over the paper case and 191 variations (θ_0
+    0-40 deg, planes 0-270 deg, roll rates 1-4 rev/s, flat and spherical
+    Earth), where the CVODES Adams 1e-7 used before reached 2.9 mm, and
+    faster. DOP853 has no sensitivities: the aim Jacobian of the
+    compensation takes CVODES instead (:func:`jacobian_integrator`).
     """
-    return IntegratorSettings(method="adams", rtol=1e-7, atol=1e-7)
+    return IMPACT_INTEGRATOR
 
 
 #: Largest aim residual [m] of a sample whose compensation counts as converged (1 cm).
 #: Two chord-Newton steps leave at most 2.3 mm on the paper case with θ_0 up to 85 deg
 #: (measured, 48 samples; a median of 15 µm), and the Monte Carlo integrator is itself
-#: good to about 1.3 mm: a centimetre is four times what converged samples show, while a
+#: good to about 0.3 mm: a centimetre is four times what converged samples show, while a
 #: compensation that failed (a nearly neutral vehicle, a target out of reach) misses by
 #: metres to kilometres.
 DEFAULT_MAX_RESIDUAL = 0.01
