@@ -6,7 +6,6 @@ import math
 
 from ..errors import CaseError
 from ..io import save_figure
-from ..models.structure import model_structure
 from ..simulation.history import check_history_path, write_history
 from ..simulation.trajectory import miss_sensitivities, simulate_trajectory
 from ..targeting import (
@@ -115,11 +114,6 @@ def _earth_label(earth) -> str:
         return earth.model
     rotation = "rotating" if earth.rotation else "not rotating"
     return f"wgs84 ({'J2' if earth.gravity == 'j2' else 'point-mass'} gravity, {rotation})"
-
-
-def _plain(case, settings) -> bool:
-    """Whether the case has the model structure the robust NLP and the sweep are built for."""
-    return model_structure(case, settings.earth).is_plain
 
 
 def _write_history(case, result, path: str) -> None:
@@ -315,11 +309,6 @@ def run(args) -> int:
     settings = case_targeting_settings(case)
     if args.history:
         check_history_path(args.history)
-    for option, wanted in (("--robust", args.robust is not None), ("--plot", args.plot)):
-        if wanted and not _plain(case, settings):
-            raise CaseError(option, "wgs84, Mach tables or wind",
-                            "is available for flat and spherical Earths without [aerodynamics] "
-                            "or [wind] only, for now")
     result = compensate(case, settings)
     robust = None
     if args.robust is not None:

@@ -97,8 +97,10 @@ Batched impact points (for Monte Carlo studies)
 -----------------------------------------------
 :func:`impact_function` returns a cached ``casadi.Function`` mapping one
 parameter vector (:func:`~rvcomp.models.structure.parameter_names`, SI) to the impact point;
-``impact_function(...).map(N, "thread", workers)`` evaluates N columns at once
-in parallel, and :func:`impact_points` wraps that for an (N, n_p) array.
+``impact_function(...).map(N, "thread", workers)`` evaluates N columns in one
+call (serially by default: threads were measured no faster on two cores, and
+worker processes are the parallel path), and :func:`impact_points` wraps that
+for an (N, n_p) array.
 :func:`trajectory_parameters` builds the vector of a case.
 """
 
@@ -649,7 +651,7 @@ def _miss_jacobian_function(structure: TrajectoryStructure, settings: Integrator
 
 
 def mapped_impact_function(earth, atmosphere: str | None, settings: IntegratorSettings,
-                           count: int, workers: int = 2) -> ca.Function:
+                           count: int, workers: int = 1) -> ca.Function:
     """``impact_function(...).map(count, "thread", workers)``, cached.
 
     Parameters
@@ -661,7 +663,8 @@ def mapped_impact_function(earth, atmosphere: str | None, settings: IntegratorSe
     count : int
         Number of parameter columns evaluated per call.
     workers : int
-        Threads.
+        Threads of ``Function.map``: 1 (the default) maps serially; more threads
+        were measured no faster on two cores (worker processes are the parallel path).
 
     Returns
     -------
@@ -677,7 +680,7 @@ def _mapped_impact(structure, settings, count, workers) -> ca.Function:
 
 
 def mapped_miss_function(earth, atmosphere: str | None, settings: IntegratorSettings,
-                         count: int, workers: int = 2) -> ca.Function:
+                         count: int, workers: int = 1) -> ca.Function:
     """``miss_function(...).map(count, "thread", workers)``, cached.
 
     Parameters
@@ -689,7 +692,8 @@ def mapped_miss_function(earth, atmosphere: str | None, settings: IntegratorSett
     count : int
         Number of parameter columns evaluated per call.
     workers : int
-        Threads.
+        Threads of ``Function.map``: 1 (the default) maps serially; more threads
+        were measured no faster on two cores (worker processes are the parallel path).
 
     Returns
     -------

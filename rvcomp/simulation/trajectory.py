@@ -213,7 +213,7 @@ def impact_point(case, earth: Earth = _FLAT, settings: IntegratorSettings = IMPA
 
 
 def impact_points(parameters, earth="flat", atmosphere: str | None = "us76",
-                  settings: IntegratorSettings = IMPACT_INTEGRATOR, workers: int = 2) -> dict:
+                  settings: IntegratorSettings = IMPACT_INTEGRATOR, workers: int = 1) -> dict:
     """Impact points of many parameter vectors at once (threads), for Monte Carlo studies.
 
     Parameters
@@ -226,7 +226,9 @@ def impact_points(parameters, earth="flat", atmosphere: str | None = "us76",
         Atmosphere kind.
     settings : IntegratorSettings
     workers : int
-        Threads of ``Function.map(N, "thread", workers)``.
+        Threads of ``Function.map(N, "thread", workers)``: 1 (the default) maps
+        serially; more threads were measured no faster on two cores (worker
+        processes are the parallel path).
 
     Returns
     -------

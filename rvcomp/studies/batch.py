@@ -26,8 +26,9 @@ import numpy as np
 from ..caching import built_once
 from ..case.targeting import case_targeting_settings
 from ..errors import SolverError
-from ..models import parameters, trajectory
+from ..models import trajectory
 from ..models.integration import cvodes_error
+from ..simulation.trajectory import resolve_ground_frame
 from ..theory.ground_miss import closed_form_miss
 
 __all__ = ["mapped_function", "evaluate_mapped", "integrate_batch", "impact_batch",
@@ -222,10 +223,13 @@ def ground_misses(cases, threads: int, labels):
     import pandas as pd
 
     section = case_targeting_settings(cases[0])
+    # wgs84: each case's miss in the ground frame at its own nominal impact.
+    earths = [resolve_ground_frame(c, section.earth, section.reference_integrator,
+                                   impact_altitude=section.impact_altitude) for c in cases]
     params = np.column_stack([trajectory.trajectory_parameters(
-        c, section.earth, impact_altitude=section.impact_altitude) for c in cases])
-    function = trajectory.miss_function(section.earth.model,
-                                        parameters.atmosphere_kind(cases[0].atmosphere),
+        c, e, impact_altitude=section.impact_altitude)
+        for c, e in zip(cases, earths, strict=True)])
+    function = trajectory.miss_function(trajectory.model_structure(cases[0], earths[0]), None,
                                         section.integrator)
     where = "ground miss of a study"
     out = _call_mapped(function, threads, labels, where, trajectory.DESCENT_HINT, p=params)

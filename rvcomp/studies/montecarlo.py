@@ -31,8 +31,8 @@ from ..models.integration import (
     IntegratorSettings,
     cvodes_error,
 )
-from ..models.parameters import atmosphere_kind
 from ..models.sensitivities import impact_sensitivity_function
+from ..simulation.trajectory import resolve_ground_frame
 from ..targeting.compensation import compensate
 from .batch import impact_batch
 from .columns import parameter_matrix
@@ -187,9 +187,8 @@ class MonteCarloStudy:
 
     def _impacts(self, params: np.ndarray, threads: int, labels) -> np.ndarray:
         """Impact points relative to the target (2, N) of parameter columns, one mapped call."""
-        function = trajectory.impact_function(self.earth.model,
-                                              atmosphere_kind(self.case.atmosphere),
-                                              self.settings)
+        function = trajectory.impact_function(trajectory.model_structure(self.case, self.earth),
+                                              None, self.settings)
         impact = impact_batch(function, params, threads, labels, "Monte Carlo to impact")
         return impact - np.asarray(self.target)[:, None]
 
@@ -340,10 +339,21 @@ def monte_carlo_study(case: Case, *, earth=None, settings=None,
     settings = settings if settings is not None else monte_carlo_integrator()
     if not (isinstance(iterations, int) and iterations >= 1):
         raise CaseError("--iterations", iterations, "must be a positive integer")
+    # wgs84: one ground frame for every sample, at the geodetic target or the nominal impact
+    # (the frame compensate() measures in); other Earths are returned as they are.
+    earth = resolve_ground_frame(case, earth, section.reference_integrator,
+                                 impact_altitude=section.impact_altitude,
+                                 target=section.target_geodetic)
     entry = trajectory.trajectory_parameters(case, earth, impact_altitude=section.impact_altitude)
-    target = (_aimed_point(case, earth, settings, entry) if section.target is None
-              else np.asarray(section.target, dtype=float))
-    delta = _fixed_correction(case, replace(section, earth=earth, target=tuple(target),
+    if section.target is not None:
+        target = np.asarray(section.target, dtype=float)
+    elif section.target_geodetic is not None:
+        target = np.zeros(2)  # the ground frame's origin
+    else:
+        target = _aimed_point(case, earth, settings, entry)
+    # On wgs84 the NLP takes its target from the frame (a ground-frame target is refused).
+    nlp_target = None if earth.model == "wgs84" else tuple(target)
+    delta = _fixed_correction(case, replace(section, earth=earth, target=nlp_target,
                                             variables=CORRECTION_PARAMETERS))
     jacobian = _aim_jacobian(case, earth, settings, entry, delta)
     return MonteCarloStudy(case, earth, settings, tuple(target),
@@ -359,7 +369,8 @@ def _fixed_correction(case: Case, settings) -> np.ndarray:
 
 def _aimed_point(case: Case, earth, settings, entry: np.ndarray) -> np.ndarray:
     """Where the nominal entry lands with θ_0 = 0 (the point it was aimed at) [m]."""
-    function = trajectory.impact_function(earth.model, atmosphere_kind(case.atmosphere), settings)
+    function = trajectory.impact_function(trajectory.model_structure(case, earth), None,
+                                          settings)
     nominal = trajectory.nominal_parameters(entry)[:, None]
     return impact_batch(function, nominal, 1, ["(θ_0 = 0)"],
                         f"Monte Carlo target of {case.name}")[:, 0]

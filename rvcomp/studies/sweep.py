@@ -20,6 +20,7 @@ from ..errors import CaseError
 from ..models import straight_path
 from ..models.parameters import atmosphere_kind, case_parameters
 from ..simulation import cycles
+from ..theory.ground_miss import idealised_case
 from ..units import parse_quantity
 from .batch import ground_misses, integrate_batch
 from .runner import run_chunks
@@ -280,7 +281,10 @@ class StraightPathStudy:
         """
         import pandas as pd
 
-        cases = [apply_values(self.case, row) for row in inputs.to_dict("records")]
+        full = [apply_values(self.case, row) for row in inputs.to_dict("records")]
+        # The straight path and the closed form take constant coefficients: a case's Mach
+        # tables at its deflection altitude; the 3-D misses fly the tables and wind themselves.
+        cases = [idealised_case(c) for c in full]
         for c in cases:
             simulation.check_tractable(c)
         states = self._states(cases, threads, inputs.index)
@@ -293,7 +297,7 @@ class StraightPathStudy:
             rows.append(summary)
         table = pd.DataFrame(rows, index=inputs.index)
         if self.miss:
-            table = pd.concat([table, ground_misses(cases, threads, inputs.index)], axis=1)
+            table = pd.concat([table, ground_misses(full, threads, inputs.index)], axis=1)
         return pd.concat([inputs, table], axis=1)
 
     def _states(self, cases, threads: int, labels) -> np.ndarray:

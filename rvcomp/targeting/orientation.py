@@ -9,14 +9,15 @@ import numpy as np
 
 from ..case.targeting import TargetingSettings, case_targeting_settings
 from ..errors import CaseError
-from ..models import parameters
 from ..models.integration import call_cvodes
+from ..models.structure import model_structure
 from ..models.trajectory import (
     mapped_miss_function,
     parameter_index,
     refuse_ascent,
     trajectory_parameters,
 )
+from ..simulation.trajectory import resolve_ground_frame
 from ..theory.ground_miss import closed_form_miss
 
 __all__ = ["OrientationSweep", "deflection_lead_angle", "miss_lead_angle", "orientation_sweep"]
@@ -124,10 +125,12 @@ class OrientationSweep:
 
 
 def orientation_sweep(case, settings: TargetingSettings | None = None, points: int = 36,
-                      workers: int = 2) -> OrientationSweep:
+                      workers: int = 1) -> OrientationSweep:
     """The miss for ``points`` misalignment planes evenly spread over 360 deg.
 
-    The trajectories run as one ``Function.map(points, "thread", workers)`` call.
+    The trajectories run as one ``Function.map(points, "thread", workers)`` call
+    (serial by default). On wgs84 the misses are measured in the ground frame at
+    the target, or at the nominal impact without one.
 
     Parameters
     ----------
@@ -138,7 +141,8 @@ def orientation_sweep(case, settings: TargetingSettings | None = None, points: i
     points : int
         Number of planes, ≥ 4.
     workers : int
-        Threads.
+        Threads of ``Function.map``: 1 (the default) maps serially; more threads
+        were measured no faster on two cores (worker processes are the parallel path).
 
     Returns
     -------
@@ -150,11 +154,14 @@ def orientation_sweep(case, settings: TargetingSettings | None = None, points: i
     if points < 4:
         raise CaseError("points", points, "must be at least 4")
     orientations = np.linspace(0.0, 2.0 * math.pi, points, endpoint=False)
-    base = trajectory_parameters(case, settings.earth, impact_altitude=settings.impact_altitude)
+    earth = resolve_ground_frame(case, settings.earth, settings.reference_integrator,
+                                 impact_altitude=settings.impact_altitude,
+                                 target=settings.target_geodetic)
+    base = trajectory_parameters(case, earth, impact_altitude=settings.impact_altitude)
     columns = np.repeat(base[:, None], points, axis=1)
     columns[parameter_index("misalignment_orientation")] = orientations
-    mapped = mapped_miss_function(settings.earth.model, parameters.atmosphere_kind(case.atmosphere),
-                                  settings.integrator, points, workers)
+    mapped = mapped_miss_function(model_structure(case, earth), None, settings.integrator,
+                                  points, workers)
     out = call_cvodes(mapped, (columns,), f"orientation_sweep({case.name})")
     refuse_ascent(out[3], f"orientation_sweep({case.name})")
     misses = np.asarray(out[0], dtype=float).T

@@ -14,11 +14,10 @@ import numpy as np
 
 from ..caching import built_once
 from ..case.targeting import RobustSettings, TargetingSettings, case_targeting_settings
-from ..models import parameters
 from ..models.earth import Earth
 from ..models.integration import IntegratorSettings, call_cvodes
+from ..models.structure import model_structure
 from ..models.trajectory import (
-    TRAJECTORY_PARAMETERS,
     check_descent,
     mapped_impact_function,
     parameter_index,
@@ -48,7 +47,7 @@ ROBUST_REGULARISATION = 1e-4
 
 @built_once(maxsize=16)
 def robust_compensation_solver(earth: str, atmosphere: str, settings: IntegratorSettings,
-                               variables: tuple, samples: int, workers: int = 2) -> ca.Function:
+                               variables: tuple, samples: int, workers: int = 1) -> ca.Function:
     """The robust compensation NLP: mean squared miss over ``samples`` scenarios, cached.
 
     Decision variables: the scaled corrections followed by the miss of each
@@ -61,7 +60,7 @@ def robust_compensation_solver(earth: str, atmosphere: str, settings: Integrator
 
     Parameters
     ----------
-    earth : {"flat", "spherical"}
+    earth : {"flat", "spherical"} or TrajectoryStructure
         Earth model.
     atmosphere : {"us76", "exponential"}
         Atmosphere structure.
@@ -72,7 +71,8 @@ def robust_compensation_solver(earth: str, atmosphere: str, settings: Integrator
     samples : int
         Number of scenarios.
     workers : int
-        Threads of the mapped impact function.
+        Threads of ``Function.map``: 1 (the default) maps serially; more threads
+        were measured no faster on two cores (worker processes are the parallel path).
 
     Returns
     -------
@@ -80,7 +80,7 @@ def robust_compensation_solver(earth: str, atmosphere: str, settings: Integrator
         A ``casadi.nlpsol`` (IPOPT) solver.
     """
     mapped = mapped_impact_function(earth, atmosphere, settings, samples, workers)
-    npar, k = len(TRAJECTORY_PARAMETERS), len(variables)
+    npar, k = mapped.size1_in(0), len(variables)
     flat = ca.MX.sym("scenarios", npar * samples)
     scenarios = ca.reshape(flat, npar, samples)
     target = ca.MX.sym("target", 2)
@@ -224,7 +224,7 @@ def _statistics(impacts: np.ndarray, target: np.ndarray) -> StrategyStatistics:
 def robust_compensate(case, settings: TargetingSettings | None = None, *,
                       samples: int | None = None,
                       deterministic: CompensationResult | None = None,
-                      workers: int = 2) -> RobustCompensationResult:
+                      workers: int = 1) -> RobustCompensationResult:
     """Minimise the expected squared miss over uncertain misalignment scenarios.
 
     One NLP over ``samples`` Latin-hypercube scenarios of
@@ -244,7 +244,8 @@ def robust_compensate(case, settings: TargetingSettings | None = None, *,
     deterministic : CompensationResult, optional
         The deterministic compensation, if already solved.
     workers : int
-        Threads of the mapped trajectories.
+        Threads of ``Function.map``: 1 (the default) maps serially; more threads
+        were measured no faster on two cores (worker processes are the parallel path).
 
     Returns
     -------
@@ -265,10 +266,12 @@ def robust_compensate(case, settings: TargetingSettings | None = None, *,
         robust.validate("--robust")
         settings = replace(settings, robust=robust)
     deterministic = deterministic or compensate(case, settings)
-    earth, kind = settings.earth, parameters.atmosphere_kind(case.atmosphere)
+    # The Earth with the ground frame the deterministic compensation measured in (wgs84).
+    earth = deterministic.earth or settings.earth
+    structure = model_structure(case, earth)
     inside = sample_scenarios(case, robust, samples, robust.seed, earth,
                               settings.impact_altitude)
-    solver = robust_compensation_solver(earth.model, kind, settings.integrator,
+    solver = robust_compensation_solver(structure, None, settings.integrator,
                                         settings.variables, samples, workers)
     lbx, ubx = correction_bounds(case, settings)
     target = deterministic.target
@@ -276,8 +279,8 @@ def robust_compensate(case, settings: TargetingSettings | None = None, *,
     # Start from the deterministic compensation, with the lifted misses it gives.
     start = corrected_parameters(inside["parameters"].T, deterministic.correction)
     what = f"robust_compensate({case.name}) over {samples} scenarios"
-    first = call_cvodes(mapped_impact_function(earth.model, kind, settings.integrator, samples,
-                                         workers), (start,), what)
+    first = call_cvodes(mapped_impact_function(structure, None, settings.integrator, samples,
+                                               workers), (start,), what)
     start_misses = (np.asarray(first[0], dtype=float) - target[:, None]).ravel(order="F")
     unbounded = np.full(2 * samples, np.inf)
     solution, report = run_ipopt(
@@ -296,7 +299,7 @@ def robust_compensate(case, settings: TargetingSettings | None = None, *,
     strategies = {"none": {}, "deterministic": deterministic.correction, "robust": correction}
     columns = np.column_stack([corrected_parameters(row, strategy)
                                for strategy in strategies.values() for row in outside])
-    mapped = mapped_impact_function(earth.model, kind, settings.integrator, columns.shape[1],
+    mapped = mapped_impact_function(structure, None, settings.integrator, columns.shape[1],
                                     workers)
     what = f"robust_compensate({case.name}): out-of-sample re-simulation"
     out = call_cvodes(mapped, (columns,), what)
