@@ -83,12 +83,13 @@ def test_monte_carlo_samples_are_their_cases_impacts_on_wgs84(real_earth_case, r
                                     + row["correction_flight_path_angle_rad"])
         aimed = _ground(impact_point(corrected, earth, REFERENCE_INTEGRATOR,
                                      heading=row["correction_heading_rad"]))
-        # The study's DOP853 1e-7 against BDF 1e-11 on Case-built entries: gaps of at most
-        # a few tenths of a millimetre measured; 5 mm allowed.
+        # The study's DOP853 1e-7 against BDF 1e-11 on Case-built entries: 0.22 mm largest
+        # over the 16 samples (compensated 0.17 mm) measured; 1 mm allowed (the DOP853
+        # default's 1 mm budget).
         np.testing.assert_allclose([row["uncompensated_downrange_m"],
-                                    row["uncompensated_crossrange_m"]], raw, atol=5e-3)
+                                    row["uncompensated_crossrange_m"]], raw, atol=1e-3)
         np.testing.assert_allclose([row["compensated_downrange_m"],
-                                    row["compensated_crossrange_m"]], aimed, atol=5e-3)
+                                    row["compensated_crossrange_m"]], aimed, atol=1e-3)
     # The target lies 1.6 km from the nominal impact; the known misalignment compensated,
     # what is left is the static margin's and the wind's scatter (metres, not kilometres).
     assert 1000 < real_earth_mc.statistics("uncompensated")["cep_m"] < 3000
@@ -105,7 +106,7 @@ def test_a_monte_carlo_on_a_flat_earth_with_tables(real_earth_case):
         row = mc.table.iloc[k]
         raw = _ground(impact_point(_sample_case(case, row), settings=REFERENCE_INTEGRATOR))
         np.testing.assert_allclose([row["uncompensated_downrange_m"],
-                                    row["uncompensated_crossrange_m"]], raw - target, atol=5e-3)
+                                    row["uncompensated_crossrange_m"]], raw - target, atol=1e-3)
 
 
 def test_a_sweep_on_wgs84_with_tables_and_wind():
@@ -117,8 +118,8 @@ def test_a_sweep_on_wgs84_with_tables_and_wind():
     for _, row in table.iterrows():
         point = case.with_entry(roll_rate=row["entry.roll_rate"])
         # Each point's miss at its own nominal impact, by BDF 1e-11 (the study: CVODES Adams
-        # 1e-10); micrometres measured, 1 mm allowed.
+        # 1e-10); 0.47 µm measured, 10 µm allowed.
         reference = _ground(miss(point, section.earth, REFERENCE_INTEGRATOR))
         np.testing.assert_allclose([row["miss_downrange_m"], row["miss_crossrange_m"]],
-                                   reference, atol=1e-3)
+                                   reference, atol=1e-5)
         assert np.isfinite(row["v_bar_m_s"]) and np.isfinite(row["closed_form_miss_m"])

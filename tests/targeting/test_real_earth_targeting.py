@@ -25,8 +25,8 @@ def test_the_orientation_sweep_is_each_planes_miss(case):
     for psi, got in zip(sweep.orientations, sweep.miss, strict=True):
         m = miss(case.with_entry(misalignment_orientation=float(psi)), frame,
                  REFERENCE_INTEGRATOR)
-        # Adams 1e-10 in the sweep against BDF 1e-11 here: 1 mm allowed.
-        np.testing.assert_allclose(got, [m.downrange, m.crossrange], atol=1e-3)
+        # Adams 1e-10 in the sweep against BDF 1e-11 here: 2.4 µm measured, 25 µm allowed.
+        np.testing.assert_allclose(got, [m.downrange, m.crossrange], atol=2.5e-5)
 
 
 @pytest.mark.slow
