@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 
 from ..errors import CaseError
-from ..models.structure import model_structure
 from ..units import FOOT, KILOFOOT
 from ._common import (
     HelpFormatter,
@@ -116,11 +115,6 @@ def _earth_label(earth) -> str:
         return earth.model
     rotation = "rotating" if earth.rotation else "not rotating"
     return f"wgs84 ({'J2' if earth.gravity == 'j2' else 'point-mass'} gravity, {rotation})"
-
-
-def _plain(case, settings) -> bool:
-    """Whether the case has the model structure the robust NLP and the sweep are built for."""
-    return model_structure(case, settings.earth).is_plain
 
 
 def _write_history(case, result, path: str, command: str | None = None) -> None:
@@ -340,11 +334,6 @@ def run(args) -> int:
         check_history_path(args.history, force=args.force, command=args.command)
     case = case_from_args(args)
     settings = case_targeting_settings(case)
-    for option, wanted in (("--robust", args.robust is not None), ("--plot", args.plot)):
-        if wanted and not _plain(case, settings):
-            raise CaseError(option, "wgs84, Mach tables or wind",
-                            "is available for flat and spherical Earths without [aerodynamics] "
-                            "or [wind] only, for now")
     result = compensate(case, settings)
     robust = None
     if args.robust is not None:

@@ -72,11 +72,20 @@ def test_bad_input_exits_2_in_a_new_process_too(tmp_path):
     assert "Traceback" not in proc.stderr
 
 
-def test_options_that_do_not_take_a_geodetic_case_exit_2(tmp_path, capsys):
+@pytest.mark.slow
+def test_robust_compensation_and_the_orientation_sweep_on_a_geodetic_case(tmp_path, capsys):
+    path = write_case(tmp_path, GEODETIC + "\n[targeting.robust]\nvalidation_samples = 4\n")
+    plot, out = tmp_path / "sweep.png", tmp_path / "out.json"
+    status, text, err = run(["compensate", path, "--robust", "3", "--plot", str(plot),
+                             "--sweep-points", "4", "--out", str(out)], capsys)
+    assert status == 0, err
+    data = json.loads(out.read_text())
+    assert data["robust"]["samples"] == 3 and len(data["orientation_sweep"]["miss_m"]) == 4
+    assert plot.stat().st_size > 10_000
+
+
+def test_a_history_in_an_unknown_format_exits_2(tmp_path, capsys):
     path = write_case(tmp_path, GEODETIC)
-    for option in (["--robust", "4"], ["--plot", str(tmp_path / "sweep.png")]):
-        status, _, err = run(["compensate", path, *option], capsys)
-        assert status == 2 and option[0] in err
     status, _, err = run(["simulate", path, "--history", str(tmp_path / "h.xlsx")], capsys)
     assert status == 2 and "--history" in err and ".csv or .parquet" in err
 
