@@ -113,9 +113,7 @@ def _bspline():
 
 
 def _clear_model_caches():
-    for builder in (tr.trajectory_model, tr.trajectory_integrator, tr.impact_function,
-                    tr.mapped_impact_function):
-        builder.cache_clear()
+    tr.clear_caches()
 
 
 def legacy_functions():

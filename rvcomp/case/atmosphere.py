@@ -177,7 +177,7 @@ class Atmosphere:
         return self._functions().inverse_grid
 
     def _shape_log_density_and_slope(self, altitude) -> tuple:
-        """Ln ρ of the shape and d ln ρ/dh [1/m] at ``altitude`` [m]."""
+        """The shape's ln ρ and d ln ρ/dh [1/m] at ``altitude`` [m]."""
         value, slope = self._functions().log_density_and_slope(np.reshape(altitude, (1, -1)))
         return (np.asarray(value).reshape(np.shape(altitude)),
                 np.asarray(slope).reshape(np.shape(altitude)))
@@ -275,7 +275,7 @@ def _us76_temperature_coefficients() -> tuple[np.ndarray, np.ndarray]:
 
 
 def us76_log_density(altitude, slope: bool = False):
-    """Ln ρ [ln(kg/m³)] of the US 1976 table's cubic spline, in numpy.
+    """The natural log of ρ [ln(kg/m³)] on the US 1976 table's cubic spline, in numpy.
 
     The spline :meth:`US76Atmosphere.casadi_density` evaluates in the CasADi
     graph, evaluated by direct index arithmetic on the uniform table. Outside

@@ -137,7 +137,8 @@ from .trajectory_dynamics import (
     time_derivatives,
 )
 
-__all__ = ["clear_caches", "TRAJECTORY_PARAMETERS", "PARAMETER_UNITS", "STATES", "STATE_SCALE", "state_slice",
+__all__ = ["clear_caches", "TRAJECTORY_PARAMETERS", "PARAMETER_UNITS", "STATES",
+           "STATE_SCALE", "state_slice",
            "MINIMUM_DESCENT_RATE", "SENSITIVITY_PARAMETERS", "parameter_index",
            "parameter_names", "trajectory_parameters", "TrajectoryStructure", "as_structure",
            "model_structure", "TrajectoryModel", "trajectory_model", "trajectory_integrator",
@@ -567,8 +568,7 @@ def nominal_parameters(p):
 
 def miss_function(earth="flat", atmosphere: str | None = "us76",
                   settings: IntegratorSettings = DEFAULT_INTEGRATOR) -> ca.Function:
-    """``p -> (miss, impact, nominal_impact, ascent)``: the misaligned impact minus the
-    θ_0 = 0 one.
+    """``p -> (miss, impact, nominal_impact, ascent)``: the misaligned impact minus θ_0 = 0's.
 
     Both impacts come from the same entry state; the nominal one has θ_0 = 0
     (and so no lift but the small trim that follows the gravity turn).

@@ -475,7 +475,7 @@ class Trajectory:
 
     @property
     def roll_rate(self) -> float:
-        """p [rad/s], constant along the trajectory (no roll moment)."""
+        """The roll rate p [rad/s], constant along the trajectory (no roll moment)."""
         return float(self.case.entry.roll_rate)
 
     def to_dataframe(self):

@@ -366,8 +366,10 @@ def run_chunks(evaluate, inputs, **options):
 
 
 def _start_pool(workers: int, mp_context):
-    """The worker processes, started now: before the progress bar's thread exists, since
-    forking a process that has threads can deadlock."""
+    """The worker processes, started now, before the progress bar's thread exists.
+
+    Forking a process that has threads can deadlock.
+    """
     pool = concurrent.futures.ProcessPoolExecutor(workers, mp_context=mp_context,
                                                   initializer=_ignore_interrupts)
     try:
