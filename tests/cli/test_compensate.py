@@ -97,6 +97,7 @@ def test_compensate_json_in_si(paper_json):
         -data["miss_m"]["crossrange"], rel=0.02)
 
 
+@pytest.mark.slow
 def test_compensate_robust_and_plot(capsys, tmp_path):
     case = _case_with(tmp_path, "\n[targeting.robust]\nvalidation_samples = 6\n")
     plot, out_file = tmp_path / "sweep.png", tmp_path / "out.json"

@@ -177,6 +177,7 @@ def test_an_existing_folder_as_out_is_named(tmp_path, capsys):
     assert ".tmp" not in err
 
 
+@pytest.mark.slow
 def test_the_plot_is_in_the_format_its_extension_names(tmp_path, capsys):
     jpg, pdf = tmp_path / "mc.jpg", tmp_path / "mc.pdf"
     assert _run(["montecarlo", "--quiet", "--samples", "3", "--plot", str(jpg)], capsys)[0] == 0
@@ -228,7 +229,8 @@ def _interrupt_after_first_chunk(argv, folder, marker):
     return process.returncode, out, err
 
 
-@pytest.mark.parametrize("workers", [1, pytest.param(2, marks=pytest.mark.slow)])
+@pytest.mark.slow
+@pytest.mark.parametrize("workers", [1, 2])
 def test_ctrl_c_prints_one_line_and_the_rerun_resumes(workers, tmp_path):
     import shlex
     argv = ["montecarlo", "--quiet", "--samples", "48", "--chunk-size", "4", "--workers",

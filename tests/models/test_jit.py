@@ -171,6 +171,7 @@ CONCURRENT = textwrap.dedent("""
 """)
 
 
+@pytest.mark.slow
 def test_two_processes_compiling_the_same_code_at_once(tmp_path):
     env = dict(os.environ, RVCOMP_CACHE_DIR=str(tmp_path))
     env["PYTHONPATH"] = os.pathsep.join([str(pathlib.Path(__file__).resolve().parents[2])]

@@ -187,6 +187,7 @@ def test_closed_form_miss_directions(paper_case):
         closed_form_miss(paper_case.with_entry(motion="symmetric-coning"))
 
 
+@pytest.mark.slow
 def test_sensitivities_match_central_differences(paper_case):
     case = paper_case.with_entry(misalignment_orientation=0.4)
     wrt = trajectory.SENSITIVITY_PARAMETERS
