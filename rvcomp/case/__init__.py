@@ -501,6 +501,13 @@ def case_from_dict(data: dict, source: str | None = None, name: str = "case") ->
         key = sorted(rate_keys)[0]
         raise CaseError(f"entry.{key}", entry_map[key],
                         "is used only with motion = 'rates'", source)
+    if motion == "rates":
+        # A missing rate would silently be zero: the user asked for rates, so both are named.
+        for key in ("pitch_rate", "precession_rate"):
+            if key not in entry_values:
+                raise CaseError(f"entry.{key}", "(missing)",
+                                "is required with motion = 'rates' (give '0 rad/s' for none)",
+                                source)
     entry = _build(Entry, "entry", dict(entry_values, motion=motion), source)
 
     atmosphere = _parse_atmosphere(data.get("atmosphere"), source, units)

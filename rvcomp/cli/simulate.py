@@ -138,6 +138,15 @@ def _trajectory_lines(data: dict) -> list:
     return lines
 
 
+def _is_paper_case(case) -> bool:
+    """Whether ``case`` is the paper's worked case (the only one Fig. 7's value belongs to)."""
+    from ..case import paper_case
+
+    paper = paper_case()
+    return (case.vehicle, case.entry, case.atmosphere, case.simulation) == (
+        paper.vehicle, paper.entry, paper.atmosphere, paper.simulation)
+
+
 def summary_text(result, trajectory: dict | None = None) -> str:
     """The readable summary, in the units of the case file.
 
@@ -189,7 +198,8 @@ def summary_text(result, trajectory: dict | None = None) -> str:
     if len(result.cycles) >= 3:
         m3 = result.mean_over_cycles(0, 3)
         lines.append(f"  mean over the first three cycles:  v = {_fmt(m3.real, 'm/s', v_unit)}, "
-                     f"w = {_fmt(m3.imag, 'm/s', v_unit)}   (paper, Fig. 7: -2.60 ft/s)")
+                     f"w = {_fmt(m3.imag, 'm/s', v_unit)}"
+                     + ("   (paper, Fig. 7: -2.60 ft/s)" if _is_paper_case(case) else ""))
     lines += [
         f"  closed form, Eq. 23: {_fmt(result.closed_form_velocity, 'm/s', v_unit)}; "
         f"Eq. 26: {_fmt(result.closed_form_velocity_eq26, 'm/s', v_unit)}",

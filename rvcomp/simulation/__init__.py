@@ -67,7 +67,10 @@ class SimulationResult:
     cycles : list of Cycle
         Complete precession cycles, in order.
     precession_mode : str
-        ``"negative"``, ``"positive"`` or ``"none"`` (no precession, θ_0 = 0).
+        ``"negative"`` (ψ turns against the roll, the paper's large
+        dispersion), ``"positive"`` (with the roll) or ``"none"`` (no
+        precession: θ_0 = 0 or no roll). Named relative to the roll direction,
+        so a negative roll rate gives the mirror image of the same mode.
     dispersion_velocity : complex
         Net dispersion velocity [m/s]: the mean of V over all complete cycles
         (see the module docstring); the final V when no cycle completes.
@@ -417,8 +420,11 @@ def simulate(case, *, stop_altitude: float | None = None, output_points: int | N
         eq6 = psi_rate * np.sin(theta)**2 + mu_p * np.cos(theta)
     cycles = precession_cycles(time_, altitude, psi, v, w)
     turned = psi[-1] - psi[0]
-    mode = "none" if case.entry.angle_of_attack == 0 or turned == 0 else (
-        "negative" if turned < 0 else "positive")
+    # The mode is named relative to the roll direction (the paper's p > 0): a negative
+    # roll rate mirrors the motion, and its negative mode turns ψ the other way.
+    roll = math.copysign(1.0, case.entry.roll_rate) if case.entry.roll_rate else 0.0
+    mode = "none" if case.entry.angle_of_attack == 0 or turned == 0 or roll == 0 else (
+        "negative" if turned * roll < 0 else "positive")
     dispersion = net_dispersion_velocity(cycles, v, w)
     return SimulationResult(
         case=case, time=time_, altitude=altitude, speed=speed, theta=theta, psi=psi,

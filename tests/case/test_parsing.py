@@ -100,3 +100,16 @@ def test_case_from_dict_requires_sections():
 def test_with_entry_revalidates(paper_case):
     with pytest.raises(CaseError, match="entry.speed"):
         paper_case.with_entry(speed=-1.0)
+
+
+@pytest.mark.parametrize("given, missing", [
+    ('pitch_rate = "0.1 rad/s"\n', "entry.precession_rate"),
+    ('precession_rate = "0.1 rad/s"\n', "entry.pitch_rate"),
+    ("", "entry.pitch_rate"),
+])
+def test_motion_rates_requires_both_rates(given, missing):
+    text = paper_case_path().read_text().replace('motion = "zero-coning"',
+                                                 'motion = "rates"\n' + given)
+    with pytest.raises(CaseError) as info:
+        loads_case(text)
+    assert info.value.field == missing and "required" in str(info.value)

@@ -55,3 +55,13 @@ def test_building_the_parser_imports_no_simulation_or_targeting():
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           check=True)
     assert proc.stdout.strip() == "[]"
+
+
+def test_the_paper_reference_is_printed_for_the_paper_case_only(capsys, tmp_path):
+    assert main(["simulate"]) == 0
+    assert "(paper, Fig. 7: -2.60 ft/s)" in capsys.readouterr().out
+    other = tmp_path / "other.toml"
+    other.write_text(paper_case_path().read_text().replace('"20 deg"', '"10 deg"'))
+    assert main(["simulate", str(other)]) == 0
+    out = capsys.readouterr().out
+    assert "mean over the first three cycles" in out and "paper, Fig. 7" not in out

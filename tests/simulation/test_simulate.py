@@ -209,3 +209,13 @@ def test_the_paper_case_raises_no_warning(paper_case):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         rvcomp.simulate(paper_case)
+
+
+def test_the_precession_mode_is_named_relative_to_the_roll(paper_case, paper_result):
+    # A negative roll rate mirrors the motion: the same negative mode, V̄ mirrored in v.
+    mirrored = rvcomp.simulate(paper_case.with_entry(roll_rate=-paper_case.entry.roll_rate))
+    assert paper_result.precession_mode == mirrored.precession_mode == "negative"
+    assert mirrored.dispersion_velocity.real == pytest.approx(
+        -paper_result.dispersion_velocity.real, rel=1e-6)
+    coning = paper_case.with_entry(motion="symmetric-coning", roll_rate=-paper_case.entry.roll_rate)
+    assert rvcomp.simulate(coning).precession_mode == "positive"
