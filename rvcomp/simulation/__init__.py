@@ -305,6 +305,13 @@ def warn_on_approximations(case, band: dict | None = None) -> None:
     * A roll rate within 20 % of the pitch frequency where the deflection is
       made: pitch-roll resonance there would amplify any body-fixed trim
       asymmetry, which Eqs. 1-5 and Eq. 23 leave out.
+    * No roll: the paper's theory (Eqs. 8-31) is that of a spinning vehicle;
+      its K, h_1 and Eq. 23 say nothing of a non-spinning one.
+    * An entry that is not hypersonic (Mach under 5 where the atmosphere gives
+      a temperature, else under 1500 m/s): Eqs. 1-5 take the aerodynamic
+      coefficients as constants and the drag as small over a precession cycle.
+    * K far outside the paper's range (Table 1 spans 0.5 to 8): the averages
+      of Appendix A were derived for moderate K.
 
     Parameters
     ----------
@@ -331,7 +338,19 @@ def warn_on_approximations(case, band: dict | None = None) -> None:
             f"vehicle.static_margin = {v.static_margin:.4g} m is under 1% of the diameter: "
             "the vehicle is nearly neutrally stable and the quasi-steady motion of Eq. 8 "
             "may not hold", PhysicsWarning, stacklevel=3)
+    if e.roll_rate == 0:
+        warnings.warn(
+            "entry.roll_rate = 0: a non-spinning vehicle is outside the paper's theory "
+            "(Eqs. 8-31 are for a spinning one); its K, h1 and Eq. 23 are not meaningful here, "
+            "the simulation is exact", PhysicsWarning, stacklevel=3)
+        return
+    _warn_if_not_hypersonic(case)
     band = theory.case_deflection_band(case) if band is None else band
+    if not 0.25 <= band["K"] <= 16.0:
+        warnings.warn(
+            f"K = {band['K']:.3g} is far outside the paper's range (Table 1: 0.5 to 8): the "
+            "averages of Appendix A behind Eqs. 22-26 were derived for moderate K; the "
+            "simulation is exact", PhysicsWarning, stacklevel=3)
     h1 = band["deflection_altitude_m"]
     omega = math.sqrt(aerodynamics.pitch_frequency_squared(
         float(case.atmosphere.density(h1)), e.speed, v.normal_force_slope, v.reference_area,
@@ -342,6 +361,23 @@ def warn_on_approximations(case, band: dict | None = None) -> None:
             f"frequency ({omega:.4g} rad/s) at the deflection altitude {h1:.6g} m: pitch-roll "
             "resonance there would amplify body-fixed trim asymmetries, which the paper's "
             "model leaves out", PhysicsWarning, stacklevel=3)
+
+
+def _warn_if_not_hypersonic(case) -> None:
+    e = case.entry
+    if case.atmosphere.has_temperature:
+        mach = e.speed / float(case.atmosphere.speed_of_sound(e.altitude))
+        if mach < 5.0:
+            warnings.warn(
+                f"entry.speed = {e.speed:.4g} m/s is Mach {mach:.2g} at entry: not hypersonic, "
+                "while Eqs. 1-5 take the aerodynamic coefficients as constants and the drag as "
+                "small over a precession cycle; the closed form may be far off, the simulation "
+                "is exact for the model's constant coefficients", PhysicsWarning, stacklevel=4)
+    elif e.speed < 1500.0:
+        warnings.warn(
+            f"entry.speed = {e.speed:.4g} m/s is not hypersonic (under 1500 m/s): Eqs. 1-5 take "
+            "the aerodynamic coefficients as constants and the drag as small over a precession "
+            "cycle; the closed form may be far off", PhysicsWarning, stacklevel=4)
 
 
 def simulate(case, *, stop_altitude: float | None = None, output_points: int | None = None,

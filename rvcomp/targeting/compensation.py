@@ -36,6 +36,7 @@ from ..models.trajectory import (
     trajectory_model,
     trajectory_parameters,
 )
+from ..simulation import warn_on_approximations
 from ..simulation.trajectory import miss, resolve_ground_frame
 from ..theory.ground_miss import closed_form_miss
 
@@ -523,6 +524,9 @@ def compensate(case, settings: TargetingSettings | None = None, *,
     """
     settings = settings or case_targeting_settings(case)
     settings.validate()
+    # The same warnings as simulate: the closed form printed beside the exact miss relies on
+    # the paper's approximations.
+    warn_on_approximations(case)
     earth = resolve_ground_frame(case, settings.earth, settings.reference_integrator,
                                  impact_altitude=settings.impact_altitude,
                                  target=settings.target_geodetic)

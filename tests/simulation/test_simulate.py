@@ -113,7 +113,8 @@ def test_motion_through_zero_angle_of_attack(paper_case):
     planar = paper_case.with_entry(roll_rate=0.0, angle_of_attack=0.0, motion="rates",
                                    pitch_rate=math.radians(5), precession_rate=0.0,
                                    misalignment_orientation=math.radians(30))
-    r = rvcomp.simulate(planar)
+    with pytest.warns(rvcomp.PhysicsWarning, match="non-spinning"):
+        r = rvcomp.simulate(planar)
     assert np.max(r.theta) > math.radians(1)
     signed = np.sin(r.theta) * np.cos(r.psi - r.psi[0])  # ζ projected on the initial plane
     assert np.count_nonzero(np.diff(np.sign(signed)) != 0) > 2
@@ -219,3 +220,25 @@ def test_the_precession_mode_is_named_relative_to_the_roll(paper_case, paper_res
         -paper_result.dispersion_velocity.real, rel=1e-6)
     coning = paper_case.with_entry(motion="symmetric-coning", roll_rate=-paper_case.entry.roll_rate)
     assert rvcomp.simulate(coning).precession_mode == "positive"
+
+
+@pytest.mark.parametrize("change, words", [
+    ({"roll_rate": 0.0}, "non-spinning"),
+    ({"speed": 100 * FT}, "not hypersonic"),
+    ({"roll_rate": 2 * math.pi * 40}, "far outside the paper's range"),
+])
+def test_leaving_the_theorys_range_is_warned_in_simulate_and_compensate(paper_case, change,
+                                                                       words):
+    from rvcomp import targeting
+
+    case = paper_case.with_entry(**change)
+    with pytest.warns(rvcomp.PhysicsWarning, match=words):
+        rvcomp.simulation.warn_on_approximations(case)
+    if "roll_rate" in change and change["roll_rate"] == 0.0:
+        with pytest.warns(rvcomp.PhysicsWarning, match=words):
+            targeting.compensate(case)
+
+
+def test_the_paper_case_is_inside_every_range(paper_case, recwarn):
+    rvcomp.simulation.warn_on_approximations(paper_case)
+    assert not [w for w in recwarn if issubclass(w.category, rvcomp.PhysicsWarning)]
