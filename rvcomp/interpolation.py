@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-__all__ = ["not_a_knot_coefficients", "UniformCubicSpline"]
+__all__ = ["not_a_knot_coefficients", "evaluate_cubic", "UniformCubicSpline"]
 
 
 def not_a_knot_coefficients(step: float, values) -> np.ndarray:
@@ -82,6 +82,38 @@ def not_a_knot_coefficients(step: float, values) -> np.ndarray:
     m[n - 1] = 2.0 * m[n - 2] - m[n - 3]
     slope = (y[1:] - y[:-1]) / step - step * (2.0 * m[:-1] + m[1:]) / 6.0
     return np.stack([y[:-1], slope, 0.5 * m[:-1], (m[1:] - m[:-1]) / (6.0 * step)], axis=1)
+
+
+def evaluate_cubic(start: float, step: float, coefficients, x, slope: bool = False):
+    """The spline of :func:`not_a_knot_coefficients` at ``x``, in numpy (one curve).
+
+    The same interval arithmetic as :class:`UniformCubicSpline` in the CasADi
+    graph; beyond the table the end cubics extrapolate.
+
+    Parameters
+    ----------
+    start, step : float
+        x_0 and Δx of the grid.
+    coefficients : ndarray, shape (n - 1, 4)
+        The per-interval coefficients.
+    x : array_like
+        Where to evaluate.
+    slope : bool
+        Also return the derivative.
+
+    Returns
+    -------
+    ndarray, or tuple of ndarray
+        S(x), and with ``slope`` S'(x).
+    """
+    x = np.asarray(x, dtype=float)
+    index = np.clip(np.floor((x - start) / step).astype(int), 0, len(coefficients) - 1)
+    t = x - (start + index * step)
+    c0, c1, c2, c3 = coefficients[index].T if x.ndim else coefficients[index]
+    value = c0 + t * (c1 + t * (c2 + t * c3))
+    if not slope:
+        return value
+    return value, c1 + t * (2.0 * c2 + 3.0 * t * c3)
 
 
 @dataclass(frozen=True, eq=False)

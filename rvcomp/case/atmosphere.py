@@ -31,7 +31,7 @@ import numpy as np
 
 from ..caching import built_once
 from ..errors import CaseError
-from ..interpolation import UniformCubicSpline, not_a_knot_coefficients
+from ..interpolation import UniformCubicSpline, evaluate_cubic, not_a_knot_coefficients
 
 __all__ = ["Atmosphere", "US76Atmosphere", "ExponentialAtmosphere", "STANDARD_GRAVITY",
            "HEAT_CAPACITY_RATIO", "AIR_GAS_CONSTANT", "speed_of_sound", "parse_temperature",
@@ -294,25 +294,7 @@ def us76_log_density(altitude, slope: bool = False):
         ln ρ(h) of the standard atmosphere, and with ``slope`` its derivative [1/m].
     """
     grid, coefficients = _us76_log_density_coefficients()
-    value = _evaluate_cubic(grid, coefficients, altitude)
-    if not slope:
-        return value
-    h = np.asarray(altitude, dtype=float)
-    step = (grid[-1] - grid[0]) / (len(grid) - 1)
-    index = np.clip(np.floor((h - grid[0]) / step).astype(int), 0, len(grid) - 2)
-    s = h - grid[index]
-    _, b, c, d = coefficients[index].T if h.ndim else coefficients[index]
-    return value, b + s * (2.0 * c + 3.0 * s * d)
-
-
-def _evaluate_cubic(grid, coefficients, altitude):
-    # The table's cubic on the interval of each altitude, found by index arithmetic.
-    h = np.asarray(altitude, dtype=float)
-    step = (grid[-1] - grid[0]) / (len(grid) - 1)
-    index = np.clip(np.floor((h - grid[0]) / step).astype(int), 0, len(grid) - 2)
-    s = h - grid[index]
-    a, b, c, d = coefficients[index].T if h.ndim else coefficients[index]
-    return a + s * (b + s * (c + s * d))
+    return evaluate_cubic(grid[0], grid[1] - grid[0], coefficients, altitude, slope)
 
 
 @built_once(maxsize=1)
@@ -408,7 +390,7 @@ class US76Atmosphere(Atmosphere):
             T(h) [K], the table's spline evaluated in numpy.
         """
         grid, coefficients = _us76_temperature_coefficients()
-        return _evaluate_cubic(grid, coefficients, altitude)
+        return evaluate_cubic(grid[0], grid[1] - grid[0], coefficients, altitude)
 
     def _shape(self) -> "US76Atmosphere":
         # One cache entry serves every density scale (Monte Carlo studies vary it).
