@@ -16,7 +16,10 @@ import numpy as np
 import pymap3d
 
 from ..models.structure import TrajectoryStructure, parameter_index
-from ..models.trajectory_dynamics import rotation_rate
+from ..models.trajectory_dynamics import rotation_rate, state_slice
+
+# States by name (rows of the state vector; columns of a history's state matrix).
+_TIME, _POSITION, _VELOCITY = (state_slice(n) for n in ("time", "position", "velocity"))
 
 __all__ = ["eci_to_ecef", "entry_position_ecef", "ecef_positions", "geodetic_positions",
            "earth_relative_velocities_enu", "ground_track_azimuth"]
@@ -84,8 +87,8 @@ def ecef_positions(structure: TrajectoryStructure, states, p) -> np.ndarray:
     ndarray, shape (N, 3)
     """
     X = np.atleast_2d(np.asarray(states, dtype=float))
-    eci = entry_position_ecef(structure, p)[None, :] + X[:, 1:4]
-    return eci_to_ecef(eci, X[:, 0], rotation_rate(structure))
+    eci = entry_position_ecef(structure, p)[None, :] + X[:, _POSITION]
+    return eci_to_ecef(eci, X[:, _TIME][:, 0], rotation_rate(structure))
 
 
 def geodetic_positions(ecef) -> tuple:
@@ -126,10 +129,12 @@ def earth_relative_velocities_enu(structure: TrajectoryStructure, states, p) -> 
     """
     X = np.atleast_2d(np.asarray(states, dtype=float))
     omega = rotation_rate(structure)
-    eci = entry_position_ecef(structure, p)[None, :] + X[:, 1:4]
-    relative = X[:, 4:7] - omega * np.column_stack([-eci[:, 1], eci[:, 0], np.zeros(len(X))])
-    ecef_velocity = eci_to_ecef(relative, X[:, 0], omega)
-    latitude, longitude, _ = geodetic_positions(eci_to_ecef(eci, X[:, 0], omega))
+    eci = entry_position_ecef(structure, p)[None, :] + X[:, _POSITION]
+    time = X[:, _TIME][:, 0]
+    relative = X[:, _VELOCITY] - omega * np.column_stack([-eci[:, 1], eci[:, 0],
+                                                           np.zeros(len(X))])
+    ecef_velocity = eci_to_ecef(relative, time, omega)
+    latitude, longitude, _ = geodetic_positions(eci_to_ecef(eci, time, omega))
     east, north, up = pymap3d.ecef2enuv(ecef_velocity[:, 0], ecef_velocity[:, 1],
                                         ecef_velocity[:, 2], latitude, longitude, deg=False)
     return np.column_stack([east, north, up])
