@@ -18,7 +18,8 @@ import textwrap
 from ..case import Case, load_case, paper_case
 from ..io import check_output_path, dumps_json, save_figure, write_json
 
-__all__ = ["add_case_argument", "case_from_args", "add_force_argument", "check_outputs",
+__all__ = ["add_case_argument", "case_from_args", "add_force_argument", "add_units_argument",
+           "units_from_args", "check_outputs",
            "save_plot", "emit_json", "notice", "report_written", "HelpFormatter"]
 
 
@@ -38,6 +39,29 @@ def add_force_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--force", action="store_true",
                         help="replace output files this command did not write, or a finished "
                              "study table of other inputs (never a folder rvcomp did not write)")
+
+
+def add_units_argument(parser: argparse.ArgumentParser) -> None:
+    """``--units {case,si,english}``: the unit system of every printed number and plot axis."""
+    parser.add_argument("--units", choices=("case", "si", "english"), default="case",
+                        help="units of the printed numbers and the plot axes: the case file's "
+                             "own system (English for the paper's case), SI, or English; "
+                             "--json is always SI")
+
+
+def units_from_args(args, case):
+    """The :class:`rvcomp.display.DisplayUnits` of ``--units`` for ``case``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line (its ``units``; ``case`` when absent).
+    case : rvcomp.Case
+        The case whose file decides ``--units case``.
+    """
+    from ..display import display_units
+
+    return display_units(case, getattr(args, "units", "case"))
 
 
 def check_outputs(args, **kinds) -> dict:
