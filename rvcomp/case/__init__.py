@@ -29,8 +29,9 @@ import sys
 from dataclasses import dataclass, field, replace
 
 from ..errors import CaseError
-from ..units import display_unit, parse_quantity
+from ..units import as_si, display_unit, parse_quantity
 from .atmosphere import Atmosphere, ExponentialAtmosphere, US76Atmosphere, parse_temperature
+from .messages import as_written, bound, out_of_range, written_fields
 from .vehicle import Vehicle
 
 if sys.version_info >= (3, 11):
@@ -135,27 +136,25 @@ class Entry:
                 continue
             if not math.isfinite(value):
                 raise CaseError(f"{prefix}.{f.name}", value, "must be finite", source)
-        if self.latitude is not None and not abs(self.latitude) < math.pi / 2:
-            raise CaseError(f"{prefix}.latitude", _deg(self.latitude),
-                            "must be between -90 and 90 deg (exclusive: east and north, and so "
-                            "the azimuth, are undefined at a pole)", source)
+        if self.latitude is not None:
+            out_of_range(f"{prefix}.latitude", self.latitude, "angle", -math.pi / 2, math.pi / 2,
+                         (False, False), source=source,
+                         note="(east and north, and so the azimuth, are undefined at a pole)")
         for key in ("longitude", "azimuth"):
             value = getattr(self, key)
-            if value is not None and not abs(value) <= 2 * math.pi:
-                raise CaseError(f"{prefix}.{key}", _deg(value), "must be within +-360 deg",
-                                source)
+            if value is not None:
+                out_of_range(f"{prefix}.{key}", value, "angle", -2 * math.pi, 2 * math.pi,
+                             source=source)
         if not self.altitude > 0:
             raise CaseError(f"{prefix}.altitude", self.altitude,
                             "must be a positive altitude, e.g. '300 kft'", source)
         if not self.speed > 0:
             raise CaseError(f"{prefix}.speed", self.speed,
                             "must be a positive speed, e.g. '23 kft/s'", source)
-        if not 0 < self.flight_path_angle <= math.pi / 2:
-            raise CaseError(f"{prefix}.flight_path_angle", _deg(self.flight_path_angle),
-                            "must be in (0, 90] deg below the horizontal", source)
-        if not 0 <= self.angle_of_attack < math.pi / 2:
-            raise CaseError(f"{prefix}.angle_of_attack", _deg(self.angle_of_attack),
-                            "must be in [0, 90) deg", source)
+        out_of_range(f"{prefix}.flight_path_angle", self.flight_path_angle, "angle", 0.0,
+                     math.pi / 2, (False, True), source=source, note="below the horizontal")
+        out_of_range(f"{prefix}.angle_of_attack", self.angle_of_attack, "angle", 0.0,
+                     math.pi / 2, (True, False), source=source)
         if self.motion not in MOTIONS:
             raise CaseError(f"{prefix}.motion", self.motion,
                             f"must be one of {', '.join(repr(m) for m in MOTIONS)}", source)
@@ -211,14 +210,11 @@ class SimulationOptions:
             open interval (0, 1), fewer than 2 output points, or an unknown
             formulation.
         """
-        if not (self.stop_altitude >= 0 and math.isfinite(self.stop_altitude)):
-            raise CaseError(f"{prefix}.stop_altitude", self.stop_altitude,
-                            "must be a finite altitude >= 0", source)
+        out_of_range(f"{prefix}.stop_altitude", self.stop_altitude, "length", 0.0,
+                     what="a finite altitude", source=source)
         for name in ("rtol", "atol"):
-            value = getattr(self, name)
-            if not (0 < value < 1):
-                raise CaseError(f"{prefix}.{name}", value, "must be in (0, 1), e.g. 1e-10",
-                                source)
+            out_of_range(f"{prefix}.{name}", getattr(self, name), "dimensionless", 0.0, 1.0,
+                         (False, False), source=source, note="(e.g. 1e-10)")
         if not (isinstance(self.output_points, int) and self.output_points >= 2):
             raise CaseError(f"{prefix}.output_points", self.output_points,
                             "must be an integer >= 2", source)
@@ -262,21 +258,37 @@ class Case:
         self.validate()
 
     def validate(self, source: str | None = None) -> None:
-        """Check the fields that involve more than one section."""
+        """Check every section and the fields that involve more than one.
+
+        Bounds are shown in the units of :attr:`units` (those the case file used).
+
+        Parameters
+        ----------
+        source : str, optional
+            The case file named in the error.
+
+        Raises
+        ------
+        CaseError
+            Naming the first bad field.
+        """
+        with as_written({}, self.units, source):
+            self._validate(source)
+
+    def _validate(self, source) -> None:
         self.vehicle.validate(source=source)
         self.entry.validate(source=source)
         self.simulation.validate(source=source)
-        if not self.atmosphere.covers(self.entry.altitude):
-            raise CaseError("entry.altitude", self.entry.altitude,
-                            f"lies outside the atmosphere model, which covers "
-                            f"{self.atmosphere.bottom_altitude:g} to "
-                            f"{self.atmosphere.top_altitude:g} m", source)
-        if not self.atmosphere.covers(self.simulation.stop_altitude):
-            raise CaseError("simulation.stop_altitude", self.simulation.stop_altitude,
-                            "lies outside the atmosphere model", source)
+        for name, altitude in (("entry.altitude", self.entry.altitude),
+                               ("simulation.stop_altitude", self.simulation.stop_altitude)):
+            if not self.atmosphere.covers(altitude):
+                raise CaseError(name, altitude, "lies outside the atmosphere model, which covers "
+                                f"{self._altitude(self.atmosphere.bottom_altitude, name)} to "
+                                f"{self._altitude(self.atmosphere.top_altitude, name)}", source)
         if not self.simulation.stop_altitude < self.entry.altitude:
             raise CaseError("simulation.stop_altitude", self.simulation.stop_altitude,
-                            f"must be below the entry altitude ({self.entry.altitude:g} m)",
+                            "must be below the entry altitude ("
+                            f"{self._altitude(self.entry.altitude, 'simulation.stop_altitude')})",
                             source)
         self._validate_earth_keys(source)
         self._validate_wind(source)
@@ -285,6 +297,10 @@ class Case:
                             "Mach tables ([aerodynamics]) need a speed of sound: give the "
                             "exponential atmosphere a temperature, e.g. temperature = '240 K', "
                             "or use model = 'us76'", source)
+
+    def _altitude(self, altitude: float, field: str) -> str:
+        """An altitude [m] in the unit ``field`` (else the entry altitude) was written in."""
+        return bound(altitude, "length", field, "entry.altitude")
 
     @property
     def earth_model(self) -> str:
@@ -334,16 +350,72 @@ class Case:
         raise CaseError(f"wind.{first}", list(wind.first), allowed, source)
 
     def with_entry(self, **changes) -> "Case":
-        """A copy with entry fields changed (SI), e.g. ``case.with_entry(roll_rate=0.0)``."""
-        return replace(self, entry=replace(self.entry, **changes))
+        """A copy with entry fields changed, e.g. ``case.with_entry(roll_rate="1 rev/s")``.
+
+        Parameters
+        ----------
+        **changes
+            Fields of :class:`Entry`: SI floats, strings with units or pint
+            quantities, validated as in a case file (the field named, the
+            value echoed as given).
+
+        Returns
+        -------
+        Case
+        """
+        return self._with("entry", ENTRY_FIELDS, changes)
 
     def with_vehicle(self, **changes) -> "Case":
-        """A copy with vehicle fields changed (SI)."""
-        return replace(self, vehicle=replace(self.vehicle, **changes))
+        """A copy with vehicle fields changed, e.g. ``case.with_vehicle(mass="9 slug")``.
+
+        Parameters
+        ----------
+        **changes
+            Fields of :class:`~rvcomp.case.vehicle.Vehicle`: SI floats, strings
+            with units or pint quantities, validated as in a case file.
+
+        Returns
+        -------
+        Case
+        """
+        return self._with("vehicle", VEHICLE_FIELDS, changes)
 
     def with_simulation(self, **changes) -> "Case":
-        """A copy with simulation options changed."""
-        return replace(self, simulation=replace(self.simulation, **changes))
+        """A copy with simulation options changed, e.g. ``stop_altitude="100 kft"``.
+
+        Parameters
+        ----------
+        **changes
+            Fields of :class:`SimulationOptions`: quantities as SI floats,
+            strings with units or pint quantities; the integer and string
+            options as they are.
+
+        Returns
+        -------
+        Case
+        """
+        return self._with("simulation", SIMULATION_FIELDS, changes)
+
+    def _with(self, section: str, spec: dict, changes: dict) -> "Case":
+        """A copy with ``changes`` to ``section``, quantities read by their kind in ``spec``."""
+        current = getattr(self, section)
+        names = {f.name for f in dataclasses.fields(current)}
+        values, units = {}, dict(self.units)
+        for key, value in changes.items():
+            name = f"{section}.{key}"
+            if key not in names:
+                raise CaseError(name, value, f"unknown field; allowed fields are "
+                                f"{', '.join(sorted(names))}")
+            if key in spec:
+                values[key] = as_si(value, spec[key][0], name)
+                unit = display_unit(str(value)) if not _is_plain(value) else None
+                if unit:
+                    units[name] = unit
+            else:
+                values[key] = value
+        written = {f"{section}.{key}": value for key, value in changes.items()}
+        with as_written(written, units):
+            return replace(self, **{section: replace(current, **values)}, units=units)
 
     def with_atmosphere(self, atmosphere: Atmosphere) -> "Case":
         """A copy with another atmosphere."""
@@ -391,6 +463,11 @@ OPTIONAL_SECTIONS = {
     "wind": "rvcomp.case.wind:parse_wind_section",
     "uncertainty": "rvcomp.case.uncertainty:parse_uncertainty_section",
 }
+
+
+def _is_plain(value) -> bool:
+    """A number or None: a value that carries no unit of its own."""
+    return value is None or isinstance(value, (int, float))
 
 
 def _deg(angle_rad: float) -> str:
@@ -477,6 +554,11 @@ def case_from_dict(data: dict, source: str | None = None, name: str = "case") ->
     """
     if not isinstance(data, dict):
         raise CaseError("(case)", data, "must be a mapping of sections", source)
+    with as_written(written_fields(data), source=source):
+        return _case_from_dict(data, source, name)
+
+
+def _case_from_dict(data: dict, source: str | None, name: str) -> Case:
     known = {"vehicle", "entry", "atmosphere", "simulation", *OPTIONAL_SECTIONS}
     for section in data:
         if section not in known:
@@ -539,20 +621,12 @@ def case_from_dict(data: dict, source: str | None = None, name: str = "case") ->
                                 source) from None
             sections[section] = parser(data[section], source)
 
-    try:
-        return Case(vehicle=vehicle, entry=entry, atmosphere=atmosphere, simulation=simulation,
-                    sections=sections, units=units, name=name)
-    except CaseError as exc:
-        if exc.source is None and source is not None:
-            raise CaseError(exc.field, exc.value, exc.allowed, source) from None
-        raise
+    return Case(vehicle=vehicle, entry=entry, atmosphere=atmosphere, simulation=simulation,
+                sections=sections, units=units, name=name)
 
 
 def _build(cls, section, values, source):
-    try:
-        obj = cls(**values)
-    except CaseError as exc:
-        raise CaseError(exc.field, exc.value, exc.allowed, source) from None
+    obj = cls(**values)
     if hasattr(obj, "validate"):
         obj.validate(section, source)
     return obj

@@ -81,9 +81,10 @@ def parse_temperature(value, field: str, source: str | None = None) -> float:
     CaseError
         Not a temperature with units, or not above absolute zero.
     """
-    from ..units import Quantity
+    from ..units import Quantity, written
 
     allowed = "expected an absolute temperature with units, e.g. '240 K' or '-33 degC'"
+    value = written(value)
     if not isinstance(value, str) or not value.strip():
         raise CaseError(field, value, allowed, source)
     # pint cannot multiply a number by an offset unit (degC), so the two are read apart.

@@ -10,6 +10,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..errors import CaseError
+from .messages import out_of_range
+
 __all__ = ["METHODS", "IntegratorSettings", "DEFAULT_INTEGRATOR", "REFERENCE_INTEGRATOR",
            "IMPACT_INTEGRATOR", "VERIFICATION_INTEGRATOR", "FALLBACK_TOLERANCE_FACTOR"]
 
@@ -54,10 +57,11 @@ class IntegratorSettings:
 
     def __post_init__(self):
         if self.method not in METHODS:
-            raise ValueError(f"method must be one of {', '.join(map(repr, METHODS))}, "
-                             f"got {self.method!r}")
-        if not (0 < self.rtol < 1 and 0 < self.atol < 1):
-            raise ValueError("rtol and atol must be in (0, 1)")
+            raise CaseError("integrator.method", self.method,
+                            f"must be one of {', '.join(map(repr, METHODS))}")
+        for name in ("rtol", "atol"):
+            out_of_range(f"integrator.{name}", getattr(self, name), "dimensionless", 0.0, 1.0,
+                         (False, False))
 
 
 #: The integrator the targeting NLP and the sensitivities use.

@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass, fields
 
 from ..errors import CaseError
+from .messages import bound
 
 
 @dataclass(frozen=True)
@@ -93,10 +94,11 @@ class Vehicle:
                 raise CaseError(f"{prefix}.{name}", getattr(self, name), f"must be {allowed}",
                                 source)
         if not self.roll_inertia < 2 * self.transverse_inertia:
-            raise CaseError(
-                f"{prefix}.roll_inertia", self.roll_inertia,
-                f"must be less than twice the transverse inertia ({2 * self.transverse_inertia:g}"
-                " kg m²) for a physical axially symmetric body", source)
+            twice = bound(2 * self.transverse_inertia, "inertia", f"{prefix}.roll_inertia",
+                          f"{prefix}.transverse_inertia")
+            raise CaseError(f"{prefix}.roll_inertia", self.roll_inertia,
+                            f"must be less than twice the transverse inertia ({twice}) for a "
+                            "physical axially symmetric body", source)
         if self.axial_force_coefficient < 0:
             raise CaseError(f"{prefix}.axial_force_coefficient", self.axial_force_coefficient,
                             "must be zero or positive", source)

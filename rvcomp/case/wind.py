@@ -117,8 +117,14 @@ def _check_altitudes(written, altitude, prefix, source) -> None:
         if i and not h > altitude[i - 1]:
             raise CaseError(f"{prefix}.altitude[{i}]", written[i],
                             f"(row {i + 1} of {len(altitude)}) the table must be strictly "
-                            f"increasing in altitude: {h:g} m follows {altitude[i - 1]:g} m",
+                            f"increasing in altitude: {_shown(written[i])} follows "
+                            f"{_shown(written[i - 1])}",
                             source)
+
+
+def _shown(altitude) -> str:
+    """An altitude as written (``"20 km"``), or an SI float with its unit."""
+    return f"{altitude:g} m" if isinstance(altitude, (int, float)) else f"{altitude!r}"
 
 
 def _check_speeds(name, written, values, altitude, prefix, source) -> None:

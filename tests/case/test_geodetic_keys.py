@@ -57,7 +57,8 @@ def test_geodetic_entry_keys_are_refused_without_wgs84(targeting):
 @pytest.mark.parametrize("value", ["90 deg", "90.5 deg", "-91 deg", "100 deg", "1.6 rad"])
 def test_a_latitude_over_90_deg_is_refused(value):
     exc = refused(case_data(dict(GEODETIC_ENTRY, latitude=value), {"earth": "wgs84"}))
-    assert exc.field == "entry.latitude" and "-90 and 90" in exc.allowed
+    assert exc.field == "entry.latitude" and "in (-90, 90) deg" in exc.allowed
+    assert exc.value == value
 
 
 @pytest.mark.parametrize("key, value", [("longitude", "400 deg"), ("azimuth", "-361 deg"),
