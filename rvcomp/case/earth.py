@@ -13,6 +13,7 @@ from dataclasses import dataclass, fields
 
 from ..errors import CaseError
 from .atmosphere import STANDARD_GRAVITY
+from .messages import out_of_range
 
 __all__ = ["MEAN_EARTH_RADIUS", "EARTH_MODELS", "GRAVITY_MODELS", "GroundFrame", "Earth",
            "WGS84_SEMI_MAJOR_AXIS", "WGS84_FLATTENING", "WGS84_SEMI_MINOR_AXIS",
@@ -70,9 +71,8 @@ class GroundFrame:
         for f in fields(self):
             if not math.isfinite(getattr(self, f.name)):
                 raise CaseError(f"frame.{f.name}", getattr(self, f.name), "must be finite")
-        if not abs(self.latitude) < math.pi / 2:
-            raise CaseError("frame.latitude", self.latitude,
-                            "must be between -90 and 90 deg (exclusive)")
+        out_of_range("frame.latitude", self.latitude, "angle", -math.pi / 2, math.pi / 2,
+                     (False, False))
 
 
 @dataclass(frozen=True)

@@ -14,6 +14,7 @@ from ..units import parse_quantity, registry
 from .atmosphere import STANDARD_GRAVITY
 from .earth import EARTH_MODELS, GRAVITY_MODELS, MEAN_EARTH_RADIUS, Earth
 from .integrator import DEFAULT_INTEGRATOR, VERIFICATION_INTEGRATOR, IntegratorSettings
+from .messages import out_of_range
 
 __all__ = ["CORRECTION_VARIABLES", "DEFAULT_ANGLE_BOUND", "DEFAULT_SPEED_FRACTION",
            "DISTRIBUTIONS", "TARGETING_KEYS", "ROBUST_KEYS", "RobustSettings",
@@ -179,21 +180,17 @@ class TargetingSettings:
                 raise CaseError(f"{prefix}.target_latitude", self.target_geodetic[0],
                                 "a geodetic target needs earth = 'wgs84'", source)
             latitude, longitude = self.target_geodetic
-            if not (math.isfinite(latitude) and abs(latitude) < math.pi / 2):
-                raise CaseError(f"{prefix}.target_latitude", f"{math.degrees(latitude):g} deg",
-                                "must be between -90 and 90 deg (exclusive: the downrange "
-                                "direction is undefined at a pole)", source)
-            if not (math.isfinite(longitude) and abs(longitude) <= 2 * math.pi):
-                raise CaseError(f"{prefix}.target_longitude",
-                                f"{math.degrees(longitude):g} deg", "must be within +-360 deg",
-                                source)
+            out_of_range(f"{prefix}.target_latitude", latitude, "angle", -math.pi / 2,
+                         math.pi / 2, (False, False), source=source,
+                         note="(the downrange direction is undefined at a pole)")
+            out_of_range(f"{prefix}.target_longitude", longitude, "angle", -2 * math.pi,
+                         2 * math.pi, source=source)
         if self.earth.model == "wgs84" and self.target is not None:
             raise CaseError(f"{prefix}.target_downrange", self.target[0],
                             "on the wgs84 Earth give target_latitude and target_longitude",
                             source)
-        if not (math.isfinite(self.impact_altitude) and self.impact_altitude >= 0):
-            raise CaseError(f"{prefix}.impact_altitude", self.impact_altitude,
-                            "must be an altitude >= 0", source)
+        out_of_range(f"{prefix}.impact_altitude", self.impact_altitude, "length", 0.0,
+                     what="an altitude", source=source)
         if not (math.isfinite(self.residual_tolerance) and self.residual_tolerance > 0):
             raise CaseError(f"{prefix}.residual_tolerance", self.residual_tolerance,
                             "must be a positive length", source)

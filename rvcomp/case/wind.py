@@ -22,7 +22,7 @@ import math
 from dataclasses import dataclass, replace
 
 from ..errors import CaseError
-from ..units import parse_quantity
+from ..units import parse_quantity, written
 
 __all__ = ["WIND_FRAMES", "WindProfile", "parse_wind_section"]
 
@@ -124,7 +124,7 @@ def _check_altitudes(written, altitude, prefix, source) -> None:
 
 def _shown(altitude) -> str:
     """An altitude as written (``"20 km"``), or an SI float with its unit."""
-    return f"{altitude:g} m" if isinstance(altitude, (int, float)) else f"{altitude!r}"
+    return f"{altitude:g} m" if isinstance(altitude, (int, float)) else repr(written(altitude))
 
 
 def _check_speeds(name, written, values, altitude, prefix, source) -> None:
