@@ -200,12 +200,15 @@ def written(value):
     return value
 
 
-def as_si(value, kind: str, field: str, source: str | None = None):
+def as_si(value, kind: str, field: str, minimum: float | None = None,
+          maximum: float | None = None, *, unit: str | None = None, inclusive=(True, True),
+          source: str | None = None):
     """A public function's physical argument in SI: a float as it is, or a quantity converted.
 
     Numbers (and arrays, and None) pass unchanged, read as SI; a string with
     units (``"1 rev/s"``) or a pint quantity is converted by
     :func:`parse_quantity`, so an error names ``field`` and echoes the value.
+    With bounds, a scalar is also range-checked as by :func:`parse_bounded`.
 
     Parameters
     ----------
@@ -215,6 +218,12 @@ def as_si(value, kind: str, field: str, source: str | None = None):
         One of the keys of :data:`KINDS`.
     field : str
         The argument's name, e.g. ``"theta0"`` or ``"entry.roll_rate"``.
+    minimum, maximum : float, optional
+        Bounds of a scalar, in ``unit`` (in SI without one); None for none.
+    unit : str, optional
+        The unit of the bounds, e.g. ``"deg"``.
+    inclusive : tuple of bool
+        Whether each bound is allowed.
     source : str, optional
         Where the value came from, for error messages.
 
@@ -223,10 +232,19 @@ def as_si(value, kind: str, field: str, source: str | None = None):
     float or object
         The value in the SI unit of ``kind``, or ``value`` itself when it was
         not a quantity.
+
+    Raises
+    ------
+    CaseError
+        A quantity of the wrong dimension, or a scalar outside the bounds.
     """
     if isinstance(value, str) or _is_pint_quantity(value):
-        return parse_quantity(value, kind, field, source)
-    return value
+        result = parse_quantity(value, kind, field, source)
+    else:
+        result = value
+    if (minimum is not None or maximum is not None) and _is_number(result):
+        _check_bounds(value, result, kind, field, minimum, maximum, unit, inclusive, source)
+    return result
 
 
 def bound_unit(kind: str, value=None) -> str:
@@ -399,15 +417,21 @@ def parse_bounded(value, kind: str, field: str, minimum: float | None = None,
         shown in the unit the user wrote, else in ``unit`` or the natural one.
     """
     result = parse_quantity(value, kind, field, source)
+    _check_bounds(value, result, kind, field, minimum, maximum, unit, inclusive, source)
+    return result
+
+
+def _check_bounds(value, result, kind, field, minimum, maximum, unit, inclusive, source):
+    """Raise the :func:`parse_bounded` error unless ``result`` [SI] is within the bounds."""
     si_unit = KINDS[kind][0] or "dimensionless"
     low, high = ((None if b is None else float(convert(b, unit, si_unit)) if unit else b)
                  for b in (minimum, maximum))
-    if not in_range(result, low, high, inclusive):
-        shown_unit = bound_unit(kind, value) if isinstance(value, str) else None
+    if not in_range(float(result), low, high, inclusive):
+        shown_unit = (bound_unit(kind, value) if isinstance(value, str)
+                      or _is_pint_quantity(value) else None)
         raise CaseError(field, written(value),
-                        range_message(kind, value, result, low, high, inclusive,
+                        range_message(kind, written(value), float(result), low, high, inclusive,
                                       shown_unit or unit or bound_unit(kind)), source)
-    return result
 
 
 def range_message(kind: str, given, value_si: float, minimum: float | None = None,

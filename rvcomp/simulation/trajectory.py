@@ -47,6 +47,7 @@ from ..models.trajectory import (
     nominal_parameters,
     refuse_ascent,
 )
+from ..units import as_si
 from .geodetic import ecef_positions, geodetic_positions, ground_track_azimuth
 
 __all__ = ["ImpactPoint", "impact_point", "impact_points", "Miss", "miss", "MissSensitivities",
@@ -204,6 +205,8 @@ def impact_point(case, earth: Earth = _FLAT, settings: IntegratorSettings = IMPA
     SolverError
         If CVODES fails or the path does not descend to impact.
     """
+    heading = as_si(heading, "angle", "heading")
+    impact_altitude = as_si(impact_altitude, "length", "impact_altitude")
     structure, p, _ = case_model(case, earth, settings, heading=heading,
                                  impact_altitude=impact_altitude)
     function = impact_function(structure, settings=settings)
@@ -317,6 +320,8 @@ def miss(case, earth: Earth = _FLAT, settings: IntegratorSettings = DEFAULT_INTE
     SolverError
         If CVODES fails or a path does not descend to impact.
     """
+    heading = as_si(heading, "angle", "heading")
+    impact_altitude = as_si(impact_altitude, "length", "impact_altitude")
     structure, p, earth = case_model(case, earth, settings, heading=heading,
                                      impact_altitude=impact_altitude)
     function = miss_function(structure, settings=settings)
@@ -379,6 +384,8 @@ def miss_sensitivities(case, earth: Earth = _FLAT,
     -------
     MissSensitivities
     """
+    heading = as_si(heading, "angle", "heading")
+    impact_altitude = as_si(impact_altitude, "length", "impact_altitude")
     wrt = tuple(wrt)
     structure, p, _ = case_model(case, earth, settings, heading=heading,
                                  impact_altitude=impact_altitude)
@@ -533,6 +540,8 @@ def simulate_trajectory(case, earth: Earth = _FLAT,
     SolverError
         If CVODES fails or the altitude stops decreasing somewhere on the grid.
     """
+    heading = as_si(heading, "angle", "heading")
+    impact_altitude = as_si(impact_altitude, "length", "impact_altitude")
     from .history import history_sigma_grid, trajectory_states
 
     structure, p, earth = case_model(case, earth, settings, heading=heading,

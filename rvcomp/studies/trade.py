@@ -39,6 +39,7 @@ from ..models.trim import (
 )
 from ..simulation import check_tractable
 from ..simulation.trim import trim_initial_state
+from ..units import as_si
 from .trim_response import lift_nonaveraging_velocity, trim_amplification
 
 __all__ = ["DEFAULT_TRADE_WINDOW", "TradeWindow", "dispersion_velocity_function",
@@ -331,6 +332,9 @@ def dispersion_sweep(case, theta0: float, trim_angle: float, roll_rates, *,
         :func:`~rvcomp.studies.trim_response.trim_amplification`), ``rss_m_s``
         (RSS of the two simulated).
     """
+    theta0 = as_si(theta0, "angle", "theta0", 0, 90, unit="deg", inclusive=(True, False))
+    trim_angle = as_si(trim_angle, "angle", "trim_angle")
+    trim_orientation = as_si(trim_orientation, "angle", "trim_orientation")
     import pandas as pd  # only the sweeps need it; keep it out of ``import rvcomp``
 
     rates, trade_case = _check_sweep_input(case, theta0, trim_angle, trim_orientation,
@@ -621,6 +625,9 @@ def roll_rate_trade(case, theta0: float, trim_angle: float, *, bounds=None,
     SolverError
         If IPOPT does not succeed.
     """
+    theta0 = as_si(theta0, "angle", "theta0", 0, 90, unit="deg", inclusive=(True, False))
+    trim_angle = as_si(trim_angle, "angle", "trim_angle")
+    trim_orientation = as_si(trim_orientation, "angle", "trim_orientation")
     lo, hi = _trade_bounds(case, bounds, theta0, trim_angle)
     rates = np.geomspace(lo, hi, sweep_points)
     sweep_table = dispersion_sweep(case, theta0, trim_angle, rates,

@@ -21,6 +21,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import CaseError
+from ..units import as_si
 from .case import case_deflection_altitude, case_dispersion_velocity_eq23
 from .cross_range import cross_range
 
@@ -181,6 +182,7 @@ def closed_form_miss(case, orientation: float | None = None) -> ClosedFormMiss:
     CaseError
         For another entry motion, which the closed form does not cover.
     """
+    orientation = as_si(orientation, "angle", "orientation")
     case = idealised_case(case)
     e = case.entry
     if e.motion != "zero-coning":
