@@ -33,6 +33,7 @@ nav:
   - Benchmarks: benchmarks.md
   - API reference:
       - Cases and vehicles: api/case.md
+      - Study fields: api/fields.md
       - Atmosphere: api/atmosphere.md
       - The models (CasADi): api/dynamics.md
       - Simulation: api/simulation.md

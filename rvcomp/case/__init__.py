@@ -699,3 +699,16 @@ def paper_case_path() -> pathlib.Path:
 def paper_case() -> Case:
     """The worked case of Platus's paper (h_0 = 300 kft, u_0 = 23 kft/s, θ_0 = 20 deg...)."""
     return load_case(paper_case_path())
+
+
+#: Names of :mod:`rvcomp.case.fields` also offered here; that module imports this one, so they
+#: are looked up on first use.
+_FIELDS_NAMES = ("study_fields", "StudyField", "STUDY_FIELDS")
+
+
+def __getattr__(name):
+    if name in _FIELDS_NAMES:
+        from . import fields
+
+        return getattr(fields, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

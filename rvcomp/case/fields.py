@@ -12,12 +12,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from typing import NamedTuple
 
 from ..errors import CaseError
+from ..units import KINDS
 from . import ENTRY_FIELDS, VEHICLE_FIELDS, Case
 from .aerodynamics import TABLE_COLUMNS
 
-__all__ = ["STUDY_FIELDS", "resolve_field", "nominal_value", "apply_values", "rejected_rows"]
+__all__ = ["STUDY_FIELDS", "StudyField", "study_fields", "resolve_field", "nominal_value",
+           "apply_values", "rejected_rows"]
 
 #: Fields a study may vary: dotted name -> unit kind (see :data:`rvcomp.units.KINDS`).
 STUDY_FIELDS = {
@@ -27,6 +30,65 @@ STUDY_FIELDS = {
     **{f"aerodynamics.{name}_scale": "dimensionless" for name in TABLE_COLUMNS},
     "wind.scale": "dimensionless",
 }
+
+
+#: What each study field is (the symbols of the paper where it has one).
+_DESCRIPTIONS = {
+    "entry.altitude": "h_0, the entry altitude (geodetic height on wgs84)",
+    "entry.speed": "u_0, the entry speed",
+    "entry.flight_path_angle": "γ, the flight-path angle below the horizontal",
+    "entry.roll_rate": "p, the roll rate (its sign sets the roll direction)",
+    "entry.angle_of_attack": "θ_0, the entry misalignment",
+    "entry.misalignment_orientation": "ψ(0), the plane of θ_0 in the cross plane",
+    "entry.pitch_rate": "θ̇(0), with motion = 'rates'",
+    "entry.precession_rate": "ψ̇(0), with motion = 'rates'",
+    "entry.latitude": "φ_0, the geodetic latitude of the entry point (wgs84)",
+    "entry.longitude": "λ_0, the longitude of the entry point (wgs84)",
+    "entry.azimuth": "the heading of the Earth-relative entry velocity, clockwise from north "
+                     "(wgs84)",
+    "vehicle.mass": "m, the mass",
+    "vehicle.roll_inertia": "I_x, the moment of inertia about the axis of symmetry",
+    "vehicle.transverse_inertia": "I, the pitch (= yaw) moment of inertia",
+    "vehicle.static_margin": "x_st, the centre of pressure behind the centre of mass",
+    "vehicle.reference_area": "S, the reference area",
+    "vehicle.reference_diameter": "d, the reference diameter",
+    "vehicle.axial_force_coefficient": "C_A, the axial-force coefficient",
+    "vehicle.normal_force_slope": "C_Nα, the normal-force slope",
+    "vehicle.pitch_damping_sum": "C_mq + C_mα̇, the pitch-damping sum (Appendix B)",
+    "atmosphere.density_scale": "a factor on the density (US 1976), or on the reference density "
+                                "(exponential)",
+    **{f"aerodynamics.{name}_scale": f"a factor on the whole [aerodynamics] {name} column"
+       for name in TABLE_COLUMNS},
+    "wind.scale": "a factor on the whole [wind] profile",
+}
+
+
+class StudyField(NamedTuple):
+    """What :func:`study_fields` says of one field: its unit kind, SI unit and meaning."""
+
+    kind: str
+    unit: str
+    description: str
+
+
+def study_fields() -> dict:
+    """The case fields a sweep, a Monte Carlo or a correction table can vary.
+
+    Returns
+    -------
+    dict
+        Dotted name (``"entry.roll_rate"``) -> :class:`StudyField` (kind of
+        :data:`rvcomp.units.KINDS`, the SI unit its values are in, ``""`` when
+        dimensionless, and what the field is), in the order of
+        :data:`STUDY_FIELDS`.
+
+    Examples
+    --------
+    >>> study_fields()["entry.roll_rate"].unit
+    'rad/s'
+    """
+    return {name: StudyField(kind, KINDS[kind][0], _DESCRIPTIONS[name])
+            for name, kind in STUDY_FIELDS.items()}
 
 
 def resolve_field(name: str, where: str, source: str | None = None) -> str:
@@ -57,7 +119,8 @@ def resolve_field(name: str, where: str, source: str | None = None) -> str:
     if len(matches) == 1:
         return matches[0]
     raise CaseError(where, name, "is not a case field a study can vary; allowed: "
-                    + ", ".join(sorted(STUDY_FIELDS)), source)
+                    + ", ".join(sorted(STUDY_FIELDS))
+                    + " (rvcomp.case.fields.study_fields() describes each)", source)
 
 
 def nominal_value(case: Case, name: str) -> float:
