@@ -5,6 +5,13 @@ Case files and command-line options give quantities as strings such as
 float in SI units after checking its dimension, and names the field when it
 cannot. Angles are radians inside; rates of rotation are rad/s.
 
+Every error echoes the value as the user wrote it (:class:`Written`: the text
+between double quotes) and names the field or flag. :func:`parse_bounded`
+adds a range check whose bounds are shown in the user's unit (degrees for
+angles, not radians: :func:`range_message`); :func:`as_si` is the same at the
+boundary of a public function, where an SI float passes as it is and a
+string with units or a pint quantity is converted.
+
 pint is imported, and its registry built, only when a quantity is first read
 or converted (about a second of start-up). What pint answered for a valid
 quantity string or a unit conversion is remembered in memory and in a small

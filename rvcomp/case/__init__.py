@@ -24,6 +24,7 @@ import dataclasses
 import importlib
 import importlib.resources
 import math
+import numbers
 import pathlib
 import sys
 from dataclasses import dataclass, field, replace
@@ -467,7 +468,7 @@ OPTIONAL_SECTIONS = {
 
 def _is_plain(value) -> bool:
     """A number or None: a value that carries no unit of its own."""
-    return value is None or isinstance(value, (int, float))
+    return value is None or isinstance(value, numbers.Real)
 
 
 def _deg(angle_rad: float) -> str:
