@@ -137,3 +137,16 @@ def test_the_trade_refuses_a_bad_theta0_naming_it_as_written(paper_case, functio
     arguments = (paper_case, "95 deg", "0.2 deg", *rates)
     with pytest.raises(CaseError, match=r'^theta0 = "95 deg": must be in \[0, 90\) deg$'):
         getattr(trade, function)(*arguments)
+
+
+def test_theory_functions_take_quantities(paper_case):
+    from rvcomp import theory
+
+    assert theory.case_k_parameter(paper_case, "7 km") == \
+        theory.case_k_parameter(paper_case, 7000.0)
+    # 1e-6 slug/ft³ and 7 km, by hand: 1 slug/ft³ = (0.45359237 × 9.80665 / 0.3048) / 0.3048³.
+    rho = 1e-6 * 0.45359237 * 9.80665 / 0.3048 / 0.3048**3
+    assert theory.case_deflection_altitude(paper_case, "1e-6 slug/ft**3", "7 km") == \
+        pytest.approx(theory.case_deflection_altitude(paper_case, rho, 7000.0), rel=1e-12)
+    with pytest.raises(CaseError, match=r'^scale_height = "7 km/s": wrong dimension'):
+        theory.case_k_parameter(paper_case, "7 km/s")

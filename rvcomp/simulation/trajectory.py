@@ -94,6 +94,8 @@ def resolve_ground_frame(case, earth: Earth = _FLAT,
     SolverError
         If the nominal trajectory cannot be integrated to impact.
     """
+    heading = as_si(heading, "angle", "heading")
+    impact_altitude = as_si(impact_altitude, "length", "impact_altitude")
     if earth.model != "wgs84" or (earth.frame is not None and target is None):
         return earth
     e = case.entry
@@ -138,6 +140,8 @@ def case_model(case, earth: Earth = _FLAT, settings: IntegratorSettings = DEFAUL
         The parameter vector (SI).
     earth : Earth
     """
+    heading = as_si(heading, "angle", "heading")
+    impact_altitude = as_si(impact_altitude, "length", "impact_altitude")
     earth = resolve_ground_frame(case, earth, settings, heading=heading,
                                  impact_altitude=impact_altitude)
     p = trajectory_parameters(case, earth, heading=heading, impact_altitude=impact_altitude)

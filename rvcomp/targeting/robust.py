@@ -23,6 +23,7 @@ from ..models.trajectory import (
     parameter_index,
     trajectory_parameters,
 )
+from ..units import as_si
 from .compensation import (
     CompensationResult,
     SolverReport,
@@ -130,6 +131,7 @@ def sample_scenarios(case, robust: RobustSettings, count: int, seed: int,
         ``parameters`` (count, n_p) and the drawn ``misalignment_orientation``,
         ``angle_of_attack``, ``roll_rate`` (count,) [SI].
     """
+    impact_altitude = as_si(impact_altitude, "length", "impact_altitude")
     rng = np.random.default_rng(seed)
     base = trajectory_parameters(case, earth, impact_altitude=impact_altitude)
     e = case.entry

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..case.atmosphere import Atmosphere
 from ..models.aerodynamics import pitch_frequency_squared
-from ..units import KILOFOOT
+from ..units import KILOFOOT, as_si
 from .cross_range import deflection_altitude, deflection_density, table1
 from .damping import damping_exponent_b
 from .dispersion import (
@@ -65,6 +65,8 @@ def fitted_scale_height(atmosphere: Atmosphere, altitude_low: float, altitude_hi
     float
         H [m].
     """
+    altitude_low = as_si(altitude_low, "length", "altitude_low")
+    altitude_high = as_si(altitude_high, "length", "altitude_high")
     return float(atmosphere.scale_height(altitude_low, altitude_high, points))
 
 
@@ -91,6 +93,8 @@ def altitude_of_density(atmosphere: Atmosphere, density, low: float | None = Non
     ndarray
         h [m], at least one-dimensional.
     """
+    density = as_si(density, "density", "density")
+    low, high = as_si(low, "length", "low"), as_si(high, "length", "high")
     density = np.atleast_1d(np.asarray(density, dtype=float))
     low = atmosphere.bottom_altitude if low is None else low
     high = min(atmosphere.top_altitude, 200e3) if high is None else high
@@ -207,6 +211,7 @@ def case_k_parameter(case, scale_height: float | None = None) -> float:
     float
         K [-], with the magnitude of p_r.
     """
+    scale_height = as_si(scale_height, "length", "scale_height")
     if scale_height is None:
         return case_deflection_band(case)["K"]
     e = case.entry
@@ -264,6 +269,8 @@ def case_damping_exponent_b(case, pitch_damping_sum: float | None = None,
     float
         b [-].
     """
+    pitch_damping_sum = as_si(pitch_damping_sum, "per_angle", "pitch_damping_sum")
+    scale_height = as_si(scale_height, "length", "scale_height")
     v, e = case.vehicle, case.entry
     H = _scale_height_or_band(case, scale_height)
     damping = v.pitch_damping_sum if pitch_damping_sum is None else pitch_damping_sum
@@ -300,6 +307,7 @@ def case_dispersion_integral_average(case, method: str = "limit", lift_curve: bo
     complex
         Ḡ = v̄ + i w̄ [-], for a positive roll rate (not mirrored).
     """
+    scale_height = as_si(scale_height, "length", "scale_height")
     v, e = case.vehicle, case.entry
     k = case_k_parameter(case, scale_height)
     b = case_damping_exponent_b(case, scale_height=scale_height) if v.damping_enabled else 0.0
@@ -370,6 +378,8 @@ def case_deflection_altitude(case, reference_density: float | None = None,
     float
         h_1 [m].
     """
+    reference_density = as_si(reference_density, "density", "reference_density")
+    scale_height = as_si(scale_height, "length", "scale_height")
     v, e = case.vehicle, case.entry
     H = _scale_height_or_band(case, scale_height)
     rho0 = _reference_density_or_entry(case, reference_density)
@@ -404,6 +414,8 @@ def case_table1(case, k_values=(0.5, 1.0, 2.0, 4.0, 8.0), reference_density: flo
     list of dict
         The rows of :func:`~rvcomp.theory.cross_range.table1`, in SI.
     """
+    reference_density = as_si(reference_density, "density", "reference_density")
+    scale_height = as_si(scale_height, "length", "scale_height")
     v, e = case.vehicle, case.entry
     H = _scale_height_or_band(case, scale_height)
     rho0 = _reference_density_or_entry(case, reference_density)
