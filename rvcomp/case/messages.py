@@ -44,17 +44,20 @@ def written_fields(data, prefix: str = "") -> dict:
     Returns
     -------
     dict
-        Every key at any depth, and every entry of an array as ``name[i]``.
+        Every value at any depth that is not a table (the errors about a whole
+        table or section say what in it is wrong), and every entry of an array
+        also as ``name[i]``.
     """
     fields = {}
     if not isinstance(data, Mapping):
         return fields
     for key, value in data.items():
         name = f"{prefix}.{key}" if prefix else str(key)
-        fields[name] = value
         if isinstance(value, Mapping):
             fields.update(written_fields(value, name))
-        elif isinstance(value, list):
+            continue
+        fields[name] = value
+        if isinstance(value, list):
             fields.update({f"{name}[{i}]": item for i, item in enumerate(value)})
     return fields
 
