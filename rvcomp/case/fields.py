@@ -15,7 +15,7 @@ from dataclasses import replace
 from typing import NamedTuple
 
 from ..errors import CaseError
-from ..units import KINDS
+from ..units import KINDS, written
 from . import ENTRY_FIELDS, VEHICLE_FIELDS, Case
 from .aerodynamics import TABLE_COLUMNS
 
@@ -118,7 +118,7 @@ def resolve_field(name: str, where: str, source: str | None = None) -> str:
     matches = [f for f in STUDY_FIELDS if f.split(".", 1)[1] == name]
     if len(matches) == 1:
         return matches[0]
-    raise CaseError(where, name, "is not a case field a study can vary; allowed: "
+    raise CaseError(where, written(name), "is not a case field a study can vary; allowed: "
                     + ", ".join(sorted(STUDY_FIELDS))
                     + " (rvcomp.case.fields.study_fields() describes each)", source)
 

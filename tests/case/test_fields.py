@@ -58,3 +58,4 @@ def test_an_unknown_field_points_to_the_list():
     with pytest.raises(CaseError) as info:
         fields_module.resolve_field("entry.rollrate", "--param")
     assert "study_fields()" in info.value.allowed and "entry.roll_rate" in info.value.allowed
+    assert str(info.value).startswith('--param = "entry.rollrate": ')
