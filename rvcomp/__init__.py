@@ -34,6 +34,7 @@ _HOMES = {
     "Case": "rvcomp.case", "Entry": "rvcomp.case", "SimulationOptions": "rvcomp.case",
     "case_from_dict": "rvcomp.case", "load_case": "rvcomp.case", "loads_case": "rvcomp.case",
     "paper_case": "rvcomp.case", "Vehicle": "rvcomp.case.vehicle",
+    "study_fields": "rvcomp.case.fields",
     "CaseError": "rvcomp.errors", "PhysicsWarning": "rvcomp.errors",
     "RvcompError": "rvcomp.errors", "SolverError": "rvcomp.errors",
     "Earth": "rvcomp.models.earth",
