@@ -11,16 +11,17 @@ from ._common import (
     HelpFormatter,
     add_case_argument,
     add_force_argument,
+    add_units_argument,
     case_from_args,
     check_outputs,
     emit_json,
     notice,
     report_written,
     save_plot,
+    units_from_args,
 )
 
-__all__ = ["EXAMPLES", "register", "default_uncertainty", "connect", "display_unit_of",
-           "summary_text", "unconverged_warning", "run"]
+__all__ = ["EXAMPLES", "register", "default_uncertainty", "connect", "run"]
 
 EXAMPLES = """\
 examples:
@@ -86,6 +87,7 @@ def register(subparsers) -> None:
     parser.add_argument("--plot", metavar="FILE",
                         help="draw the impact points, 50%% ellipses and CEP circles (.png, "
                              ".pdf, .svg, .jpg, ...: the extension's format)")
+    add_units_argument(parser)
     add_force_argument(parser)
     parser.add_argument("--json", action="store_true", help="print the summary as JSON (SI)")
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
@@ -122,125 +124,6 @@ def connect(address: str):
         raise CaseError("--scheduler", address, f"cannot connect: {exc}") from None
 
 
-#: Units the distributions of angles and angular rates are shown in.
-_READABLE_UNITS = {"angle": "deg", "angular_rate": "rev/s"}
-
-
-def display_unit_of(field: str, case=None) -> str:
-    """The unit a distribution of study field ``field`` is shown in.
-
-    Angles in deg and angular rates in rev/s; another quantity in the unit the
-    case file wrote it in (``case.units``), else its SI unit; ``""`` for a
-    dimensionless field.
-
-    Parameters
-    ----------
-    field : str
-        A key of :data:`rvcomp.case.fields.STUDY_FIELDS`.
-    case : Case, optional
-        The case whose file's units are preferred.
-
-    Returns
-    -------
-    str
-        A unit pint understands, or ``""``.
-    """
-    from ..case.fields import STUDY_FIELDS
-    from ..units import KINDS
-
-    kind = STUDY_FIELDS[field]
-    if kind in _READABLE_UNITS:
-        return _READABLE_UNITS[kind]
-    units = getattr(case, "units", None) or {}
-    return units.get(field, KINDS[kind][0])
-
-
-def _describe(distribution, case=None) -> str:
-    from ..case.fields import STUDY_FIELDS
-    from ..units import KINDS, convert
-
-    si_unit = KINDS[STUDY_FIELDS[distribution.field]][0]
-    unit = display_unit_of(distribution.field, case)
-
-    def shown(name, value):
-        if name == "sigma" or not unit:   # the log-normal sigma is dimensionless
-            return f"{name} = {value:.4g}"
-        return f"{name} = {convert(value, si_unit, unit):.4g} {unit}"
-
-    params = ", ".join(shown(k, v) for k, v in distribution.parameters.items())
-    return f"{distribution.field}: {distribution.kind}({params})"
-
-
-def summary_text(result, uncertainty, wall: float) -> str:
-    """The readable summary: the distributions, then CEP, mean miss and ellipse per strategy.
-
-    Parameters
-    ----------
-    result : MonteCarloResult
-        The study (:func:`rvcomp.studies.monte_carlo`).
-    uncertainty : Uncertainty
-        The distributions sampled, shown in deg, rev/s or the case file's units.
-    wall : float
-        Wall time of the run [s].
-
-    Returns
-    -------
-    str
-        The lines printed by ``rvcomp montecarlo``; the miss statistics in m.
-    """
-    d = result.to_dict()
-    how = ("read from the complete table" if result.run.was_complete
-           else f"to impact in {wall:.2f} s")
-    lines = [f"rvcomp montecarlo: {result.study.case.name}, {d['samples']} samples "
-             f"(seed {d['seed']}) {how}",
-             *[f"  {_describe(u, result.study.case)}" for u in uncertainty.distributions],
-             f"  target: downrange {d['target_m']['downrange']:.1f} m, crossrange "
-             f"{d['target_m']['crossrange']:.3f} m ({result.study.earth.model} Earth)",
-             "",
-             f"  {'':34}{'CEP [m]':>12}{'mean miss down, cross [m]':>30}"
-             f"{'50% ellipse major, minor [m], angle [deg]':>46}"]
-    names = {"uncompensated": "no compensation",
-             "compensated": "compensated (known theta0, plane)",
-             "fixed": "fixed (nominal theta0, plane)"}
-    for key, name in names.items():
-        s = result.statistics(key)
-        e = s["ellipse"]
-        lines.append(f"  {name:34}{s['cep_m']:>12.4g}"
-                     f"{s['mean_miss_m']['downrange']:>15.4g}"
-                     f"{s['mean_miss_m']['crossrange']:>15.4g}"
-                     f"{e['semi_axes_m'][0]:>16.4g}{e['semi_axes_m'][1]:>15.4g}"
-                     f"{math.degrees(e['angle_rad']):>15.4g}")
-    lines.append(f"  largest aim residual of the deterministic compensation: "
-                 f"{d['max_aim_residual_m']:.3g} m")
-    if d["unconverged_samples"]:
-        lines.append(f"  compensation not converged (aim residual above "
-                     f"{d['max_residual_m']:.3g} m) for {d['unconverged_samples']} of "
-                     f"{d['samples']} samples: left out of the compensated statistics "
-                     f"({d['statistics']['compensated']['samples']} samples)")
-    return "\n".join(lines)
-
-
-def unconverged_warning(result) -> str | None:
-    """The warning printed when some samples' compensation did not converge, else None.
-
-    Parameters
-    ----------
-    result : MonteCarloResult
-        The study.
-
-    Returns
-    -------
-    str or None
-    """
-    c = result.convergence()
-    if not c["unconverged"]:
-        return None
-    return (f"the compensation did not converge for {c['unconverged']} of {result.samples} "
-            f"samples (aim residual above --max-residual {c['max_residual_m']:.3g} m; largest "
-            f"{c['largest_residual_m']:.3g} m): their compensated impacts are left out of the "
-            "compensated statistics")
-
-
 def run(args) -> int:
     """Run ``rvcomp montecarlo``: sample, integrate to impact, print the summary or JSON (SI).
 
@@ -258,12 +141,15 @@ def run(args) -> int:
         raises :class:`~rvcomp.errors.CaseError`, exit 2.
     """
     from .. import studies
-    from ..units import parse_quantity
+    from ..reports.studies import monte_carlo_report, unconverged_warning
+    from .trade import option_quantity
 
     started = time.perf_counter()
     check_outputs(args, out="table", plot="figure")
-    max_residual = parse_quantity(args.max_residual, "length", "--max-residual")
+    max_residual = option_quantity("--max-residual", args.max_residual, "length",
+                                   "must be a positive length, e.g. '1 cm'", lambda v: v > 0)
     case = case_from_args(args)
+    units = units_from_args(args, case)
     uncertainty = case.sections.get("uncertainty")
     if uncertainty is None or not uncertainty.distributions:
         uncertainty = default_uncertainty(case)
@@ -275,8 +161,6 @@ def run(args) -> int:
         raise CaseError("--seed", seed, "must be a non-negative integer")
     if args.chunk_size is not None and args.chunk_size < 1:
         raise CaseError("--chunk-size", args.chunk_size, "must be a positive integer")
-    if not max_residual > 0:
-        raise CaseError("--max-residual", args.max_residual, "must be a positive length")
     client = connect(args.scheduler) if args.scheduler else None
     try:
         result = studies.monte_carlo(
@@ -289,15 +173,16 @@ def run(args) -> int:
             client.close()
     wall = time.perf_counter() - started
     result.wall_time = wall
-    warning = unconverged_warning(result)
+    result.uncertainty = uncertainty
+    warning = unconverged_warning(result, units)
     if warning:
         print(f"rvcomp: warning: {warning}", file=sys.stderr)
     if args.plot:
         from ..plotting import plot_monte_carlo
-        save_plot(args, plot_monte_carlo(result))
+        save_plot(args, plot_monte_carlo(result, units=units))
     if args.json:
         emit_json(result.to_dict())
     else:
-        print(summary_text(result, uncertainty, wall))
+        print(monte_carlo_report(result, units))
         report_written(("table", args.out), ("figure", args.plot))
     return 0

@@ -2,22 +2,21 @@
 
 from __future__ import annotations
 
-import math
-
-from ..units import FOOT, KILOFOOT, KINDS, convert
 from ._common import (
     HelpFormatter,
     add_case_argument,
     add_force_argument,
+    add_units_argument,
     case_from_args,
     check_outputs,
     emit_json,
     notice,
     report_written,
     save_plot,
+    units_from_args,
 )
 
-__all__ = ["EXAMPLES", "DISPLAY_UNITS", "register", "summary_text", "run"]
+__all__ = ["EXAMPLES", "register", "run"]
 
 EXAMPLES = """\
 examples:
@@ -29,11 +28,6 @@ examples:
 NAME is a case field (roll_rate or entry.roll_rate, static_margin, density_scale, ...);
 START and STOP carry units (the unit may be written once, on STOP).
 """
-
-#: Display units of the swept fields by kind.
-DISPLAY_UNITS = {"angle": "deg", "angular_rate": "rev/s", "length": "ft", "speed": "ft/s",
-                 "mass": "slug", "inertia": "slug*ft**2", "area": "ft**2"}
-
 
 def register(subparsers) -> None:
     """Add the ``sweep`` sub-command to the ``rvcomp`` parser.
@@ -65,59 +59,27 @@ def register(subparsers) -> None:
     parser.add_argument("--plot", metavar="FILE",
                         help="draw the results against the first parameter (.png, .pdf, .svg, "
                              ".jpg, ...: the extension's format)")
+    add_units_argument(parser)
     add_force_argument(parser)
     parser.add_argument("--json", action="store_true", help="print the table as JSON (SI)")
     parser.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(func=run)
 
 
-def _display(name: str, value: float) -> str:
-    from ..case.fields import STUDY_FIELDS
+def _explain_rejected_value(exc, args, parameters, case, units):
+    """A CaseError for a swept value the case rejects, naming --param as typed."""
+    from ..case.fields import resolve_field
+    from ..errors import CaseError
+    from ..reports.studies import format_field_value
 
-    kind = STUDY_FIELDS[name]
-    unit = DISPLAY_UNITS.get(kind)
-    if unit is None:
-        return f"{value:.5g}"
-    return f"{convert(value, KINDS[kind][0], unit):.5g} {unit}"
-
-
-def summary_text(case, table, names) -> str:
-    """The readable table: the swept fields in readable units, V-bar in ft/s, h1 in kft, miss in m.
-
-    Parameters
-    ----------
-    case : Case
-        The nominal case.
-    table : pandas.DataFrame
-        :func:`rvcomp.studies.sweep`'s table (SI).
-    names : list of str
-        The swept study fields, in order.
-
-    Returns
-    -------
-    str
-        The lines printed by ``rvcomp sweep``.
-    """
-    has_miss = "miss_m" in table.columns
-    header = "".join(f"{n.split('.', 1)[1]:>22}" for n in names) + (
-        f"{'V-bar [ft/s]':>14}{'Eq. 23':>9}{'Eq. 26':>9}{'h1 [kft]':>10}{'Eq. 30':>9}")
-    if has_miss:
-        header += f"{'miss [m]':>10}{'Eq. 27':>9}"
-    lines = [f"rvcomp sweep: {case.name}, {len(table)} points", "", header]
-    for _, row in table.iterrows():
-        line = "".join(f"{_display(n, row[n]):>22}" for n in names)
-        h1 = row["deflection_altitude_m"]
-        line += (f"{row['v_bar_m_s'] / FOOT:>14.4g}{row['eq23_m_s'] / FOOT:>9.4g}"
-                 f"{row['eq26_m_s'] / FOOT:>9.4g}"
-                 f"{(h1 / KILOFOOT if math.isfinite(h1) else float('nan')):>10.4g}"
-                 f"{row['eq30_deflection_altitude_m'] / KILOFOOT:>9.4g}")
-        if has_miss:
-            closed = row.get("closed_form_miss_m", float("nan"))
-            line += f"{row['miss_m']:>10.4g}{closed:>9.4g}"
-        lines.append(line)
-    lines += ["", "  V-bar: exact mean of v over complete precession cycles; h1: exact altitude "
-                  "of the first quarter cycle; miss: 3-D trajectory to impact"]
-    return "\n".join(lines)
+    field = exc.field.removeprefix("--param.")
+    texts = [t for t in args.param if resolve_field(t.partition("=")[0].strip(), "--param")
+             == field]
+    if field not in parameters or not texts or not isinstance(exc.value, float):
+        return exc
+    shown = format_field_value(field, exc.value, units)
+    return CaseError("--param", texts[0], f"its value {field} = {shown} is not allowed: "
+                     f"{exc.allowed.split('(', 1)[-1].rsplit(')', 1)[0]}")
 
 
 def run(args) -> int:
@@ -135,26 +97,31 @@ def run(args) -> int:
         a failed integration :class:`~rvcomp.errors.SolverError`, exit 1).
     """
     from .. import studies
-    from ..case.fields import STUDY_FIELDS
     from ..errors import CaseError
+    from ..reports.studies import sweep_report
+    from ..studies.sweep import SweepResult
 
     check_outputs(args, out="table", plot="figure")
     case = case_from_args(args)
+    units = units_from_args(args, case)
     parameters = dict(studies.parse_sweep_parameter(text) for text in args.param)
     if len(parameters) != len(args.param):
-        raise CaseError("--param", args.param, "names the same field twice")
-    table = studies.sweep(case, parameters, miss=not args.no_miss, out=args.out,
-                          workers=args.workers, progress=not args.quiet, force=args.force,
-                          notify=lambda message: notice(args, message))
-    names = list(parameters)
+        raise CaseError("--param", " ".join(args.param), "names the same field twice")
+    try:
+        table = studies.sweep(case, parameters, miss=not args.no_miss, out=args.out,
+                              workers=args.workers, progress=not args.quiet, force=args.force,
+                              notify=lambda message: notice(args, message))
+    except CaseError as exc:
+        if not exc.field.startswith("--param."):
+            raise
+        raise _explain_rejected_value(exc, args, parameters, case, units) from None
+    result = SweepResult(case, list(parameters), table)
     if args.plot:
         from ..plotting import plot_sweep
-        units = {n: DISPLAY_UNITS.get(STUDY_FIELDS[n]) for n in names}
-        save_plot(args, plot_sweep(table, names, {k: v for k, v in units.items() if v}))
+        save_plot(args, plot_sweep(table, result.parameters, units=units))
     if args.json:
-        emit_json({"case": case.name, "parameters": names,
-                   "rows": table.reset_index().to_dict("records")})
+        emit_json(result.to_dict())
     else:
-        print(summary_text(case, table, names))
+        print(sweep_report(result, units))
         report_written(("table", args.out), ("figure", args.plot))
     return 0

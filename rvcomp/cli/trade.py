@@ -4,18 +4,23 @@ from __future__ import annotations
 
 import math
 
+from ..display import format_quantity
 from ..errors import CaseError
-from ..units import FOOT, parse_quantity
+from ..units import parse_quantity
 from ._common import (
     HelpFormatter,
     add_case_argument,
     add_force_argument,
+    add_units_argument,
     case_from_args,
     check_outputs,
     emit_json,
     report_written,
     save_plot,
+    units_from_args,
 )
+
+__all__ = ["EXAMPLES", "register", "option_quantity", "run"]
 
 EXAMPLES = """\
 examples:
@@ -65,50 +70,74 @@ def register(subparsers) -> None:
                              ".pdf, .svg, .jpg, ...: the extension's format)")
     parser.add_argument("--json", action="store_true", help="print the results as JSON (SI)")
     parser.add_argument("--out", metavar="FILE.json", help="also write the JSON to a file")
+    add_units_argument(parser)
     add_force_argument(parser)
     parser.set_defaults(func=run)
 
 
-def summary_text(case, r) -> str:
-    """The readable summary: the sweep table and both optima, speeds in ft/s, p in rev/s.
+def option_quantity(flag: str, text: str, kind: str, allowed: str, accept=None) -> float:
+    """A quantity option [SI], or a CaseError naming the flag and echoing ``text`` as typed.
 
     Parameters
     ----------
-    case : Case
-        The case traded.
-    r : TradeResult
-        :func:`rvcomp.studies.trade.roll_rate_trade`'s result (SI).
+    flag : str
+        The option, e.g. ``"--theta0"``.
+    text : str
+        The value exactly as the user wrote it.
+    kind : str
+        Unit kind (:data:`rvcomp.units.KINDS`).
+    allowed : str
+        What is allowed, in the unit the user reads (``"must be in (0, 90) deg"``).
+    accept : callable, optional
+        ``accept(value_si)`` is true for an allowed value.
 
-    Returns
-    -------
-    str
-        The lines printed by ``rvcomp trade``.
+    Raises
+    ------
+    CaseError
+        ``<flag> = '<text>': <allowed>`` (exit status 2).
     """
-    ft, rev = FOOT, 2 * math.pi
-    lines = [
-        f"rvcomp trade: {case.name}, theta0 = {math.degrees(r.theta0):.4g} deg, trim = "
-        f"{math.degrees(r.trim_angle):.4g} deg, dispersion velocities over "
-        f"{r.window.low / 1e3:.4g}-{r.window.high / 1e3:.4g} km",
-        "",
-        f"  {'p [rev/s]':>10}{'misalignment':>14}{'Eq. 26':>10}{'trim':>10}{'b/p':>10}"
-        f"{'RSS':>10}   [ft/s]",
-    ]
-    for p, row in r.sweep.iterrows():
-        lines.append(f"  {p / rev:>10.4g}{row['misalignment_m_s'] / ft:>14.4g}"
-                     f"{row['eq26_m_s'] / ft:>10.4g}{row['trim_m_s'] / ft:>10.4g}"
-                     f"{r.b / p / ft:>10.4g}{row['rss_m_s'] / ft:>10.4g}")
-    lines += [
-        "",
-        f"  NLP optimum (IPOPT, {r.solver['status']}, {r.solver['iterations']} iterations, "
-        f"{r.solver['wall_s']:.2f} s): p* = {r.roll_rate / rev:.4g} rev/s, RSS "
-        f"{r.rss / ft:.4g} ft/s",
-        f"  analytic a p + b/p (a = {r.a:.4g} m from Eq. 26, b = {r.b:.4g} m/s^2): p* = "
-        f"sqrt(b/a) = {r.analytic_roll_rate / rev:.4g} rev/s, RSS sqrt(2ab) = "
-        f"{r.analytic_rss / ft:.4g} ft/s (simulated there: "
-        f"{r.rss_at_analytic / ft:.4g} ft/s)",
-        f"  a, b fitted to the simulated sweep: p* = {r.fitted_roll_rate / rev:.4g} rev/s",
-    ]
-    return "\n".join(lines)
+    value = parse_quantity(text, kind, flag)
+    if accept is not None and not accept(value):
+        raise CaseError(flag, text, allowed)
+    return value
+
+
+def _theta0(args, case) -> float:
+    allowed = "must be in (0, 90) deg: the trade needs a misalignment"
+    if args.theta0:
+        return option_quantity("--theta0", args.theta0, "angle", allowed,
+                               lambda v: 0 < v < math.pi / 2)
+    theta0 = case.entry.angle_of_attack
+    if not 0 < theta0 < math.pi / 2:
+        raise CaseError("--theta0", "(not given)", f"the case's angle_of_attack is "
+                        f"{math.degrees(theta0):g} deg; give --theta0 in (0, 90) deg")
+    return theta0
+
+
+def _bounds(args):
+    from ..studies.sweep import parse_quantity_range
+
+    if not args.bounds:
+        return None
+    low, high = parse_quantity_range(args.bounds, "angular_rate", "--bounds")
+    if not low > 0:
+        raise CaseError("--bounds", args.bounds, "must satisfy 0 < LOW < HIGH, in rev/s "
+                        "(e.g. '0.25:4 rev/s')")
+    return low, high
+
+
+def _window(args, case, units):
+    from ..studies.sweep import parse_quantity_range
+    from ..studies.trade import TradeWindow
+
+    low, high = parse_quantity_range(args.window, "length", "--window")
+    top = format_quantity(case.entry.altitude, "altitude", units)
+    if not (low >= 0 and high < case.entry.altitude):
+        raise CaseError("--window", args.window,
+                        f"must satisfy 0 <= LOW < HIGH < the entry altitude ({top})")
+    if not case.atmosphere.covers(low):
+        raise CaseError("--window", args.window, "its LOW end lies outside the atmosphere model")
+    return TradeWindow(low, high)
 
 
 def run(args) -> int:
@@ -127,29 +156,30 @@ def run(args) -> int:
     """
     check_outputs(args, plot="figure", out="json")
     # Imported here so that building the command line (every command's start) stays light.
-    from ..studies import parse_quantity_range
-    from ..studies.trade import TradeWindow, roll_rate_trade
+    from ..reports.studies import trade_report
+    from ..studies.trade import roll_rate_trade
 
     case = case_from_args(args)
-    theta0 = (parse_quantity(args.theta0, "angle", "--theta0") if args.theta0
-              else case.entry.angle_of_attack)
-    trim = parse_quantity(args.trim, "angle", "--trim")
-    orientation = parse_quantity(args.trim_orientation, "angle", "--trim-orientation")
-    bounds = (parse_quantity_range(args.bounds, "angular_rate", "--bounds")
-              if args.bounds else None)
-    low, high = parse_quantity_range(args.window, "length", "--window")
+    units = units_from_args(args, case)
+    theta0 = _theta0(args, case)
+    trim = option_quantity("--trim", args.trim, "angle", "must be in (0, 30) deg: a body-fixed "
+                           "trim of a few degrees at most, and the trade needs one",
+                           lambda v: 0 < v < math.radians(30))
+    orientation = option_quantity("--trim-orientation", args.trim_orientation, "angle", "")
+    bounds = _bounds(args)
+    window = _window(args, case, units)
     if args.points < 3:
-        raise CaseError("--points", args.points, "must be at least 3")
+        raise CaseError("--points", args.points, "must be an integer of at least 3")
     result = roll_rate_trade(case, theta0, trim, bounds=bounds, trim_orientation=orientation,
-                             window=TradeWindow(low, high), sweep_points=args.points)
+                             window=window, sweep_points=args.points)
     if args.plot:
         from ..plotting import plot_roll_rate_trade
-        save_plot(args, plot_roll_rate_trade(result, case=case))
+        save_plot(args, plot_roll_rate_trade(result, case=case, units=units))
     if args.out:
         emit_json(result.to_dict(), args.out, command=args.command)
     if args.json:
         emit_json(result.to_dict())
     else:
-        print(summary_text(case, result))
+        print(trade_report(result, units))
         report_written(("JSON", args.out), ("figure", args.plot))
     return 0

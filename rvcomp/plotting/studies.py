@@ -2,16 +2,20 @@
 
 The functions take the result objects of :mod:`rvcomp.studies` and read
 only their attributes, tables and methods; nothing here imports the studies.
+Every axis is in the unit system of ``units`` (a
+:class:`rvcomp.display.DisplayUnits`, ``--units``), by default the case
+file's own.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..case.fields import STUDY_FIELDS
+from ..display import SI_UNITS, axis_label, display_units
 from ..models import aerodynamics
-from ..units import KINDS
-from ._style import in_unit, legend_below, mark_origin, new_figure, plain_log_ticks
+from ..reports.studies import field_to_display, field_unit, format_field_value
+from ..units import FOOT
+from ._style import legend_below, mark_origin, new_figure, plain_log_ticks
 
 __all__ = ["plot_monte_carlo", "plot_roll_rate_trade", "plot_sweep", "roll_resonance_rate"]
 
@@ -28,8 +32,17 @@ _FRAME_PER_ELLIPSE = 1.35
 _SMALL_CEP = 0.04
 #: Half-width of that zoom, in CEPs.
 _FRAME_PER_CEP = 3.0
-#: Display units of the compensated panel, largest first: (unit, metres).
-_SMALL_UNITS = (("mm", 1e-3), ("µm", 1e-6), ("nm", 1e-9))
+#: Display units of the compensated panel in each unit system, largest first: (unit, metres).
+_SMALL_UNITS = {"si": (("mm", 1e-3), ("µm", 1e-6), ("nm", 1e-9)),
+                "english": (("in", 0.0254), ("mil", 2.54e-5), ("µin", 2.54e-8))}
+#: Metres in each length unit a Monte Carlo panel may be drawn in.
+_METRES = {"m": 1.0, "ft": FOOT, **{unit: metres for units in _SMALL_UNITS.values()
+                                    for unit, metres in units}}
+
+
+def _in(values, unit: str):
+    """Lengths [m] in ``unit`` (a key of :data:`_METRES`)."""
+    return np.asarray(values, dtype=float) / _METRES[unit]
 
 
 def _ellipse_outline(ellipse: dict, points: int = 181) -> np.ndarray:
@@ -54,18 +67,20 @@ def _compensated_frame(stats: dict) -> float:
     return _FRAME_PER_ELLIPSE * reach
 
 
-def _compensated_unit(half_width: float, length_unit: str) -> str:
-    """The unit in which a frame of ``half_width`` [m] reads as 1 to 1000.
+def _compensated_unit(half_width: float, units) -> str:
+    """The unit of ``units``' system in which a frame of ``half_width`` [m] reads as 1 to 1000.
 
-    The compensated impacts are often µm apart; ``length_unit`` is kept when
-    the frame already reads as 0.01 or more in it.
+    The compensated impacts are often µm apart; the system's length unit (m
+    or ft) is kept when the frame already reads as 0.01 or more in it.
     """
-    if in_unit(half_width, "m", length_unit) >= 1e-2:
+    length_unit = units.unit("length")
+    if _in(half_width, length_unit) >= 1e-2:
         return length_unit
-    for unit, metres in _SMALL_UNITS:
+    small = _SMALL_UNITS[units.system]
+    for unit, metres in small:
         if half_width >= metres:
             return unit
-    return _SMALL_UNITS[-1][0]
+    return small[-1][0]
 
 
 def _draw_impacts(axis, result, kind: str, unit: str):
@@ -73,13 +88,13 @@ def _draw_impacts(axis, result, kind: str, unit: str):
     t = result.table
     color, _ = _IMPACT_STYLES[kind]
     stats = result.statistics(kind)
-    x = in_unit(t[f"{kind}_downrange_m"], "m", unit)
-    y = in_unit(t[f"{kind}_crossrange_m"], "m", unit)
+    x = _in(t[f"{kind}_downrange_m"], unit)
+    y = _in(t[f"{kind}_crossrange_m"], unit)
     axis.scatter(x, y, s=8, color=color, alpha=0.5, lw=0)
-    outline = in_unit(_ellipse_outline(stats["ellipse"]), "m", unit)
+    outline = _in(_ellipse_outline(stats["ellipse"]), unit)
     axis.plot(outline[0], outline[1], color=color, lw=1.4)
     circle = np.linspace(0.0, 2 * np.pi, 181)
-    r = in_unit(stats["cep_m"], "m", unit)
+    r = _in(stats["cep_m"], unit)
     axis.plot(r * np.cos(circle), r * np.sin(circle), color=color, lw=1.0, ls="--")
 
 
@@ -96,7 +111,7 @@ def _draw_miss_panel(axis, result, kinds, unit: str, title: str):
 
 def _frame_compensated(axis, result, half_width: float, unit: str):
     """Frame the compensated panel on its ellipse and say how many impacts lie outside."""
-    limit = in_unit(half_width, "m", unit)
+    limit = _in(half_width, unit)
     axis.set_xlim(-limit, limit)
     axis.set_ylim(-limit, limit)
     axis.set_aspect("equal", adjustable="box")
@@ -104,8 +119,8 @@ def _frame_compensated(axis, result, half_width: float, unit: str):
     outside = int(np.sum(np.maximum(np.abs(t["compensated_downrange_m"]),
                                     np.abs(t["compensated_crossrange_m"])) > half_width))
     if outside:
-        farthest = in_unit(np.max(np.hypot(t["compensated_downrange_m"],
-                                           t["compensated_crossrange_m"])), "m", unit)
+        farthest = _in(np.max(np.hypot(t["compensated_downrange_m"],
+                                       t["compensated_crossrange_m"])), unit)
         axis.text(0.02, 0.02, f"{outside} of {len(t)} impacts outside the frame (farthest "
                   f"{farthest:.3g} {unit})", transform=axis.transAxes, fontsize=7.5,
                   va="bottom", bbox={"fc": "white", "ec": "none", "alpha": 0.8})
@@ -114,7 +129,7 @@ def _frame_compensated(axis, result, half_width: float, unit: str):
 def _zoom_on_cep(axis, result, unit: str):
     """An inset about the target, at the CEP's scale, when the circle is too small to see."""
     stats = result.statistics("compensated")
-    radius = in_unit(stats["cep_m"], "m", unit)
+    radius = _in(stats["cep_m"], unit)
     if radius >= _SMALL_CEP * axis.get_xlim()[1]:
         return None
     inset = axis.inset_axes((0.62, 0.58, 0.34, 0.34))
@@ -137,7 +152,7 @@ def _monte_carlo_legend(fig, result, unit_c: str, length_unit: str):
     handles = []
     for kind, (color, label) in _IMPACT_STYLES.items():
         unit = unit_c if kind == "compensated" else length_unit
-        cep = in_unit(result.statistics(kind)["cep_m"], "m", unit)
+        cep = _in(result.statistics(kind)["cep_m"], unit)
         handles.append(Line2D([], [], ls="none", marker="o", ms=5, color=color, alpha=0.7,
                               label=f"{label}: CEP {cep:.3g} {unit}"))
     handles += [Line2D([], [], color="0.3", lw=1.4, label="50 % covariance ellipse"),
@@ -147,7 +162,7 @@ def _monte_carlo_legend(fig, result, unit_c: str, length_unit: str):
                       bbox_to_anchor=(0.5, 0.0))
 
 
-def plot_monte_carlo(result, length_unit: str = "m"):
+def plot_monte_carlo(result, units=None):
     """Monte Carlo impact points, their 50 % covariance ellipses and CEP circles.
 
     Left: the uncompensated impacts and those with the fixed (nominal)
@@ -161,21 +176,24 @@ def plot_monte_carlo(result, length_unit: str = "m"):
     result : rvcomp.studies.MonteCarloResult
         The Monte Carlo: its ``table`` of impacts, ``statistics(kind)``,
         ``study.case`` and ``seed`` are used.
-    length_unit : str
-        Display unit of the left panel (and of the right one if its spread is
-        readable in it).
+    units : rvcomp.display.DisplayUnits, optional
+        The unit system: the left panel in its length unit (ft or m), the
+        right one in it too if its spread reads in it, else in the system's
+        smaller unit (in, mil, µin or mm, µm, nm). Default: the case file's own.
 
     Returns
     -------
     matplotlib.figure.Figure
         Its axes: the two panels, then the zoom if drawn.
     """
+    units = units or display_units(result.study.case, "case")
+    length_unit = units.unit("length")
     fig, (ax, ax_c) = new_figure((12, 6.0), 1, 2)
     _draw_miss_panel(ax, result, ("uncompensated", "fixed"), length_unit,
                      "impact points relative to the target")
     ax.set_aspect("equal", adjustable="datalim")
     half_width = _compensated_frame(result.statistics("compensated"))
-    unit_c = _compensated_unit(half_width, length_unit)
+    unit_c = _compensated_unit(half_width, units)
     _draw_miss_panel(ax_c, result, ("compensated",), unit_c,
                      f"with deterministic compensation: its own scale, in {unit_c}")
     _frame_compensated(ax_c, result, half_width, unit_c)
@@ -191,51 +209,41 @@ def plot_monte_carlo(result, length_unit: str = "m"):
 
 #: Sweep outputs drawn by :func:`plot_sweep`: (exact column, closed-form column, label, kind).
 _SWEEP_PANELS = (
-    ("dispersion_speed_m_s", "eq23_m_s", "|V̄|, net dispersion velocity", "speed"),
-    ("miss_m", "closed_form_miss_m", "|ground miss|", "length"),
+    ("dispersion_speed_m_s", "eq23_m_s", "|V̄|, net dispersion velocity", "velocity"),
+    ("miss_magnitude_m", "closed_form_miss_magnitude_m", "|ground miss|", "length"),
     ("deflection_altitude_m", "eq30_deflection_altitude_m", "deflection altitude h₁", "altitude"),
 )
-#: Display unit of each kind of sweep output.
-_SWEEP_OUTPUT_UNITS = {"speed": "ft/s", "length": "m", "altitude": "kft"}
 #: The closed form each kind of sweep output is compared with.
-_SWEEP_CLOSED_FORMS = {"speed": "Eq. 23", "length": "Eq. 27 with Eq. 30", "altitude": "Eq. 30"}
+_SWEEP_CLOSED_FORMS = {"velocity": "Eq. 23", "length": "Eq. 27 with Eq. 30",
+                       "altitude": "Eq. 30"}
 #: What the exact value of each kind of sweep output is.
-_SWEEP_EXACT = {"speed": "exact: mean of v over complete cycles",
+_SWEEP_EXACT = {"velocity": "exact: mean of v over complete cycles",
                 "length": "exact: 3-D trajectory to impact",
                 "altitude": "exact: the first quarter cycle"}
-#: Default display unit of a swept field, by its kind.
-_SWEPT_FIELD_UNITS = {"angle": "deg", "angular_rate": "rev/s", "length": "ft", "speed": "ft/s"}
 
 
-def _swept_field_unit(name: str, units: dict):
-    """Kind and display unit of a swept field (the user's choice, else the paper's)."""
-    kind = STUDY_FIELDS[name]
-    return kind, units.get(name) or _SWEPT_FIELD_UNITS.get(kind, KINDS[kind][0] or "")
+def _field_label(name: str, units) -> str:
+    unit = field_unit(name, units)
+    return f"{name} [{unit}]" if unit else name
 
 
-def _swept_values(values, name: str, units: dict):
-    """Values of a swept field (SI) in its display unit."""
-    kind, unit = _swept_field_unit(name, units)
-    return in_unit(values, KINDS[kind][0] or "dimensionless", unit) if unit else values
-
-
-def _group_label(value, parameters, units: dict) -> str:
+def _group_label(value, parameters, units) -> str:
     """The colour key's entry naming the second swept field's value of a line."""
-    _, unit = _swept_field_unit(parameters[1], units)
-    shown = _swept_values(value, parameters[1], units)
-    return f"{parameters[1].split('.', 1)[1]} = {shown:.4g} {unit}"
+    return f"{parameters[1].split('.', 1)[1]} = {format_field_value(parameters[1], value, units)}"
 
 
 def _sweep_styles(what: str, group) -> list:
     """(column, line style, label) of each curve of a panel: the exact value, its closed forms."""
     exact, closed = next((p[0], p[1]) for p in _SWEEP_PANELS if p[3] == what)
-    styles = [(exact, "o-", _SWEEP_EXACT[what]), (closed, "--", _SWEEP_CLOSED_FORMS[what])]
-    if what == "speed" and "eq26_m_s" in group:
+    styles = [(exact, "o-", _SWEEP_EXACT[what])]
+    if closed in group:
+        styles.append((closed, "--", _SWEEP_CLOSED_FORMS[what]))
+    if what == "velocity" and "eq26_m_s" in group:
         styles.append(("eq26_m_s", ":", "Eq. 26"))
     return styles
 
 
-def _draw_sweep_panel(ax, panel, groups, parameters, units: dict):
+def _draw_sweep_panel(ax, panel, groups, parameters, units):
     """One output against the first swept field: exact (dots), closed forms (dashed, dotted).
 
     Colours tell the second field's values apart (a key under the figure);
@@ -245,26 +253,25 @@ def _draw_sweep_panel(ax, panel, groups, parameters, units: dict):
 
     _, _, label, what = panel
     first = parameters[0]
-    unit = _SWEEP_OUTPUT_UNITS[what]
-    si_unit = "m/s" if what == "speed" else "m"
     styles = _sweep_styles(what, groups[0][1])
     for j, (_, group) in enumerate(groups):
-        x = _swept_values(group[first], first, units)
+        x = field_to_display(first, group[first].to_numpy(dtype=float), units)
         for column, style, _ in styles:
-            y = group[column] if what == "altitude" else np.abs(group[column])
-            ax.plot(x, in_unit(y, si_unit, unit), style, color=f"C{j % 10}", ms=4)
+            y = group[column].to_numpy(dtype=float)
+            y = y if what == "altitude" else np.abs(y)
+            ax.plot(x, units.convert(y, what), style, color=f"C{j % 10}", ms=4)
     key_color = "C0" if len(groups) == 1 else "0.3"
     ax.legend(handles=[Line2D([], [], ls=style[1:] if style.startswith("o") else style,
                               marker="o" if style.startswith("o") else None, ms=4,
                               color=key_color, label=name) for _, style, name in styles],
               fontsize=7.5, loc="upper center", bbox_to_anchor=(0.5, -0.16), frameon=False)
-    ax.set_xlabel(f"{first} [{_swept_field_unit(first, units)[1]}]")
-    ax.set_ylabel(f"{label} [{unit}]")
+    ax.set_xlabel(_field_label(first, units))
+    ax.set_ylabel(axis_label(label, what, units))
     ax.set_title(f"{label}: exact and {_SWEEP_CLOSED_FORMS[what]}", fontsize=10)
     ax.grid(alpha=0.3)
 
 
-def _colour_key(fig, groups, parameters, units: dict):
+def _colour_key(fig, groups, parameters, units):
     """The figure's key of the second swept field's values, one colour each."""
     from matplotlib.lines import Line2D
 
@@ -275,28 +282,29 @@ def _colour_key(fig, groups, parameters, units: dict):
                       fontsize=8, frameon=False, bbox_to_anchor=(0.5, 0.0))
 
 
-def plot_sweep(table, parameters, units: dict | None = None):
+def plot_sweep(table, parameters, units=None):
     """Sweep results against the first swept field, one colour per value of the second.
 
     Exact simulation (solid, dots) beside the closed form (dashed): |V̄| with
-    Eqs. 23 and 26, the ground miss with Eq. 27, the deflection altitude with
-    Eq. 30. Each panel's legend, under it, names its line styles; a key under
-    the figure names the colours. No legend lies on the curves.
+    Eqs. 23 and 26, the ground miss's magnitude with Eq. 27, the deflection
+    altitude with Eq. 30. Each panel's legend, under it, names its line
+    styles; a key under the figure names the colours. No legend lies on the
+    curves.
 
     Parameters
     ----------
     table : pandas.DataFrame
-        :func:`rvcomp.studies.sweep`.
+        :func:`rvcomp.studies.sweep` (or :attr:`rvcomp.studies.SweepResult.table`).
     parameters : list of str
         The swept fields, in order.
-    units : dict, optional
-        Display unit per swept field (e.g. ``{"entry.roll_rate": "rev/s"}``).
+    units : rvcomp.display.DisplayUnits, optional
+        The unit system of every axis, the swept fields' too (default SI).
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    units = units or {}
+    units = units or SI_UNITS
     panels = [p for p in _SWEEP_PANELS if p[0] in table.columns]
     two = len(parameters) > 1
     fig, axes = new_figure((5 * len(panels), 5.4 if two else 5.0), 1, len(panels))
@@ -338,20 +346,22 @@ def roll_resonance_rate(case, altitude: float) -> float:
     return float(np.sqrt(omega_squared / (1.0 - v.inertia_ratio)))
 
 
-def _mark_resonance(ax, case, result, rate_unit: str):
+def _mark_resonance(ax, case, result, units):
     """The roll rate of resonance at the top of the window, and the rates beyond it shaded."""
-    resonance = in_unit(roll_resonance_rate(case, result.window.high), "rad/s", rate_unit)
-    right = in_unit(result.bounds[1], "rad/s", rate_unit)
+    from ..display import format_quantity
+
+    rate_unit = units.unit("angular_rate")
+    resonance = units.convert(roll_resonance_rate(case, result.window.high), "angular_rate")
+    right = units.convert(result.bounds[1], "angular_rate")
+    top = format_quantity(result.window.high, "altitude", units, digits=3)
     ax.axvline(resonance, color="0.35", ls="-.", lw=1.2,
-               label=f"roll resonance at {result.window.high / 1e3:.0f} km, ω² = (1 − μ)p²: "
-                     f"{resonance:.3g} {rate_unit}")
+               label=f"roll resonance at {top}, ω² = (1 − μ)p²: {resonance:.3g} {rate_unit}")
     if resonance < right:
         ax.axvspan(resonance, right * 1.2, color="0.5", alpha=0.12, lw=0,
                    label="resonance inside the window")
 
 
-def plot_roll_rate_trade(result, rate_unit: str = "rev/s", velocity_unit: str = "ft/s",
-                         case=None):
+def plot_roll_rate_trade(result, case=None, units=None):
     """The roll-rate trade: both dispersion velocities and their RSS against p (log-log).
 
     Simulated (solid, dots) beside the analytic model a p and b/p (dashed),
@@ -364,23 +374,30 @@ def plot_roll_rate_trade(result, rate_unit: str = "rev/s", velocity_unit: str = 
     result : rvcomp.studies.trade.TradeResult
         The trade: its ``sweep`` table, the fitted ``a`` and ``b``, the
         optimum and the window are used.
-    rate_unit, velocity_unit : str
-        Display units of the roll rate and of the dispersion velocities.
     case : Case, optional
-        The case traded, for the roll resonance; without it none is drawn.
+        The case traded, for the roll resonance; without it (and without
+        ``result.case``) none is drawn.
+    units : rvcomp.display.DisplayUnits, optional
+        The unit system: roll rates in rev/s, dispersion velocities in ft/s
+        or m/s, the window in kft or km. Default: the case file's own.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
+    from ..display import format_quantity
+
+    case = case if case is not None else getattr(result, "case", None)
+    units = units or display_units(case, "case")
+    rate_unit = units.unit("angular_rate")
     s = result.sweep
     p = s.index.to_numpy()
     fine = np.geomspace(result.bounds[0], result.bounds[1], 200)
-    x, xf = in_unit(p, "rad/s", rate_unit), in_unit(fine, "rad/s", rate_unit)
+    x, xf = units.convert(p, "angular_rate"), units.convert(fine, "angular_rate")
     fig, ax = new_figure((8.5, 6.0))
 
     def v(values):
-        return in_unit(values, "m/s", velocity_unit)
+        return units.convert(np.asarray(values, dtype=float), "velocity")
 
     ax.plot(x, v(s["misalignment_m_s"]), "o-", color="C0",
             label=f"misalignment θ0 = {np.degrees(result.theta0):.3g} deg, simulated")
@@ -391,21 +408,23 @@ def plot_roll_rate_trade(result, rate_unit: str = "rev/s", velocity_unit: str = 
     ax.plot(x, v(s["rss_m_s"]), "o-", color="k", label="RSS, simulated")
     ax.plot(xf, v(np.hypot(result.a * fine, result.b / fine)), "--", color="k",
             label="RSS of the analytic model")
-    optimum = in_unit(result.roll_rate, "rad/s", rate_unit)
+    optimum = units.convert(result.roll_rate, "angular_rate")
     ax.plot([optimum], [v(result.rss)], "*", color="C3", ms=14,
             label=f"NLP optimum p* = {optimum:.3g} {rate_unit}")
-    analytic = in_unit(result.analytic_roll_rate, "rad/s", rate_unit)
+    analytic = units.convert(result.analytic_roll_rate, "angular_rate")
     ax.axvline(analytic, color="C3", ls=":", label=f"sqrt(b/a) = {analytic:.3g} {rate_unit}")
     ax.set_xscale("log")
     ax.set_yscale("log")
     if case is not None:
-        _mark_resonance(ax, case, result, rate_unit)
+        _mark_resonance(ax, case, result, units)
     ax.set_xlim(x.min() / 1.1, x.max() * 1.1)
     for axis in (ax.xaxis, ax.yaxis):
         plain_log_ticks(axis)
-    ax.set_xlabel(f"roll rate p [{rate_unit}]")
-    ax.set_ylabel(f"dispersion velocity over {result.window.low / 1e3:.0f}-"
-                  f"{result.window.high / 1e3:.0f} km [{velocity_unit}]")
+    window = result.window
+    band = (f"{units.convert(window.low, 'altitude'):.4g}-"
+            f"{format_quantity(window.high, 'altitude', units)}")
+    ax.set_xlabel(axis_label("roll rate p", "angular_rate", units))
+    ax.set_ylabel(axis_label(f"dispersion velocity over {band}", "velocity", units))
     ax.set_title("roll-rate trade: misalignment grows as p, trim falls as 1/p below "
                  "roll resonance", fontsize=10)
     ax.grid(alpha=0.3, which="both")

@@ -32,6 +32,7 @@ from ..models.integration import (
     cvodes_error,
 )
 from ..models.sensitivities import impact_sensitivity_function
+from ..results import ResultMixin
 from ..simulation.trajectory import resolve_ground_frame
 from ..targeting.compensation import compensate
 from .batch import impact_batch
@@ -524,8 +525,8 @@ def warn_like_simulate(case: Case, extremes) -> None:
 IMPACT_SETS = ("uncompensated", "compensated", "fixed")
 
 
-@dataclass
-class MonteCarloResult:
+@dataclass(repr=False)
+class MonteCarloResult(ResultMixin):
     """A Monte Carlo table and its statistics (SI).
 
     Attributes
@@ -538,6 +539,13 @@ class MonteCarloResult:
         [s], sampling, preparation and integration.
     max_residual : float
         Aim residual [m] above which a sample's compensation has not converged.
+    uncertainty : rvcomp.case.uncertainty.Uncertainty, optional
+        The distributions sampled, listed by :meth:`summary` (default: the
+        case's ``[uncertainty]`` section).
+
+    ``repr`` is one line; ``summary(units)`` is what ``rvcomp montecarlo``
+    prints (:func:`rvcomp.reports.studies.monte_carlo_report`);
+    ``to_dict()`` what ``--json`` prints; ``to_dataframe()`` the per-sample table.
     """
 
     run: object
@@ -545,7 +553,25 @@ class MonteCarloResult:
     seed: int
     wall_time: float = 0.0
     max_residual: float = DEFAULT_MAX_RESIDUAL
+    uncertainty: object = field(default=None, repr=False, compare=False)
     _cache: dict = field(default_factory=dict, repr=False, compare=False)
+
+    def __repr__(self) -> str:
+        return (f"MonteCarloResult(case={self.study.case.name!r}, samples={self.samples}, "
+                f"seed={self.seed}, wall_time={self.wall_time:.3g}, "
+                f"max_residual={self.max_residual:.3g})")
+
+    def _case_for_units(self):
+        return self.study.case
+
+    def _report(self, units) -> str:
+        from ..reports.studies import monte_carlo_report
+
+        return monte_carlo_report(self, units)
+
+    def to_dataframe(self):
+        """The per-sample table (SI, units in the column names): :attr:`table`."""
+        return self.table
 
     @property
     def samples(self) -> int:
@@ -626,7 +652,11 @@ class MonteCarloResult:
         return self._cache[key]
 
     def to_dict(self) -> dict:
-        """The summary ``rvcomp montecarlo --json`` prints (SI)."""
+        """The summary ``rvcomp montecarlo --json`` prints (SI).
+
+        The attributes with a unit suffix (``samples``, ``seed``,
+        ``max_residual_m``, ``wall_time_s``), then the statistics.
+        """
         stats = {k: self.statistics(k) for k in IMPACT_SETS}
         un = stats["uncompensated"]
         convergence = self.convergence()
@@ -650,5 +680,5 @@ class MonteCarloResult:
             "max_aim_residual_m": convergence["largest_residual_m"],
             "max_residual_m": self.max_residual,
             "unconverged_samples": convergence["unconverged"],
-            "wall_s": self.wall_time,
+            "wall_time_s": self.wall_time,
         }

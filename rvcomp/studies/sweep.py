@@ -8,8 +8,11 @@ trajectory to impact, and set beside the paper's closed forms.
 
 from __future__ import annotations
 
+import cmath
 import math
-from dataclasses import dataclass
+import re
+import warnings
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -19,6 +22,7 @@ from ..case.fields import STUDY_FIELDS, apply_values, resolve_field
 from ..errors import CaseError
 from ..models import straight_path
 from ..models.parameters import atmosphere_kind, case_parameters
+from ..results import ResultMixin
 from ..simulation import cycles
 from ..theory.ground_miss import idealised_case
 from ..units import parse_quantity
@@ -27,7 +31,18 @@ from .runner import run_chunks
 from .sampling import check_rows
 
 __all__ = ["parse_sweep_parameter", "parse_quantity_range", "sweep_grid",
-           "summarise_straight_path", "closed_form_summary", "StraightPathStudy", "sweep"]
+           "summarise_straight_path", "closed_form_summary", "CLOSED_FORM_COLUMNS",
+           "StraightPathStudy", "warn_outside_theory", "sweep", "SweepResult"]
+
+#: The closed-form columns of a sweep: NaN at a grid point without roll, where the
+#: paper's theory (Eqs. 8-31, of a spinning vehicle) says nothing.
+CLOSED_FORM_COLUMNS = ("eq23_m_s", "eq26_m_s", "K", "eq30_deflection_altitude_m",
+                       "eq27_downrange_m", "eq27_crossrange_m", "closed_form_miss_downrange_m",
+                       "closed_form_miss_crossrange_m", "closed_form_miss_magnitude_m")
+
+#: Columns renamed from :func:`rvcomp.studies.batch.ground_misses`: the magnitudes say so.
+_MAGNITUDE_COLUMNS = {"miss_m": "miss_magnitude_m",
+                      "closed_form_miss_m": "closed_form_miss_magnitude_m"}
 
 
 # --- sweep specifications ----------------------------------------------------------------
@@ -197,24 +212,100 @@ def closed_form_summary(case: Case) -> dict:
         (Eq. 21 with the scale height H fitted over the deflection band,
         :func:`rvcomp.theory.case_deflection_band`),
         ``eq30_deflection_altitude_m`` (h_1 of Eq. 30 with that H and ρ_0 at
-        the entry altitude [m]; NaN without roll, which has no quarter cycle)
-        and ``eq27_crossrange_m`` (Eq. 27, CR = V̄− h_1 / (u sin γ)
-        [m], :func:`rvcomp.theory.cross_range`, signed as V̄−: the crossrange
-        of the misalignment plane ψ_0 = 0, −18.43 m for the paper's case as
-        ``rvcomp compensate`` prints it).
+        the entry altitude [m]), and the ground miss of Eq. 27 in the
+        ground frame of ``docs/frames.md``, ``eq27_downrange_m`` and
+        ``eq27_crossrange_m`` [m]: the physical deflection i V̄− e^{iψ_0}
+        (turned into the misalignment plane ψ_0) through
+        :func:`rvcomp.theory.cross_range`, its horizontal part as the
+        crossrange (positive to the right), its vertical part 1/sin γ times
+        longer as the downrange (positive long): −18.43 m crossrange for the
+        paper's case, as ``rvcomp compensate`` prints it. Every value is NaN
+        without roll, which is outside the paper's theory (and has no quarter
+        cycle).
     """
-    band = theory.case_deflection_band(case)
     e = case.entry
+    if e.roll_rate == 0:
+        return {name: math.nan for name in CLOSED_FORM_COLUMNS[:6]}
+    band = theory.case_deflection_band(case)
     eq23 = theory.case_dispersion_velocity_eq23(case)
-    h1 = (theory.case_deflection_altitude(case, scale_height=band["scale_height_m"])
-          if band["K"] > 0 else math.nan)
+    h1 = theory.case_deflection_altitude(case, scale_height=band["scale_height_m"])
+    # Eq. 1's V is the physical transverse velocity turned by -90 deg: i V is the physical one.
+    deflection = complex(theory.cross_range(1j * eq23 * cmath.exp(1j * e.misalignment_orientation),
+                                            h1, e.speed, e.flight_path_angle))
     return {
         "eq23_m_s": eq23,
         "eq26_m_s": theory.case_dispersion_velocity_eq26(case),
         "K": band["K"],
         "eq30_deflection_altitude_m": h1,
-        "eq27_crossrange_m": float(theory.cross_range(eq23, h1, e.speed, e.flight_path_angle)),
+        "eq27_downrange_m": deflection.real / math.sin(e.flight_path_angle),
+        "eq27_crossrange_m": deflection.imag,
     }
+
+
+# --- the range of the paper's theory -------------------------------------------------------
+
+#: Grid points checked one by one for :func:`warn_outside_theory`; a larger grid is
+#: checked at its extremes and corners only (the check costs about 2 ms a point).
+_WARNED_POINTS = 2000
+
+
+def _kind_of_warning(message: str) -> str:
+    """A warning's text without its numbers: one kind of approximation left."""
+    return re.sub(r"[-+]?\d[\d.]*(e[-+]?\d+)?", "#", message)
+
+
+def warn_outside_theory(points, study: str) -> None:
+    """The physics warnings of :func:`rvcomp.simulate` for the points of a study, once each.
+
+    :func:`rvcomp.simulation.warn_on_approximations` is evaluated for every
+    point; each distinct warning (the same assumption left, whatever the
+    numbers) is issued once, naming the study, the first points that leave the
+    assumption (by their swept values) and how many do.
+
+    Parameters
+    ----------
+    points : iterable of (str, Case)
+        A description of each point (its swept values, in the case's units)
+        and its case.
+    study : str
+        The study's name in the warnings, e.g. ``"sweep"``.
+
+    Warns
+    -----
+    PhysicsWarning
+        One per kind of approximation left.
+    """
+    found: dict = {}
+    total = 0
+    for label, point in points:
+        total += 1
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            simulation.warn_on_approximations(point)
+        for w in caught:
+            entry = found.setdefault(_kind_of_warning(str(w.message)), [w, []])
+            entry[1].append(label)
+    for w, labels in found.values():
+        shown = "; ".join(labels[:3]) + ("; ..." if len(labels) > 3 else "")
+        count = f", {len(labels)} of {total} points" if total > 1 else ""
+        warnings.warn(f"{study} at {shown}{count}: {w.message}", w.category, stacklevel=3)
+
+
+def _grid_points(case: Case, grid, names):
+    """(label, case) of the grid's points; a large grid's extremes and corners only."""
+    from ..display import display_units
+    from ..reports.studies import format_field_value
+
+    units = display_units(case, "case")
+    rows = grid
+    if len(grid) > _WARNED_POINTS:
+        positions = {0, len(grid) - 1}
+        for name in names:
+            positions |= {int(grid[name].to_numpy().argmin()), int(grid[name].to_numpy().argmax())}
+        rows = grid.iloc[sorted(positions)]
+    for row in rows.to_dict("records"):
+        label = ", ".join(f"{n} = {format_field_value(n, row[n], units)}" for n in names)
+        yield label, apply_values(case, row)
 
 
 # --- the study of a chunk of grid points --------------------------------------------------
@@ -257,7 +348,8 @@ class StraightPathStudy:
         Part of :func:`rvcomp.studies.runner.study_fingerprint`, so that
         resumed chunks come from the same study.
         """
-        return f"straight-path:{self.case!r}:miss={self.miss}"
+        # "v2": the signed Eq. 27 components and the *_magnitude_m columns.
+        return f"straight-path:v2:{self.case!r}:miss={self.miss}"
 
     def __call__(self, inputs, threads: int = 1):
         """The table of a chunk: ``inputs`` with the exact and closed-form columns beside them.
@@ -293,11 +385,20 @@ class StraightPathStudy:
             summary = summarise_straight_path(c, X)
             summary["dispersion_speed_m_s"] = math.hypot(summary["v_bar_m_s"],
                                                          summary["w_bar_m_s"])
+            # Eq. 23 is V-bar of the plane psi0 = 0 and turns with the plane: compare it with
+            # the exact V-bar turned back by psi0.
+            summary["v_bar_in_plane_m_s"] = (complex(summary["v_bar_m_s"], summary["w_bar_m_s"])
+                                             * cmath.exp(-1j * c.entry.misalignment_orientation)
+                                             ).real
             summary.update(closed_form_summary(c))
             rows.append(summary)
         table = pd.DataFrame(rows, index=inputs.index)
         if self.miss:
-            table = pd.concat([table, ground_misses(full, threads, inputs.index)], axis=1)
+            misses = ground_misses(full, threads, inputs.index).rename(columns=_MAGNITUDE_COLUMNS)
+            no_roll = np.array([c.entry.roll_rate == 0 for c in full])
+            closed = [c for c in misses.columns if c.startswith("closed_form_")]
+            misses.loc[no_roll, closed] = math.nan
+            table = pd.concat([table, misses], axis=1)
         return pd.concat([inputs, table], axis=1)
 
     def _states(self, cases, threads: int, labels) -> np.ndarray:
@@ -339,18 +440,78 @@ def sweep(case: Case, parameters: dict, *, miss: bool = True, out=None, workers:
     pandas.DataFrame
         Index ``point``; the swept fields, then ``v_bar_m_s``, ``w_bar_m_s``,
         ``dispersion_speed_m_s`` (exact net dispersion velocity, the mean of V
-        over all complete precession cycles, and its magnitude), ``cycles``,
+        over all complete precession cycles, and its magnitude),
+        ``v_bar_in_plane_m_s`` (Re V̄ e^{−iψ_0}: V̄ turned back by the
+        misalignment plane, what Eqs. 23 and 26 give for any ψ_0), ``cycles``,
         ``deflection_altitude_m`` (exact: the lift vector's first quarter
         cycle), and the closed forms of :func:`closed_form_summary`
         (``eq23_m_s``, ``eq26_m_s``, ``K``, ``eq30_deflection_altitude_m``,
-        ``eq27_crossrange_m``); with ``miss``, ``miss_downrange_m``,
-        ``miss_crossrange_m``, ``miss_m`` (3-D trajectory to impact) and, for
-        zero-coning entries, the closed form ``closed_form_miss_*`` (see
-        :func:`rvcomp.studies.batch.ground_misses`).
+        ``eq27_downrange_m``, ``eq27_crossrange_m``; NaN without roll); with
+        ``miss``, the signed ``miss_downrange_m`` (+ long) and
+        ``miss_crossrange_m`` (+ to the right) and their magnitude
+        ``miss_magnitude_m`` (3-D trajectory to impact) and, for zero-coning
+        entries, the closed form ``closed_form_miss_downrange_m``,
+        ``closed_form_miss_crossrange_m`` and ``closed_form_miss_magnitude_m``
+        (:func:`rvcomp.studies.batch.ground_misses`; NaN without roll). Every
+        signed component follows ``docs/frames.md``, as ``rvcomp compensate``
+        prints it; :class:`SweepResult` holds the table with its case for
+        ``summary()``.
+
+    Warns
+    -----
+    PhysicsWarning
+        Once per assumption of the paper's theory that grid points leave (no
+        roll, not hypersonic, K far outside the paper's range, ...), naming
+        the swept values: :func:`warn_outside_theory`.
     """
     resolved = {resolve_field(name, "--param"): values for name, values in parameters.items()}
     grid = sweep_grid(resolved)
     check_rows(case, grid, "--param")
+    warn_outside_theory(_grid_points(case, grid, list(resolved)), "sweep")
     return run_chunks(StraightPathStudy(case, miss), grid, chunk_size=chunk_size, workers=workers,
                       threads=threads, client=client, out=out, progress=progress, label="sweep",
                       command="sweep", force=force, mp_context=mp_context, notify=notify)
+
+
+@dataclass(repr=False)
+class SweepResult(ResultMixin):
+    """A sweep's table with the case and the swept fields (SI).
+
+    Attributes
+    ----------
+    case : Case
+        The nominal case.
+    parameters : list of str
+        The swept study fields, in order (the first varies slowest).
+    table : pandas.DataFrame
+        :func:`sweep`'s table; its columns are documented there.
+    """
+
+    case: Case
+    parameters: list
+    table: object = field(repr=False)
+
+    _repr_fields = ("parameters", "points")
+
+    @property
+    def points(self) -> int:
+        """Number of grid points."""
+        return len(self.table)
+
+    def __repr__(self) -> str:
+        return (f"SweepResult(case={self.case.name!r}, parameters={self.parameters!r}, "
+                f"points={self.points}, columns={len(self.table.columns)})")
+
+    def _report(self, units) -> str:
+        from ..reports.studies import sweep_report
+
+        return sweep_report(self, units)
+
+    def to_dataframe(self):
+        """The table (SI, units in the column names), index ``point``."""
+        return self.table
+
+    def to_dict(self) -> dict:
+        """What ``rvcomp sweep --json`` prints (SI): ``case``, ``parameters``, ``rows``."""
+        return {"case": self.case.name, "parameters": list(self.parameters),
+                "rows": self.table.reset_index().to_dict("records")}

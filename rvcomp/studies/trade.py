@@ -19,7 +19,7 @@ from __future__ import annotations
 import functools
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
@@ -37,6 +37,7 @@ from ..models.trim import (
     trim_parameters,
     trim_state_index,
 )
+from ..results import ResultMixin
 from ..simulation import check_tractable
 from ..simulation.trim import trim_initial_state
 from .trim_response import lift_nonaveraging_velocity, trim_amplification
@@ -56,8 +57,8 @@ _SOURCE_COUNT = 2
 DEFAULT_TRADE_WINDOW = (15_000.0, 30_000.0)
 
 
-@dataclass(frozen=True)
-class TradeWindow:
+@dataclass(frozen=True, repr=False)
+class TradeWindow(ResultMixin):
     """The altitude band [m] over which the two dispersion velocities are measured.
 
     The integration runs from entry to ``low``; ``points`` outputs are spread
@@ -70,6 +71,16 @@ class TradeWindow:
     low: float = DEFAULT_TRADE_WINDOW[0]
     high: float = DEFAULT_TRADE_WINDOW[1]
     points: int = 1501
+
+    def _report(self, units) -> str:
+        from ..display import format_quantity
+
+        return (f"{format_quantity(self.low, 'altitude', units)} to "
+                f"{format_quantity(self.high, 'altitude', units)} ({self.points} points)")
+
+    def to_dict(self) -> dict:
+        """``low_m``, ``high_m`` [m] and ``points`` (SI)."""
+        return {"low_m": self.low, "high_m": self.high, "points": self.points}
 
     def validate(self, case) -> None:
         """Check the window against a case; raise :class:`CaseError` naming the option.
@@ -354,8 +365,8 @@ def dispersion_sweep(case, theta0: float, trim_angle: float, roll_rates, *,
     return pd.DataFrame(rows).set_index("roll_rate_rad_s")
 
 
-@dataclass(frozen=True)
-class TradeResult:
+@dataclass(frozen=True, repr=False)
+class TradeResult(ResultMixin):
     """The roll-rate design trade (SI).
 
     Attributes
@@ -388,6 +399,12 @@ class TradeResult:
     sweep : pandas.DataFrame
         :func:`dispersion_sweep` over the bounds.
     window : TradeWindow
+    case : Case, optional
+        The case traded (its name and unit system for :meth:`summary`).
+
+    ``repr`` is one line; ``summary(units)`` is what ``rvcomp trade`` prints
+    (:func:`rvcomp.reports.studies.trade_report`), ``to_dict()`` what
+    ``--json`` prints and ``to_dataframe()`` the sweep of roll rates.
     """
 
     theta0: float
@@ -406,23 +423,40 @@ class TradeResult:
     solver: dict
     sweep: object
     window: TradeWindow
+    case: object = field(default=None, compare=False)
+
+    _repr_fields = ("theta0", "trim_angle", "roll_rate", "rss", "analytic_roll_rate",
+                    "analytic_rss", "a", "b")
+
+    def _report(self, units) -> str:
+        from ..reports.studies import trade_report
+
+        return trade_report(self, units)
+
+    def to_dataframe(self):
+        """The sweep of roll rates (index ``roll_rate_rad_s``; SI, units in the column names)."""
+        return self.sweep
 
     def to_dict(self) -> dict:
-        """What ``rvcomp trade --json`` prints (SI)."""
+        """What ``rvcomp trade --json`` prints (SI): each attribute with its unit suffix.
+
+        ``window`` is ``window_m`` = [low, high]; ``sweep`` holds the sweep's
+        columns with ``roll_rate_rad_s``; ``model`` states the analytic model.
+        """
         return {
+            "case": self.case.name if self.case is not None else None,
             "theta0_rad": self.theta0, "trim_angle_rad": self.trim_angle,
-            "roll_rate_bounds_rad_s": list(self.bounds),
-            "window_m": [self.window.low, self.window.high],
-            "optimum": {"roll_rate_rad_s": self.roll_rate, "rss_m_s": self.rss},
-            "analytic": {"a_m": self.a, "b_m_s2": self.b,
-                         "roll_rate_rad_s": self.analytic_roll_rate,
-                         "rss_m_s": self.analytic_rss,
-                         "simulated_rss_m_s": self.rss_at_analytic,
-                         "model": "D = sqrt((a p)^2 + (b/p)^2); p* = sqrt(b/a) also "
-                                  "minimises a p + b/p"},
-            "fitted": {"a_m": self.fitted_a, "b_m_s2": self.fitted_b,
-                       "roll_rate_rad_s": self.fitted_roll_rate},
+            "bounds_rad_s": list(self.bounds),
+            "roll_rate_rad_s": self.roll_rate, "rss_m_s": self.rss,
+            "a_m": self.a, "b_m_s2": self.b,
+            "analytic_roll_rate_rad_s": self.analytic_roll_rate,
+            "analytic_rss_m_s": self.analytic_rss,
+            "fitted_a_m": self.fitted_a, "fitted_b_m_s2": self.fitted_b,
+            "fitted_roll_rate_rad_s": self.fitted_roll_rate,
+            "rss_at_analytic_m_s": self.rss_at_analytic,
+            "model": "D = sqrt((a p)^2 + (b/p)^2); p* = sqrt(b/a) also minimises a p + b/p",
             "solver": self.solver,
+            "window_m": [self.window.low, self.window.high],
             "sweep": {"roll_rate_rad_s": self.sweep.index.tolist(),
                       **{c: self.sweep[c].tolist() for c in self.sweep.columns}},
         }
@@ -517,6 +551,19 @@ def _trade_bounds(case, bounds, theta0: float, trim_angle: float) -> tuple[float
                         theta0 if theta0 <= 0 else trim_angle,
                         "the trade needs both sources: give θ_0 > 0 and θ_T > 0")
     return lo, hi
+
+
+def _warn_outside_theory(case, theta0: float, bounds) -> None:
+    """The physics warnings of :func:`rvcomp.simulate` at both roll-rate bounds, once each."""
+    from ..display import display_units, format_quantity
+    from .sweep import warn_outside_theory
+
+    units = display_units(case, "case")
+    points = [(f"roll rate p = {format_quantity(rate, 'angular_rate', units)} (the {end} "
+               f"bound), theta0 = {format_quantity(theta0, 'angle', units)}",
+               case.with_entry(roll_rate=float(rate), angle_of_attack=float(theta0)))
+              for rate, end in zip(bounds, ("lower", "upper"), strict=True)]
+    warn_outside_theory(points, "trade")
 
 
 def _rss_of_log_rate(trade_case, window, x0, p, start, a, b, rtol, atol):
@@ -620,8 +667,16 @@ def roll_rate_trade(case, theta0: float, trim_angle: float, *, bounds=None,
         For bad input.
     SolverError
         If IPOPT does not succeed.
+
+    Warns
+    -----
+    PhysicsWarning
+        Once per assumption of the paper's theory that the case at either
+        roll-rate bound leaves (not hypersonic, K far outside the paper's
+        range, roll resonance, ...), naming the roll rate.
     """
     lo, hi = _trade_bounds(case, bounds, theta0, trim_angle)
+    _warn_outside_theory(case, theta0, (lo, hi))
     rates = np.geomspace(lo, hi, sweep_points)
     sweep_table = dispersion_sweep(case, theta0, trim_angle, rates,
                                    trim_orientation=trim_orientation, window=window,
@@ -644,4 +699,4 @@ def roll_rate_trade(case, theta0: float, trim_angle: float, *, bounds=None,
         fitted_b=fitted_b, fitted_roll_rate=math.sqrt(fitted_b / fitted_a),
         rss_at_analytic=float(rss_function(math.log(analytic / start))) if lo <= analytic <= hi
         else math.nan,
-        solver=solver, sweep=sweep_table, window=window)
+        solver=solver, sweep=sweep_table, window=window, case=case)

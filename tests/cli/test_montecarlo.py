@@ -42,7 +42,7 @@ def test_montecarlo_json_fields_against_the_table(run_with_table):
     assert data["samples"] == 10 and data["seed"] == 5
     assert set(data["cep_m"]) >= {"uncompensated", "compensated"}
     assert set(data["mean_miss_m"]) == {"downrange", "crossrange"}
-    assert np.shape(data["covariance_m2"]) == (2, 2) and data["wall_s"] > 0
+    assert np.shape(data["covariance_m2"]) == (2, 2) and data["wall_time_s"] > 0
     table = studies.read_table(out)
     assert len(table) == 10
     x, y = table["uncompensated_downrange_m"], table["uncompensated_crossrange_m"]
