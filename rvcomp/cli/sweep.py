@@ -75,9 +75,11 @@ def _explain_rejected_value(exc, args, parameters, case, units):
     field = exc.field.removeprefix("--param.")
     texts = [t for t in args.param if resolve_field(t.partition("=")[0].strip(), "--param")
              == field]
-    if field not in parameters or not texts or not isinstance(exc.value, float):
+    if field not in parameters or not texts:
         return exc
-    shown = format_field_value(field, exc.value, units)
+    # The case names a value in the unit it was written in, else in SI.
+    shown = (exc.value if isinstance(exc.value, str)
+             else format_field_value(field, float(exc.value), units))
     return CaseError("--param", texts[0], f"its value {field} = {shown} is not allowed: "
                      f"{exc.allowed.split('(', 1)[-1].rsplit(')', 1)[0]}")
 

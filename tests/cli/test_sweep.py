@@ -18,11 +18,14 @@ def test_sweep_json_beside_the_closed_forms(capsys):
     assert paper["eq23_m_s"] / FT == pytest.approx(-2.90, abs=0.005)
     assert paper["v_bar_m_s"] / FT == pytest.approx(-2.60, abs=0.01)  # Fig. 7; measured -2.599
     # The 3-D miss beside Eq. 27 with Eq. 30: measured 4.9 % below it (margin 1.1 %).
-    assert paper["miss_m"] == pytest.approx(paper["closed_form_miss_m"], rel=0.06)
+    assert paper["miss_magnitude_m"] == pytest.approx(paper["closed_form_miss_magnitude_m"],
+                                                      rel=0.06)
     # From 1 to 2 rev/s the miss grows as the closed form does (by 1.920; the 3-D
     # trajectory's by 1.921, measured).
-    closed_ratio = rows[1]["closed_form_miss_m"] / rows[0]["closed_form_miss_m"]
-    assert rows[1]["miss_m"] / rows[0]["miss_m"] == pytest.approx(closed_ratio, rel=0.005)
+    closed_ratio = (rows[1]["closed_form_miss_magnitude_m"]
+                    / rows[0]["closed_form_miss_magnitude_m"])
+    assert rows[1]["miss_magnitude_m"] / rows[0]["miss_magnitude_m"] == pytest.approx(
+        closed_ratio, rel=0.005)
     # Eq. 27 alone is signed: the crossrange rvcomp compensate prints, -60.47 ft.
     assert paper["eq27_crossrange_m"] / FT == pytest.approx(-60.47, abs=0.005)
 
@@ -33,9 +36,12 @@ def test_two_parameter_sweep_table_and_plot(tmp_path, capsys):
                  "angle_of_attack=5:10 deg:2", "--no-miss", "--quiet", "--out", str(out),
                  "--plot", str(plot)]) == 0
     text = capsys.readouterr().out
-    assert "Eq. 23" in text and "h1 [kft]" in text
+    header, units = text.splitlines()[2:4]
+    assert header.split()[:6] == ["roll_rate", "angle_of_attack", "V-bar", "Eq. 23", "Eq. 26",
+                                  "h1"] or "Eq. 23" in header
+    assert "[kft]" in units and "[ft/s]" in units
     table = studies.read_table(out)
-    assert len(table) == 4 and "miss_m" not in table
+    assert len(table) == 4 and "miss_magnitude_m" not in table
     assert plot.stat().st_size > 20_000
 
 

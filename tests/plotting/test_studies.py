@@ -8,6 +8,7 @@ import pandas as pd
 import pytest
 
 import rvcomp
+from rvcomp.display import ENGLISH_UNITS, SI_UNITS
 from rvcomp.plotting import plot_monte_carlo, plot_roll_rate_trade, plot_sweep
 from rvcomp.units import FOOT
 
@@ -59,6 +60,22 @@ def test_compensated_panel_gets_its_own_unit():
                                rtol=1e-9)
     assert plot_monte_carlo(_monte_carlo(1e-5)).axes[1].get_xlabel() == "downrange miss [µm]"
     assert plot_monte_carlo(_monte_carlo(1e-3)).axes[1].get_xlabel() == "downrange miss [mm]"
+
+
+def test_monte_carlo_axes_in_english_units():
+    result = _monte_carlo(1e-7)
+    fig = plot_monte_carlo(result, units=ENGLISH_UNITS)
+    ax, ax_c = fig.axes[:2]
+    assert ax.get_xlabel() == "downrange miss [ft]"
+    assert ax.get_ylabel() == "crossrange miss, + to the right [ft]"
+    np.testing.assert_allclose(ax.get_lines()[1].get_xdata()[0], 35.0 / FOOT, rtol=1e-12)
+    # The compensated panel keeps a scale of its own, stated, in English units: 1e-7 m
+    # frames as 1.35 * 1e-7 m = 5.3 µin.
+    assert ax_c.get_xlabel() == "downrange miss [µin]"
+    assert ax_c.get_title().endswith("its own scale, in µin")
+    circle = ax_c.get_lines()[1]
+    np.testing.assert_allclose(np.hypot(circle.get_xdata(), circle.get_ydata()),
+                               1e-7 / 2.54e-8, rtol=1e-9)
 
 
 def test_compensated_panel_is_framed_on_its_ellipse_not_on_an_outlier():
@@ -115,14 +132,16 @@ def _paper_like_sweep():
     return pd.DataFrame({
         "entry.roll_rate": 2 * np.pi * rates, "entry.angle_of_attack": np.radians(angles),
         "dispersion_speed_m_s": -speed, "eq23_m_s": -1.115 * speed, "eq26_m_s": -1.056 * speed,
-        "miss_m": 0.44 * rates * angles, "closed_form_miss_m": -0.46 * rates * angles,
+        "miss_magnitude_m": 0.44 * rates * angles,
+        "closed_form_miss_magnitude_m": 0.46 * rates * angles,
         "deflection_altitude_m": (259.0 - 11.0 * rates) * 1e3 * FOOT,
         "eq30_deflection_altitude_m": (260.0 - 11.0 * rates) * 1e3 * FOOT})
 
 
 def test_sweep_panels_in_display_units():
     table = _sweep_table()
-    fig = plot_sweep(table[table["entry.angle_of_attack"] < 0.1], ["entry.roll_rate"])
+    fig = plot_sweep(table[table["entry.angle_of_attack"] < 0.1], ["entry.roll_rate"],
+                     units=ENGLISH_UNITS)
     assert len(fig.axes) == 2          # no miss column, no miss panel
     speed, altitude = fig.axes
     exact = speed.get_lines()[0]
@@ -130,11 +149,29 @@ def test_sweep_panels_in_display_units():
     assert list(exact.get_ydata()) == pytest.approx([1.0, 2.0])      # ft/s, |V̄|
     assert list(altitude.get_lines()[0].get_ydata()) == pytest.approx([250.0, 240.0])  # kft
     assert speed.get_xlabel() == "entry.roll_rate [rev/s]"
+    assert speed.get_ylabel().endswith("[ft/s]") and altitude.get_ylabel().endswith("[kft]")
+
+
+def test_sweep_axes_follow_the_unit_system():
+    table = _paper_like_sweep()
+    table["entry.altitude"] = 91440.0
+    si = plot_sweep(table, ["entry.roll_rate", "entry.angle_of_attack"], units=SI_UNITS)
+    assert [ax.get_ylabel().rsplit(" ", 1)[1] for ax in si.axes] == ["[m/s]", "[m]", "[km]"]
+    assert si.axes[1].get_ylabel() == "|ground miss| [m]"
+    # |miss| in m: the magnitude column, not the signed components.
+    miss = si.axes[1].get_lines()[0]
+    assert list(miss.get_ydata()) == pytest.approx(list(table["miss_magnitude_m"][::3]))
+    english = plot_sweep(table, ["entry.altitude", "entry.angle_of_attack"],
+                         units=ENGLISH_UNITS)
+    assert english.axes[0].get_xlabel() == "entry.altitude [kft]"
+    assert list(english.axes[0].get_lines()[0].get_xdata())[0] == pytest.approx(300.0)
+    assert [ax.get_ylabel().rsplit(" ", 1)[1] for ax in english.axes] == ["[ft/s]", "[ft]",
+                                                                         "[kft]"]
 
 
 def test_two_parameter_sweep_has_a_colour_per_value_of_the_second():
     fig = plot_sweep(_sweep_table(), ["entry.roll_rate", "entry.angle_of_attack"],
-                     {"entry.angle_of_attack": "deg"})
+                     units=SI_UNITS)
     (key,) = fig.legends
     assert [t.get_text() for t in key.get_texts()] == ["angle_of_attack = 5 deg",
                                                       "angle_of_attack = 10 deg"]
@@ -210,4 +247,14 @@ def test_roll_rate_trade_in_rev_per_s():
     assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
     assert list(ax.get_lines()[0].get_xdata()) == pytest.approx([0.5, 2.0, 8.0])
     assert ax.get_lines()[-1].get_xdata()[0] == pytest.approx(math.sqrt(b / a) / (2 * np.pi))
-    assert "15-30 km" in ax.get_ylabel()
+    assert "15-30 km" in ax.get_ylabel() and ax.get_ylabel().endswith("[m/s]")
+    assert ax.get_xlabel() == "roll rate p [rev/s]"
+
+
+def test_roll_rate_trade_in_english_units():
+    result = _trade()
+    (ax,) = plot_roll_rate_trade(result, units=ENGLISH_UNITS).axes
+    assert "49.21-98.43 kft" in ax.get_ylabel() and ax.get_ylabel().endswith("[ft/s]")
+    # The simulated misalignment dispersion, a p, in ft/s.
+    np.testing.assert_allclose(ax.get_lines()[0].get_ydata(),
+                               result.sweep["misalignment_m_s"] / FOOT, rtol=1e-12)

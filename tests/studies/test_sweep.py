@@ -8,6 +8,7 @@ import pytest
 import rvcomp
 from rvcomp import studies
 from rvcomp.errors import CaseError
+from rvcomp.studies.sweep import CLOSED_FORM_COLUMNS
 
 from ..conftest import FT
 
@@ -91,6 +92,11 @@ def test_eq27_is_the_signed_crossrange_compensate_prints(roll_rate_sweep, paper_
     assert paper["eq27_crossrange_m"] == pytest.approx(
         paper["eq23_m_s"] * paper["eq30_deflection_altitude_m"]
         / (e.speed * math.sin(e.flight_path_angle)), rel=1e-12)
+    assert paper["eq27_downrange_m"] == 0
+    # The magnitudes are named as magnitudes; the signed components carry the sign.
+    assert "miss_m" not in table and "closed_form_miss_m" not in table
+    assert paper["miss_magnitude_m"] == pytest.approx(
+        math.hypot(paper["miss_downrange_m"], paper["miss_crossrange_m"]), rel=1e-12)
     # rvcomp compensate prints the closed form crossrange -60.47 ft = -18.43 m.
     assert paper["eq27_crossrange_m"] == pytest.approx(-60.47 * FT, abs=0.005 * FT)
     # The plane ψ_0 = 0 of the paper's case: the closed-form miss is all crossrange.
@@ -100,11 +106,45 @@ def test_eq27_is_the_signed_crossrange_compensate_prints(roll_rate_sweep, paper_
     assert paper["miss_crossrange_m"] == pytest.approx(paper["eq27_crossrange_m"], rel=0.07)
 
 
+@pytest.mark.parametrize("roll_rev_s", [2.0, -2.0])
+def test_eq27_components_carry_the_sign_compensate_prints(paper_case, roll_rev_s):
+    # The sweep's Eq. 27 (closed_form_summary, through theory.cross_range) against the
+    # closed form rvcomp compensate prints (targeting.compensate, through
+    # theory.ground_miss.closed_form_miss), for planes psi0 whose signs differ: a sign
+    # flip of either component, or a plane ignored, fails.
+    from rvcomp import targeting
+
+    case = paper_case.with_entry(roll_rate=2 * math.pi * roll_rev_s)
+    orientations = np.radians([0.0, 90.0, 135.0, 180.0])
+    table = studies.sweep(case, {"misalignment_orientation": orientations}, miss=False,
+                          progress=False)
+    for psi0, (_, row) in zip(orientations, table.iterrows(), strict=True):
+        closed = targeting.compensate(case.with_entry(misalignment_orientation=psi0)).closed_form
+        # The two paths agree to rounding (measured 4e-15 relative); 1e-9 m absolute for
+        # the zero components.
+        assert row["eq27_downrange_m"] == pytest.approx(closed.downrange, rel=1e-9, abs=1e-9)
+        assert row["eq27_crossrange_m"] == pytest.approx(closed.crossrange, rel=1e-9, abs=1e-9)
+    # The paper's plane, p > 0: to the left, -18.43 m (compensate: -60.47 ft).
+    assert table["eq27_crossrange_m"].iloc[0] == pytest.approx(
+        -60.47 * FT * np.sign(roll_rev_s), abs=0.005 * FT)
+
+
+def test_v_bar_in_the_misalignment_plane_compares_with_eq23(paper_case):
+    # Turning the plane by 180 deg turns the exact V-bar with it; turned back it keeps
+    # the sign of Eq. 23 (measured equal to 1e-6 relative, the integration's tolerance).
+    table = studies.sweep(paper_case, {"misalignment_orientation": [0.0, math.pi]},
+                          miss=False, progress=False)
+    assert np.sign(table["v_bar_m_s"].iloc[1]) == -np.sign(table["v_bar_m_s"].iloc[0])
+    np.testing.assert_allclose(table["v_bar_in_plane_m_s"], table["v_bar_m_s"].iloc[0],
+                               rtol=1e-5)
+    assert (np.sign(table["v_bar_in_plane_m_s"]) == np.sign(table["eq23_m_s"])).all()
+
+
 def test_two_parameter_sweep_is_the_full_grid(paper_case):
     table = studies.sweep(paper_case, {"roll_rate": [6.0, 12.0],
                                        "angle_of_attack": [0.05, 0.1, 0.2]}, miss=False,
                           progress=False)
-    assert len(table) == 6 and "miss_m" not in table
+    assert len(table) == 6 and "miss_magnitude_m" not in table
     assert sorted(zip(table["entry.roll_rate"], table["entry.angle_of_attack"],
                       strict=True)) == sorted((p, a) for p in (6.0, 12.0) for a in (0.05, 0.1, 0.2))
     # Eq. 23 is linear in θ_0 and the exact solution nearly so at these angles: measured
@@ -113,10 +153,31 @@ def test_two_parameter_sweep_is_the_full_grid(paper_case):
     assert small.loc[0.2, "v_bar_m_s"] / small.loc[0.1, "v_bar_m_s"] == pytest.approx(2, rel=0.02)
 
 
-def test_without_roll_eq30_is_undefined(paper_case):
+def test_without_roll_the_closed_forms_are_not_given(paper_case):
     summary = studies.closed_form_summary(paper_case.with_entry(roll_rate=0.0))
-    assert summary["K"] == 0 and summary["eq23_m_s"] == 0
-    assert math.isnan(summary["eq30_deflection_altitude_m"])
+    assert set(summary) == set(CLOSED_FORM_COLUMNS[:6])
+    assert all(math.isnan(v) for v in summary.values())
+
+
+def test_sweep_warns_once_per_assumption_naming_the_values(paper_case):
+    # Roll rates 0, 0 and 2 rev/s: the two at 0 share one warning, naming both points.
+    with pytest.warns(rvcomp.PhysicsWarning) as caught:
+        table = studies.sweep(paper_case, {"roll_rate": [0.0, 0.0, 4 * math.pi]}, miss=True,
+                              progress=False)
+    no_roll = [str(w.message) for w in caught if "non-spinning" in str(w.message)]
+    assert len(no_roll) == 1
+    assert no_roll[0].startswith("sweep at entry.roll_rate = 0 rev/s; entry.roll_rate = 0 "
+                                 "rev/s, 2 of 3 points: ")
+    # The closed forms, Eq. 27 on the ground too, are not given without roll.
+    assert table.loc[0, ["eq23_m_s", "K", "closed_form_miss_magnitude_m"]].isna().all()
+    assert table.loc[2, ["eq23_m_s", "K", "closed_form_miss_magnitude_m"]].notna().all()
+
+
+def test_sweep_warns_of_a_speed_that_is_not_hypersonic(paper_case):
+    with pytest.warns(rvcomp.PhysicsWarning, match=r"^sweep at entry.speed = 1 kft/s, 1 of 2 "
+                                                   r"points: entry.speed = .*not hypersonic"):
+        studies.sweep(paper_case, {"speed": [1000 * FT, 23e3 * FT]},
+                      miss=False, progress=False)
 
 
 def test_sweep_rejects_a_bad_row(paper_case):
