@@ -281,13 +281,15 @@ def sweep_report(result, units) -> str:
         columns = [c for c in columns if c[0] != "|Eq. 27|"]
     header = [_short(n) for n in names] + [c[0] for c in columns]
     rows = [[""] * len(names) + [f"[{units.unit(c[2])}]" for c in columns]]
-    no_roll = 0
+    no_roll = no_cycle = 0
     for _, row in table.iterrows():
         rolls = _rolls(result.case, names, row)
+        cycles = row.get("cycles", 1) > 0
         no_roll += not rolls
+        no_cycle += not cycles
         cells = [format_field_value(n, row[n], units) for n in names]
-        for _, column, role, signed, closed in columns:
-            if closed and not rolls:
+        for title, column, role, signed, closed in columns:
+            if ((closed or title == "h1") and not rolls) or (title == "V-bar" and not cycles):
                 cells.append(_NOT_AVAILABLE)
             else:
                 cells.append(_cell(row[column], role, units, signed=signed))
@@ -303,6 +305,9 @@ def sweep_report(result, units) -> str:
     else:
         lines.append("  Eq. 27: the closed-form ground miss, downrange + long, crossrange + to "
                      "the right (docs/frames.md)")
+    if no_cycle:
+        lines.append(f"  V-bar n/a: no complete precession cycle at {no_cycle} of "
+                     f"{len(table)} points, so no mean over cycles")
     if no_roll:
         lines.append(f"  {NO_ROLL}: at {no_roll} of {len(table)} points the roll rate is 0, "
                      "outside the paper's theory of a spinning vehicle; K, h1 and Eqs. 23, 26, "

@@ -145,7 +145,9 @@ def test_sweep_without_roll_says_so_and_warns_once(printed):
     _, out, err = printed["sweep", "english"]
     zero = next(line for line in out.splitlines() if line.strip().startswith("0 rev/s"))
     # The exact values stand; the closed forms of a non-spinning point are not shown.
-    assert zero.count("n/a") == 6
+    # V-bar and h1 too: no complete precession cycle, no quarter cycle without roll.
+    assert zero.count("n/a") == 8
+    assert "V-bar n/a: no complete precession cycle at 1 of 2 points" in out
     assert "n/a (no roll): at 1 of 2 points the roll rate is 0" in out
     warned = [line for line in err.splitlines() if "non-spinning" in line]
     assert len(warned) == 1 and warned[0].startswith(

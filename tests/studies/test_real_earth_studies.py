@@ -122,4 +122,4 @@ def test_a_sweep_on_wgs84_with_tables_and_wind():
         reference = _ground(miss(point, section.earth, REFERENCE_INTEGRATOR))
         np.testing.assert_allclose([row["miss_downrange_m"], row["miss_crossrange_m"]],
                                    reference, atol=1e-5)
-        assert np.isfinite(row["v_bar_m_s"]) and np.isfinite(row["closed_form_miss_m"])
+        assert np.isfinite(row["v_bar_m_s"]) and np.isfinite(row["closed_form_miss_magnitude_m"])
