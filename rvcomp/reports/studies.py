@@ -374,7 +374,8 @@ def trade_report(result, units) -> str:
         f"  NLP optimum (IPOPT, {solver['status']}, {solver['iterations']} iterations, "
         f"{solver['wall_s']:.2f} s): p* = {rate(result.roll_rate)}, RSS {speed(result.rss)}",
         f"  analytic a p + b/p (a = |Eq. 26|/p = {format_quantity(result.a, 'length', units)}, "
-        f"b = {format_quantity(result.b, 'acceleration', units)}): p* = sqrt(b/a) = "
+        f"b = {format_quantity(result.b, 'acceleration', units).replace('**2', '²')}): "
+        f"p* = sqrt(b/a) = "
         f"{rate(result.analytic_roll_rate)}, RSS sqrt(2ab) = {speed(result.analytic_rss)} "
         f"({simulated})",
         f"  a, b fitted to the simulated sweep: p* = {rate(result.fitted_roll_rate)}",
