@@ -254,7 +254,7 @@ def _kind_of_warning(message: str) -> str:
     return re.sub(r"[-+]?\d[\d.]*(e[-+]?\d+)?", "#", message)
 
 
-def warn_outside_theory(points, study: str) -> None:
+def warn_outside_theory(points, study: str, stacklevel: int = 3) -> None:
     """The physics warnings of :func:`rvcomp.simulate` for the points of a study, once each.
 
     :func:`rvcomp.simulation.warn_on_approximations` is evaluated for every
@@ -269,6 +269,9 @@ def warn_outside_theory(points, study: str) -> None:
         and its case.
     study : str
         The study's name in the warnings, e.g. ``"sweep"``.
+    stacklevel : int
+        As :func:`warnings.warn`'s, counted from this function's caller's caller:
+        the default names the line that called the study.
 
     Warns
     -----
@@ -288,7 +291,8 @@ def warn_outside_theory(points, study: str) -> None:
     for w, labels in found.values():
         shown = "; ".join(labels[:3]) + ("; ..." if len(labels) > 3 else "")
         count = f", {len(labels)} of {total} points" if total > 1 else ""
-        warnings.warn(f"{study} at {shown}{count}: {w.message}", w.category, stacklevel=3)
+        warnings.warn(f"{study} at {shown}{count}: {w.message}", w.category,
+                      stacklevel=stacklevel)
 
 
 def _grid_points(case: Case, grid, names):

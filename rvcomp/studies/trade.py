@@ -563,7 +563,7 @@ def _warn_outside_theory(case, theta0: float, bounds) -> None:
                f"bound), theta0 = {format_quantity(theta0, 'angle', units)}",
                case.with_entry(roll_rate=float(rate), angle_of_attack=float(theta0)))
               for rate, end in zip(bounds, ("lower", "upper"), strict=True)]
-    warn_outside_theory(points, "trade")
+    warn_outside_theory(points, "trade", stacklevel=4)
 
 
 def _rss_of_log_rate(trade_case, window, x0, p, start, a, b, rtol, atol):

@@ -235,3 +235,28 @@ def test_bad_study_options_echo_the_flag_and_the_text(argv, message):
     assert status == 2 and "Traceback" not in err
     assert f"rvcomp: error: {message}" in err, err
     assert not re.search(r"\d{6}", err)        # no converted SI digits
+
+
+def test_trade_of_a_non_spinning_case_needs_bounds(tmp_path):
+    # No roll: the default bounds (p/8 to 2p of the case's roll rate) would be nonsense.
+    path = tmp_path / "no_roll.toml"
+    path.write_text(paper_case_path().read_text().replace('roll_rate = "2 rev/s"',
+                                                          'roll_rate = "0 rev/s"'))
+    status, _, err = _run(["trade", str(path), "--theta0", "5 deg"])
+    assert status == 2
+    assert err.startswith("rvcomp: error: --bounds = '(missing)': give roll-rate bounds for a "
+                          "non-rolling case")
+
+
+def test_sweep_of_a_non_spinning_case_gives_no_closed_form(tmp_path):
+    path = tmp_path / "no_roll.toml"
+    path.write_text(paper_case_path().read_text().replace('roll_rate = "2 rev/s"',
+                                                          'roll_rate = "0 rev/s"'))
+    status, out, err = _run(["sweep", str(path), "--param", "static_margin=0.1:0.2 ft:2",
+                             "--no-miss", "--quiet"])
+    assert status == 0
+    rows = [line for line in out.splitlines() if line.strip().endswith("n/a")]
+    assert len(rows) == 2 and all(line.count("n/a") == 7 for line in rows)
+    warned = [line for line in err.splitlines() if "non-spinning" in line]
+    assert len(warned) == 1 and "static_margin = 0.1 ft; vehicle.static_margin = 0.2 ft, " \
+        "2 of 2 points" in warned[0]
