@@ -233,7 +233,8 @@ def test_plots_take_the_unit_system(command, plot_function, case_file, tmp_path,
 def test_bad_study_options_echo_the_flag_and_the_text(argv, message):
     status, _, err = _run(argv)
     assert status == 2 and "Traceback" not in err
-    assert f"rvcomp: error: {message}" in err, err
+    # The value typed is echoed in quotes, single or double.
+    assert f"rvcomp: error: {message}" in err.replace('"', "'"), err
     assert not re.search(r"\d{6}", err)        # no converted SI digits
 
 

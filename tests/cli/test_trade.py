@@ -66,6 +66,6 @@ def test_trade_json_and_plot(tmp_path, capsys):
 ])
 def test_bad_trade_options_echo_the_flag_and_the_text(argv, message, capsys):
     assert main(["trade", *argv]) == 2
-    err = capsys.readouterr().err
+    err = capsys.readouterr().err.replace('"', "'")     # the text typed, in either quotes
     assert err.startswith(f"rvcomp: error: {message}") and "Traceback" not in err
     assert not re.search(r"\brad\b|\d{6}", err)     # no radians, no converted SI digits
