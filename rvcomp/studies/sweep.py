@@ -58,6 +58,14 @@ def _unit_from(low: str, high: str, kind: str) -> str:
     return f"{low} {unit}" if unit and kind != "dimensionless" else low
 
 
+def _parse_part(whole: str, source: str, part: str, written: str, kind: str) -> float:
+    """One end of a range [SI]; an error echoes the whole option as typed and names the end."""
+    try:
+        return parse_quantity(written, kind, source)
+    except CaseError as exc:
+        raise CaseError(source, whole, f"{part} {str(exc.value)!r}: {exc.allowed}") from None
+
+
 def parse_sweep_parameter(text: str, source: str = "--param") -> tuple[str, np.ndarray]:
     """Parse ``NAME=START:STOP:N``, e.g. ``roll_rate=0.5 rev/s:4 rev/s:8``.
 
@@ -78,7 +86,7 @@ def parse_sweep_parameter(text: str, source: str = "--param") -> tuple[str, np.n
     Raises
     ------
     CaseError
-        Naming ``--param`` and the bad part.
+        Naming ``--param``, echoing ``text`` as typed and the bad part.
     """
     form = "must be NAME=START:STOP:N, e.g. roll_rate=1 rev/s:4 rev/s:7"
     if "=" not in text:
@@ -96,8 +104,8 @@ def parse_sweep_parameter(text: str, source: str = "--param") -> tuple[str, np.n
     if n < 1:
         raise CaseError(source, text, "N must be a positive integer")
     kind = STUDY_FIELDS[name]
-    lo = parse_quantity(_unit_from(start, stop, kind), kind, f"{source} {name} START", None)
-    hi = parse_quantity(stop, kind, f"{source} {name} STOP", None)
+    lo = _parse_part(text, source, "START", _unit_from(start, stop, kind), kind)
+    hi = _parse_part(text, source, "STOP", stop, kind)
     if n == 1 and lo != hi:
         raise CaseError(source, text, "with N = 1, START and STOP must be equal")
     return name, np.linspace(lo, hi, n)
@@ -129,8 +137,8 @@ def parse_quantity_range(text: str, kind: str, field: str) -> tuple[float, float
     if len(parts) != 2 or not all(parts):
         raise CaseError(field, text, "must be LOW:HIGH, e.g. '0.25:4 rev/s'")
     low, high = parts
-    lo = parse_quantity(_unit_from(low, high, kind), kind, field)
-    hi = parse_quantity(high, kind, field)
+    lo = _parse_part(text, field, "LOW", _unit_from(low, high, kind), kind)
+    hi = _parse_part(text, field, "HIGH", high, kind)
     if not lo < hi:
         raise CaseError(field, text, "LOW must be below HIGH")
     return lo, hi

@@ -206,7 +206,12 @@ def test_plots_take_the_unit_system(command, plot_function, case_file, tmp_path,
      "--param = 'angle_of_attack=10:100 deg:3': its value entry.angle_of_attack = 100 deg is "
      "not allowed: must be in [0, 90) deg"),
     (["sweep", "--param", "roll_rate=1:2 m:2", "--quiet"],
-     "--param entry.roll_rate START = '1 m': wrong dimension"),
+     "--param = 'roll_rate=1:2 m:2': START '1 m': wrong dimension"),
+    (["sweep", "--param", "roll_rate=1:x rev/s:2", "--quiet"],
+     "--param = 'roll_rate=1:x rev/s:2': START '1 x rev/s': not a quantity"),
+    (["trade", "--window", "15:30"], "--window = '15:30': LOW '15': wrong dimension"),
+    (["trade", "--bounds", "0.5:x rev/s"], "--bounds = '0.5:x rev/s': LOW '0.5 x rev/s': "
+                                           "not a quantity"),
     (["sweep", "--param", "roll_rate=1:2 rev/s:0", "--quiet"],
      "--param = 'roll_rate=1:2 rev/s:0': N must be a positive integer"),
     (["sweep", "--param", "roll_rate=1:2 rev/s:2", "--param", "roll_rate=1:3 rev/s:2"],
