@@ -56,6 +56,7 @@ ROLES = {
     "small_angle": ("rad", "µrad", "µrad", 1e-15),
     "angular_rate": ("rad/s", "rev/s", "rev/s", 1e-15),
     "time": ("s", "s", "s", 0.0),
+    "per_angle": ("1/rad", "1/rad", "1/rad", 0.0),
 }
 
 # A length whose magnitude reaches this many display units is shown in the
