@@ -173,7 +173,8 @@ def test_trade_warns_of_its_bounds_outside_the_theory(printed):
                                 "bound), theta0 = 5 deg, 1 of 2 points: K = 0.201 is far outside")
 
 
-@pytest.mark.parametrize("command, plot_function", [("sweep", "plot_sweep"),
+@pytest.mark.parametrize("command, plot_function", [("montecarlo", "plot_monte_carlo"),
+                                                    ("sweep", "plot_sweep"),
                                                     ("trade", "plot_roll_rate_trade")])
 def test_plots_take_the_unit_system(command, plot_function, case_file, tmp_path, monkeypatch):
     import rvcomp.plotting
@@ -193,6 +194,7 @@ def test_plots_take_the_unit_system(command, plot_function, case_file, tmp_path,
         warnings.simplefilter("ignore")
         assert _run(argv)[0] == 0
     assert seen["units"].system == "si"
+    assert (tmp_path / "p.png").read_bytes()[:4] == b"\x89PNG"
 
 
 @pytest.mark.parametrize("argv, message", [
