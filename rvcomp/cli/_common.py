@@ -16,10 +16,12 @@ import sys
 import textwrap
 
 from ..case import Case, load_case, paper_case
+from ..errors import CaseError
 from ..io import check_output_path, dumps_json, save_figure, write_json
+from ..units import parse_quantity
 
 __all__ = ["add_case_argument", "case_from_args", "add_force_argument", "add_units_argument",
-           "units_from_args", "check_outputs",
+           "units_from_args", "option_quantity", "check_outputs",
            "save_plot", "emit_json", "notice", "report_written", "HelpFormatter"]
 
 
@@ -62,6 +64,33 @@ def units_from_args(args, case):
     from ..display import display_units
 
     return display_units(case, getattr(args, "units", "case"))
+
+
+def option_quantity(flag: str, text: str, kind: str, allowed: str, accept=None) -> float:
+    """A quantity option [SI], or a CaseError naming the flag and echoing ``text`` as typed.
+
+    Parameters
+    ----------
+    flag : str
+        The option, e.g. ``"--theta0"``.
+    text : str
+        The value exactly as the user wrote it.
+    kind : str
+        Unit kind (:data:`rvcomp.units.KINDS`).
+    allowed : str
+        What is allowed, in the unit the user reads (``"must be in (0, 90) deg"``).
+    accept : callable, optional
+        ``accept(value_si)`` is true for an allowed value.
+
+    Raises
+    ------
+    CaseError
+        ``<flag> = '<text>': <allowed>`` (exit status 2).
+    """
+    value = parse_quantity(text, kind, flag)
+    if accept is not None and not accept(value):
+        raise CaseError(flag, text, allowed)
+    return value
 
 
 def check_outputs(args, **kinds) -> dict:

@@ -16,6 +16,7 @@ from ._common import (
     check_outputs,
     emit_json,
     notice,
+    option_quantity,
     report_written,
     save_plot,
     units_from_args,
@@ -142,7 +143,6 @@ def run(args) -> int:
     """
     from .. import studies
     from ..reports.studies import monte_carlo_report, unconverged_warning
-    from .trade import option_quantity
 
     started = time.perf_counter()
     check_outputs(args, out="table", plot="figure")

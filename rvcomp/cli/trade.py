@@ -6,7 +6,6 @@ import math
 
 from ..display import format_quantity
 from ..errors import CaseError
-from ..units import parse_quantity
 from ._common import (
     HelpFormatter,
     add_case_argument,
@@ -15,12 +14,13 @@ from ._common import (
     case_from_args,
     check_outputs,
     emit_json,
+    option_quantity,
     report_written,
     save_plot,
     units_from_args,
 )
 
-__all__ = ["EXAMPLES", "register", "option_quantity", "run"]
+__all__ = ["EXAMPLES", "register", "run"]
 
 EXAMPLES = """\
 examples:
@@ -73,33 +73,6 @@ def register(subparsers) -> None:
     add_units_argument(parser)
     add_force_argument(parser)
     parser.set_defaults(func=run)
-
-
-def option_quantity(flag: str, text: str, kind: str, allowed: str, accept=None) -> float:
-    """A quantity option [SI], or a CaseError naming the flag and echoing ``text`` as typed.
-
-    Parameters
-    ----------
-    flag : str
-        The option, e.g. ``"--theta0"``.
-    text : str
-        The value exactly as the user wrote it.
-    kind : str
-        Unit kind (:data:`rvcomp.units.KINDS`).
-    allowed : str
-        What is allowed, in the unit the user reads (``"must be in (0, 90) deg"``).
-    accept : callable, optional
-        ``accept(value_si)`` is true for an allowed value.
-
-    Raises
-    ------
-    CaseError
-        ``<flag> = '<text>': <allowed>`` (exit status 2).
-    """
-    value = parse_quantity(text, kind, flag)
-    if accept is not None and not accept(value):
-        raise CaseError(flag, text, allowed)
-    return value
 
 
 def _theta0(args, case) -> float:

@@ -69,12 +69,14 @@ from .statistics import (
 from .store import ChunkStore
 from .sweep import (
     StraightPathStudy,
+    SweepResult,
     closed_form_summary,
     parse_quantity_range,
     parse_sweep_parameter,
     summarise_straight_path,
     sweep,
     sweep_grid,
+    warn_outside_theory,
 )
 from .tables import read_table, write_table
 
@@ -83,7 +85,8 @@ __all__ = [
     "Distribution", "Uncertainty", "parse_uncertainty_section", "draw_samples", "field_stream",
     "check_rows", "SampleSource", "sample_source",
     # sweeps
-    "sweep", "sweep_grid", "parse_sweep_parameter", "parse_quantity_range", "StraightPathStudy",
+    "sweep", "sweep_grid", "SweepResult", "warn_outside_theory", "parse_sweep_parameter",
+    "parse_quantity_range", "StraightPathStudy",
     "summarise_straight_path", "closed_form_summary",
     # Monte Carlo
     "monte_carlo", "monte_carlo_study", "monte_carlo_integrator", "MonteCarloStudy",
