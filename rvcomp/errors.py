@@ -9,6 +9,8 @@ status.
 
 from __future__ import annotations
 
+import json
+
 
 class RvcompError(Exception):
     """Base class of every error rvcomp raises on purpose."""
@@ -22,7 +24,7 @@ class CaseError(RvcompError, ValueError):
     field : str
         Dotted name of the offending field, e.g. ``"entry.speed"``.
     value : object
-        The value as given by the user.
+        The value as given by the user; text is shown between double quotes.
     allowed : str
         What would have been accepted.
     source : str, optional
@@ -35,7 +37,12 @@ class CaseError(RvcompError, ValueError):
         self.allowed = allowed
         self.source = source
         where = f"{source}: " if source else ""
-        super().__init__(f"{where}{field} = {value!r}: {allowed}")
+        super().__init__(f"{where}{field} = {_shown(value)}: {allowed}")
+
+
+def _shown(value) -> str:
+    # Text is echoed between double quotes, as TOML and the shell spell it.
+    return json.dumps(str(value), ensure_ascii=False) if isinstance(value, str) else repr(value)
 
 
 class SolverError(RvcompError, RuntimeError):

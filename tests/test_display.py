@@ -28,7 +28,7 @@ def test_a_case_written_in_si_is_shown_in_si():
 
 
 def test_an_unknown_unit_system_names_the_option_and_the_choices():
-    with pytest.raises(CaseError, match=r"--units = 'imperial'.*case, si, english"):
+    with pytest.raises(CaseError, match=r'--units = "imperial".*case, si, english'):
         display.display_units(paper_case(), "imperial")
 
 

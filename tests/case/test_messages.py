@@ -217,7 +217,7 @@ def test_any_negative_value_of_a_positive_field_is_echoed_as_written(field, magn
 @pytest.mark.parametrize("section, table, fragment", [
     ("wind", {"altitude": ["0 km"], "east": ["1 m/s"], "downrange": ["1 m/s"]},
      "wind = ['downrange', 'east']: give either"),
-    ("aerodynamics", {"mach": [2, 5]}, "aerodynamics = '(no coefficient column)'"),
+    ("aerodynamics", {"mach": [2, 5]}, 'aerodynamics = "(no coefficient column)"'),
 ])
 def test_an_error_about_a_whole_section_says_what_in_it_is_wrong(section, table, fragment):
     data = copy.deepcopy(PAPER)

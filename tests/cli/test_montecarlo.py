@@ -173,7 +173,7 @@ def test_an_existing_folder_as_out_is_named(tmp_path, capsys):
     folder.mkdir()
     status, _, err = _run(["montecarlo", "--quiet", "--samples", "2", "--out", str(folder)],
                           capsys)
-    assert status == 2 and f"'{folder}'" in err and "existing folder" in err
+    assert status == 2 and f'"{folder}"' in err and "existing folder" in err
     assert ".tmp" not in err
 
 

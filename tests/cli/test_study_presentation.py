@@ -252,7 +252,7 @@ def test_trade_of_a_non_spinning_case_needs_bounds(tmp_path):
                                                           'roll_rate = "0 rev/s"'))
     status, _, err = _run(["trade", str(path), "--theta0", "5 deg"])
     assert status == 2
-    assert err.startswith("rvcomp: error: --bounds = '(missing)': give roll-rate bounds for a "
+    assert err.startswith('rvcomp: error: --bounds = "(missing)": give roll-rate bounds for a '
                           "non-rolling case")
 
 
