@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from ._style import in_unit, legend_below, new_figure
+from ..display import axis_label, display_units
+from ._style import legend_below, new_figure
 
 __all__ = ["plot_transverse_velocity"]
 
@@ -29,14 +30,15 @@ def _short_label(label: str) -> str:
             "mean over complete cycles": "exact mean"}.get(label, label)
 
 
-def _zoom_on_levels(ax, levels, velocity_unit):
+def _zoom_on_levels(ax, levels, units):
     """An inset that spreads the levels of v (often within 0.3 ft/s) so each can be read.
 
     Each level is a segment in its own row, labelled with its value: two
     levels 0.01 ft/s apart (the corrected closed form and the exact mean of
     the paper's case) can neither hide each other nor share a label.
     """
-    values = [in_unit(value, "m/s", velocity_unit) for value, *_ in levels]
+    velocity_unit = units.unit("velocity")
+    values = [units.convert(value, "velocity") for value, *_ in levels]
     low, high = min(values), max(values)
     margin = _LEVELS_MARGIN * max(high - low, 1e-3 * max(abs(high), 1.0))
     inset = ax.inset_axes(_LEVELS_INSET)
@@ -59,39 +61,40 @@ def _zoom_on_levels(ax, levels, velocity_unit):
     return inset
 
 
-def _draw_v(ax, result, h, velocity_unit, altitude_unit, corrected_velocity):
+def _draw_v(ax, result, h, units, corrected_velocity):
     """Fig. 7: v against altitude with its levels, and a zoom on the levels."""
-    ax.plot(in_unit(result.v, "m/s", velocity_unit), h, color="C0", lw=1.0,
+    velocity_unit = units.unit("velocity")
+    ax.plot(units.convert(result.v, "velocity"), h, color="C0", lw=1.0,
             label="exact solution, v")
     levels = _velocity_levels(result, corrected_velocity)
     for value, label, color, style in levels:
-        shown = in_unit(value, "m/s", velocity_unit)
+        shown = units.convert(value, "velocity")
         # The exact mean under the closed forms, which can lie 0.01 ft/s from it.
         ax.axvline(shown, color=color, ls=style, lw=1.2, zorder=1.5 if color == "k" else 2.5,
                    label=f"{label}: {shown:.2f} {velocity_unit}")
-    ax.set_xlabel(f"v, real part of dispersion velocity [{velocity_unit}]")
-    ax.set_ylabel(f"altitude [{altitude_unit}]")
+    ax.set_xlabel(axis_label("v, real part of dispersion velocity", "velocity", units))
+    ax.set_ylabel(axis_label("altitude", "altitude", units))
     ax.set_title("Fig. 7: v against altitude")
     # Below the axes: inside, the legend would cover the levels and the start of v.
     legend_below(ax, ncol=2)
-    _zoom_on_levels(ax, levels, velocity_unit)
+    _zoom_on_levels(ax, levels, units)
 
 
-def _draw_w(ax, result, h, velocity_unit):
+def _draw_w(ax, result, h, units):
     """Fig. 8: w against altitude with its mean."""
-    ax.plot(in_unit(result.w, "m/s", velocity_unit), h, color="C1", lw=1.0,
+    velocity_unit = units.unit("velocity")
+    ax.plot(units.convert(result.w, "velocity"), h, color="C1", lw=1.0,
             label="exact solution, w")
-    mean = in_unit(result.dispersion_velocity.imag, "m/s", velocity_unit)
+    mean = units.convert(result.dispersion_velocity.imag, "velocity")
     ax.axvline(mean, color="k", lw=1.2,
                label=f"mean over complete cycles: {mean:.2f} {velocity_unit}")
     ax.axvline(0.0, color="0.6", lw=0.8)
-    ax.set_xlabel(f"w, imaginary part of dispersion velocity [{velocity_unit}]")
+    ax.set_xlabel(axis_label("w, imaginary part of dispersion velocity", "velocity", units))
     ax.set_title("Fig. 8: w against altitude")
     legend_below(ax)
 
 
-def plot_transverse_velocity(result, altitude_unit: str = "kft", velocity_unit: str = "ft/s",
-                             corrected_velocity: float | None = None):
+def plot_transverse_velocity(result, units=None, corrected_velocity: float | None = None):
     """Figs. 7 and 8: v and w of the exact solution against altitude.
 
     The closed-form levels of v (Eqs. 23 and 26, and the corrected one) lie
@@ -102,8 +105,9 @@ def plot_transverse_velocity(result, altitude_unit: str = "kft", velocity_unit: 
     ----------
     result : SimulationResult
         The exact solution (:func:`rvcomp.simulate`).
-    altitude_unit, velocity_unit : str
-        Display units (the paper's are kft and ft/s).
+    units : DisplayUnits, optional
+        The unit system of the axes (:func:`rvcomp.display.display_units`,
+        ``--units``); default: the case file's own (kft and ft/s for the paper's case).
     corrected_velocity : float, optional
         The corrected closed-form value [m/s] (the averaged integral with the
         lift-curve factor of Eq. 25) to draw as a third level.
@@ -113,10 +117,11 @@ def plot_transverse_velocity(result, altitude_unit: str = "kft", velocity_unit: 
     matplotlib.figure.Figure
         Its axes: Fig. 7, Fig. 8, then the inset of Fig. 7.
     """
-    h = in_unit(result.altitude, "m", altitude_unit)
+    units = units or display_units(result.case)
+    h = units.convert(result.altitude, "altitude")
     fig, (ax_v, ax_w) = new_figure((11, 5.2), 1, 2, sharey=True)
-    _draw_v(ax_v, result, h, velocity_unit, altitude_unit, corrected_velocity)
-    _draw_w(ax_w, result, h, velocity_unit)
+    _draw_v(ax_v, result, h, units, corrected_velocity)
+    _draw_w(ax_w, result, h, units)
     for ax in (ax_v, ax_w):
         ax.grid(alpha=0.3)
     fig.suptitle(f"{result.case.name}: K = {result.K:.2f}, {result.precession_mode} precession",

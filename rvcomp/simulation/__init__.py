@@ -35,6 +35,7 @@ from .. import theory
 from ..errors import CaseError, PhysicsWarning, SolverError
 from ..models import aerodynamics, parameters, straight_path
 from ..models.integration import cvodes_error
+from ..results import ResultMixin
 from .cycles import (
     Cycle,
     net_dispersion_velocity,
@@ -48,9 +49,13 @@ __all__ = ["Cycle", "SimulationResult", "simulate", "initial_rates", "initial_st
            "warn_on_approximations"]
 
 
-@dataclass(frozen=True)
-class SimulationResult:
+@dataclass(frozen=True, repr=False)
+class SimulationResult(ResultMixin):
     """The exact solution of a case on its output grid (SI).
+
+    ``summary(units)`` is what ``rvcomp simulate`` prints
+    (:func:`rvcomp.reports.simulation.simulation_report`), ``to_dict()`` its
+    ``--json`` (SI), ``to_dataframe()`` the solution, one row per output altitude.
 
     Attributes
     ----------
@@ -110,6 +115,36 @@ class SimulationResult:
     eq6_constant: np.ndarray
     wall_time: float = field(default=0.0, compare=False)
 
+    _repr_fields = ("precession_mode", "K", "dispersion_velocity", "closed_form_velocity",
+                    "scale_height", "time", "cycles", "wall_time")
+
+    def _report(self, units) -> str:
+        from ..reports.simulation import simulation_report
+
+        return simulation_report(self, units)
+
+    def __repr__(self) -> str:
+        return f"{ResultMixin.__repr__(self)[:-1]}, case={self.case.name!r})"
+
+    @property
+    def eq6_drift(self) -> float:
+        """The largest change of the Eq. 6 invariant along the solution [rad/s]."""
+        return float(np.max(np.abs(self.eq6_constant - self.eq6_constant[0])))
+
+    def to_dataframe(self):
+        """The solution as a pandas DataFrame, one row per output altitude (SI).
+
+        Columns: the array attributes with their unit suffix (``time_s``,
+        ``altitude_m``, ``speed_m_s``, ``theta_rad``, ``psi_rad``,
+        ``psi_rate_rad_s``, ``v_m_s``, ``w_m_s``, ``eq6_constant_rad_s``).
+        """
+        import pandas as pd
+
+        return pd.DataFrame({
+            "time_s": self.time, "altitude_m": self.altitude, "speed_m_s": self.speed,
+            "theta_rad": self.theta, "psi_rad": self.psi, "psi_rate_rad_s": self.psi_rate,
+            "v_m_s": self.v, "w_m_s": self.w, "eq6_constant_rad_s": self.eq6_constant})
+
     @property
     def transverse_velocity(self) -> np.ndarray:
         """V = v + i w [m/s]."""
@@ -161,7 +196,7 @@ class SimulationResult:
             "closed_form_velocity_m_s": self.closed_form_velocity,
             "closed_form_velocity_eq26_m_s": self.closed_form_velocity_eq26,
             "final_velocity_m_s": [float(self.v[-1]), float(self.w[-1])],
-            "eq6_drift_rad_s": float(np.max(np.abs(self.eq6_constant - self.eq6_constant[0]))),
+            "eq6_drift_rad_s": self.eq6_drift,
             "wall_s": self.wall_time,
         }
 

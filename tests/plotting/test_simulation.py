@@ -5,6 +5,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from rvcomp.display import ENGLISH_UNITS, SI_UNITS
 from rvcomp.plotting import plot_transverse_velocity
 
 from .display import covered_points, draw
@@ -17,7 +18,7 @@ def _result():
         w=0.3048 * np.sin(np.linspace(0, 6, 40)), closed_form_velocity=-0.3048 * 2.9,
         closed_form_velocity_eq26=-0.3048 * 2.75, dispersion_velocity=complex(-0.3048 * 2.6,
                                                                              0.3048 * 0.1),
-        case=SimpleNamespace(name="demo"), K=1.68, precession_mode="negative")
+        case=SimpleNamespace(name="demo", units={"entry.altitude": "kft"}), K=1.68, precession_mode="negative")
 
 
 def test_levels_and_axes_in_ft_per_s_and_kft():
@@ -32,12 +33,28 @@ def test_levels_and_axes_in_ft_per_s_and_kft():
         "Eq. 23: -2.90 ft/s", "Eq. 26: -2.75 ft/s", "mean over complete cycles: -2.60 ft/s"]
     assert ax_w.get_lines()[1].get_xdata()[0] == pytest.approx(0.1)
     assert ax_v.get_ylabel() == "altitude [kft]"
+    assert ax_v.get_xlabel() == "v, real part of dispersion velocity [ft/s]"
+
+
+@pytest.mark.parametrize(("written", "altitude", "velocity"),
+                         [("kft", "kft", "ft/s"), ("km", "km", "m/s")])
+def test_the_default_axes_follow_the_case_file(written, altitude, velocity):
+    result = _result()
+    result.case.units["entry.altitude"] = written
+    ax_v, ax_w = plot_transverse_velocity(result).axes[:2]
+    assert ax_v.get_ylabel() == f"altitude [{altitude}]"
+    assert ax_w.get_xlabel().endswith(f"[{velocity}]")
+    assert plot_transverse_velocity(result, units=ENGLISH_UNITS).axes[0].get_ylabel() == \
+        "altitude [kft]"
 
 
 def test_other_units_and_the_corrected_level():
-    fig = plot_transverse_velocity(_result(), altitude_unit="km", velocity_unit="m/s",
-                                   corrected_velocity=-0.79)
+    fig = plot_transverse_velocity(_result(), units=SI_UNITS, corrected_velocity=-0.79)
     ax_v = fig.axes[0]
+    assert ax_v.get_ylabel() == "altitude [km]"
+    assert ax_v.get_xlabel() == "v, real part of dispersion velocity [m/s]"
+    assert fig.axes[1].get_xlabel() == "w, imaginary part of dispersion velocity [m/s]"
+    assert "[m/s]" in ax_v.child_axes[0].get_title()
     assert ax_v.get_lines()[0].get_ydata()[0] == pytest.approx(91.44)
     assert [line.get_xdata()[0] for line in ax_v.get_lines()[1:]] == pytest.approx(
         [-0.88392, -0.8382, -0.79, -0.79248])
