@@ -122,9 +122,7 @@ def build_case(latitude=28.5, azimuth=90.0, rotation=True, theta0=NOMINAL_THETA0
 
 
 def report_compensation(result) -> None:
-    from rvcomp.cli.compensate import summary_text
-
-    print(summary_text(result))
+    print(result.summary())
 
 
 def monte_carlo_cep(case, result, samples: int) -> dict:

@@ -252,8 +252,8 @@ def axis_label(name: str, role: str, units: DisplayUnits) -> str:
     return f"{name} [{units.unit(role)}]"
 
 
-def format_table(header: list, rows: list, indent: str = "  ") -> str:
-    """Rows of strings as a table whose columns are right-aligned to their widest cell.
+def format_table(header: list, rows: list, indent: str = "  ", align: str | None = None) -> str:
+    """Rows of strings as a table whose columns are aligned to their widest cell.
 
     Parameters
     ----------
@@ -263,19 +263,27 @@ def format_table(header: list, rows: list, indent: str = "  ") -> str:
         The cells, already formatted.
     indent : str
         Prefix of every line.
+    align : str, optional
+        One letter per column, ``"l"`` (left: names, units) or ``"r"``
+        (right: numbers); default: every column right-aligned.
 
     Returns
     -------
     str
         The header line, then one line per row.
     """
+    align = align or "r" * len(header)
+    if len(align) != len(header) or set(align) - {"l", "r"}:
+        raise ValueError(f"align {align!r} must have one 'l' or 'r' per column")
     widths = [len(h) for h in header]
     for row in rows:
         if len(row) != len(header):
             raise ValueError(f"a row has {len(row)} cells for {len(header)} columns")
         widths = [max(w, len(cell)) for w, cell in zip(widths, row, strict=True)]
-    return "\n".join(indent + "  ".join(cell.rjust(w) for cell, w in zip(line, widths, strict=True))
-                     for line in [header, *rows])
+    return "\n".join(
+        indent + "  ".join(cell.ljust(w) if side == "l" else cell.rjust(w)
+                           for cell, w, side in zip(line, widths, align, strict=True)).rstrip()
+        for line in [header, *rows])
 
 
 def axis_orientation_deg(angle_rad: float) -> float:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import replace
 
 from ._common import (
@@ -73,34 +72,13 @@ def _has_new_features(case) -> bool:
 
 
 def trajectory_summary(trajectory) -> dict:
-    """Where the 3-D trajectory lands and its Mach numbers, SI, for the JSON and the text.
+    """Where the 3-D trajectory lands (:func:`rvcomp.reports.simulation.trajectory_data`).
 
-    Parameters
-    ----------
-    trajectory : Trajectory
-        From :func:`~rvcomp.simulation.trajectory.simulate_trajectory`.
-
-    Returns
-    -------
-    dict
-        ``earth``, ``time_of_flight_s``, ``impact_speed_m_s``, ``mach_entry`` and
-        ``mach_impact`` (None without a temperature), the impact as
-        ``impact`` {latitude_deg, longitude_deg} (wgs84) or ``impact_m``
-        {downrange, crossrange}; :func:`run` adds ``wind_shift_m`` for a case
-        with a wind.
+    :func:`run` adds ``wind_shift_m`` for a case with a wind.
     """
-    t = trajectory
-    mach = [None if not math.isfinite(m) else float(m) for m in (t.mach[0], t.mach[-1])]
-    data = {"earth": t.earth.model, "time_of_flight_s": float(t.time[-1]),
-            "impact_speed_m_s": float(t.speed[-1]), "mach_entry": mach[0],
-            "mach_impact": mach[1]}
-    if t.latitude is not None:
-        data["impact"] = {"latitude_deg": math.degrees(t.latitude[-1]),
-                          "longitude_deg": math.degrees(t.longitude[-1])}
-    else:
-        data["impact_m"] = {"downrange": float(t.downrange[-1]),
-                            "crossrange": float(t.crossrange[-1])}
-    return data
+    from ..reports.simulation import trajectory_data
+
+    return trajectory_data(trajectory)
 
 
 def _wind_shift(case, earth, settings) -> dict:

@@ -14,6 +14,7 @@ import math
 import numpy as np
 
 from .. import theory
+from ..display import ENGLISH_UNITS
 from ._style import legend_below, new_figure
 from .simulation import plot_transverse_velocity
 
@@ -181,5 +182,7 @@ def figure_7_8(reproduction):
     -------
     matplotlib.figure.Figure
     """
-    return plot_transverse_velocity(reproduction.result, corrected_velocity=reproduction.number(
-        "V̄− from the corrected").rvcomp)
+    # In the paper's units (kft, ft/s), as every figure of the paper.
+    return plot_transverse_velocity(reproduction.result, units=ENGLISH_UNITS,
+                                    corrected_velocity=reproduction.number(
+                                        "V̄− from the corrected").rvcomp)

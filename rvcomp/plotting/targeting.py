@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..display import axis_label, display_units
 from ..targeting.orientation import miss_lead_angle
-from ._style import in_unit, legend_below, mark_origin, new_figure
+from ._style import legend_below, mark_origin, new_figure
 
 __all__ = ["plot_orientation_sweep"]
 
@@ -30,7 +31,7 @@ def _draw_arrows(ax, psi, down, cross):
                           "alpha": 0.8})
 
 
-def _draw_ground(fig, ax, sweep, psi, down, cross, smooth, length_unit):
+def _draw_ground(fig, ax, sweep, psi, down, cross, smooth, units):
     """Left panel: the miss vectors on the ground, downrange on x as in every miss plot."""
     ax.plot(_closed_loop(down), _closed_loop(cross), color="C0", lw=1.0, zorder=1)
     points = ax.scatter(down, cross, c=psi, cmap="twilight", vmin=0, vmax=360, s=28,
@@ -42,11 +43,12 @@ def _draw_ground(fig, ax, sweep, psi, down, cross, smooth, length_unit):
                 label=f"closed form: Eq. 27, λ = {lead:+.1f}°, in-plane × 1/sin γ")
     _draw_arrows(ax, psi, down, cross)
     mark_origin(ax, "no misalignment (θ₀ = 0)")
-    mean = in_unit(sweep.plane_independent_part, "m", length_unit)
+    mean = units.convert(np.asarray(sweep.plane_independent_part), "length")
     ax.plot([mean[0]], [mean[1]], marker="x", color="C1", ms=8, mew=1.5, ls="none",
-            label=f"mean over the plane (extra drag): {mean[0]:.3g} {length_unit} downrange")
-    ax.set_xlabel(f"downrange miss [{length_unit}]")
-    ax.set_ylabel(f"crossrange miss, + to the right [{length_unit}]")
+            label=f"mean over the plane (extra drag): {mean[0]:+.3g} {units.unit('length')} "
+                  "downrange")
+    ax.set_xlabel(axis_label("downrange miss", "length", units))
+    ax.set_ylabel(axis_label("crossrange miss, + to the right", "length", units))
     ax.set_aspect("equal", adjustable="datalim")
     ax.margins(0.16)  # room for the ψ₀ labels outside the loop
     ax.grid(alpha=0.3)
@@ -55,7 +57,7 @@ def _draw_ground(fig, ax, sweep, psi, down, cross, smooth, length_unit):
     fig.colorbar(points, ax=ax, label="misalignment plane ψ₀ [deg]", shrink=0.8)
 
 
-def _draw_components(ax, sweep, psi, down, cross, fine, smooth, length_unit):
+def _draw_components(ax, sweep, psi, down, cross, fine, smooth, units):
     """Right panel: downrange and crossrange against ψ_0, 3-D and closed form."""
     turn = np.append(psi, psi[0] + 360.0)
     ax.plot(turn, _closed_loop(down), color="C0", marker="o", ms=3, lw=1.2,
@@ -71,7 +73,7 @@ def _draw_components(ax, sweep, psi, down, cross, fine, smooth, length_unit):
     ax.set_xlim(0, 360)
     ax.set_xticks(range(0, 361, 45))
     ax.set_xlabel("misalignment plane ψ₀, from up toward right [deg]")
-    ax.set_ylabel(f"miss [{length_unit}]")
+    ax.set_ylabel(axis_label("miss component (signed)", "length", units))
     ax.grid(alpha=0.3)
     legend_below(ax, fontsize=7.5, ncol=2)
     lead = np.degrees(sweep.deflection_lead())
@@ -79,7 +81,7 @@ def _draw_components(ax, sweep, psi, down, cross, fine, smooth, length_unit):
                  "toward increasing ψ)", fontsize=10)
 
 
-def plot_orientation_sweep(sweep, length_unit: str = "m"):
+def plot_orientation_sweep(sweep, units=None):
     """The ground miss as the misalignment plane turns through 360 deg, with the closed form.
 
     Left: the miss vectors on the ground (downrange on x, crossrange, + to the
@@ -95,22 +97,24 @@ def plot_orientation_sweep(sweep, length_unit: str = "m"):
     ----------
     sweep : rvcomp.targeting.OrientationSweep
         The 3-D misses of every plane, with the closed form where known.
-    length_unit : str
-        Display unit of the miss.
+    units : DisplayUnits, optional
+        The unit system of the axes (:func:`rvcomp.display.display_units`,
+        ``--units``); default: the case file's own (ft for the paper's case).
 
     Returns
     -------
     matplotlib.figure.Figure
     """
+    units = units or display_units(sweep.case)
     psi = np.degrees(sweep.orientations)
-    down = in_unit(sweep.miss[:, 0], "m", length_unit)
-    cross = in_unit(sweep.miss[:, 1], "m", length_unit)
+    down = units.convert(sweep.miss[:, 0], "length")
+    cross = units.convert(sweep.miss[:, 1], "length")
     fine = np.linspace(0.0, 2 * np.pi, 361)
     smooth = (None if sweep.closed_form is None
-              else in_unit(sweep.closed_form_at(fine), "m", length_unit))
+              else units.convert(sweep.closed_form_at(fine), "length"))
     fig, (ax, ax_c) = new_figure((12.5, 5.6), 1, 2, gridspec_kw={"width_ratios": [1.0, 1.25]})
-    _draw_ground(fig, ax, sweep, psi, down, cross, smooth, length_unit)
-    _draw_components(ax_c, sweep, psi, down, cross, fine, smooth, length_unit)
+    _draw_ground(fig, ax, sweep, psi, down, cross, smooth, units)
+    _draw_components(ax_c, sweep, psi, down, cross, fine, smooth, units)
     e = sweep.case.entry
     fig.suptitle(f"{sweep.case.name}: orientation sweep, θ₀ = {np.degrees(e.angle_of_attack):.3g}°,"
                  f" p = {e.roll_rate / (2 * np.pi):.3g} rev/s, γ = "

@@ -13,8 +13,8 @@ import math
 from ..display import format_number, format_quantity, format_table
 from ..units import FOOT
 
-__all__ = ["PAPER_FIG7_MEAN_V", "k_description", "simulation_report", "trajectory_lines",
-           "is_paper_case"]
+__all__ = ["PAPER_FIG7_MEAN_V", "k_description", "simulation_report", "trajectory_data",
+           "trajectory_lines", "trajectory_report", "is_paper_case"]
 
 #: The paper's reading of Fig. 7: the mean of v over the first three cycles [m/s].
 PAPER_FIG7_MEAN_V = -2.60 * FOOT
@@ -109,13 +109,56 @@ def _dispersion_lines(result, units, scale: float) -> list:
     return lines
 
 
+def trajectory_data(trajectory) -> dict:
+    """Where a 3-D trajectory lands and its Mach numbers, SI (the ``trajectory`` of the JSON).
+
+    Parameters
+    ----------
+    trajectory : Trajectory
+        From :func:`~rvcomp.simulation.trajectory.simulate_trajectory`.
+
+    Returns
+    -------
+    dict
+        ``earth``, ``time_of_flight_s``, ``impact_speed_m_s``, ``mach_entry`` and
+        ``mach_impact`` (None without a temperature), the impact as
+        ``impact`` {latitude_deg, longitude_deg} (wgs84) or ``impact_m``
+        {downrange, crossrange}.
+    """
+    t = trajectory
+    mach = [None if not math.isfinite(m) else float(m) for m in (t.mach[0], t.mach[-1])]
+    data = {"earth": t.earth.model, "time_of_flight_s": float(t.time[-1]),
+            "impact_speed_m_s": float(t.speed[-1]), "mach_entry": mach[0],
+            "mach_impact": mach[1]}
+    if t.latitude is not None:
+        data["impact"] = {"latitude_deg": math.degrees(t.latitude[-1]),
+                          "longitude_deg": math.degrees(t.longitude[-1])}
+    else:
+        data["impact_m"] = {"downrange": float(t.downrange[-1]),
+                            "crossrange": float(t.crossrange[-1])}
+    return data
+
+
+def trajectory_report(trajectory, units) -> str:
+    """A 3-D trajectory's report: where it lands, time of flight, impact speed, Mach.
+
+    Parameters
+    ----------
+    trajectory : Trajectory
+        The trajectory to impact.
+    units : DisplayUnits
+        The unit system.
+    """
+    return "\n".join(trajectory_lines(trajectory_data(trajectory), units)[1:])
+
+
 def trajectory_lines(data: dict, units) -> list:
     """The 3-D trajectory's lines: where it lands, its time of flight, Mach, the wind shift.
 
     Parameters
     ----------
     data : dict
-        :func:`rvcomp.cli.simulate.trajectory_summary` (SI), with
+        :func:`trajectory_data` (SI), with
         ``wind_shift_m`` and ``coefficients_at_mach`` where they apply.
     units : DisplayUnits
         The unit system.
@@ -143,9 +186,9 @@ def trajectory_lines(data: dict, units) -> list:
               f"{format_quantity(data['impact_speed_m_s'], 'velocity', units)}{mach}"]
     if "wind_shift_m" in data:
         shift = data["wind_shift_m"]
-        lines.append("    wind shift of the nominal impact: downrange "
-                     f"{format_quantity(shift['downrange'], 'length', units, signed=True)}, "
-                     f"crossrange {format_quantity(shift['crossrange'], 'length', units, signed=True)}")
+        down, cross = (format_quantity(shift[key], "length", units, signed=True)
+                       for key in ("downrange", "crossrange"))
+        lines.append(f"    wind shift of the nominal impact: downrange {down}, crossrange {cross}")
     return lines
 
 

@@ -47,6 +47,7 @@ from ..models.trajectory import (
     nominal_parameters,
     refuse_ascent,
 )
+from ..results import ResultMixin
 from .geodetic import ecef_positions, geodetic_positions, ground_track_azimuth
 
 __all__ = ["ImpactPoint", "impact_point", "impact_points", "Miss", "miss", "MissSensitivities",
@@ -253,8 +254,8 @@ def impact_points(parameters, earth="flat", atmosphere: str | None = "us76",
             "impact_speed": speed.ravel()}
 
 
-@dataclass(frozen=True)
-class Miss:
+@dataclass(frozen=True, repr=False)
+class Miss(ResultMixin):
     """The miss of a misaligned entry (SI).
 
     Attributes
@@ -287,6 +288,31 @@ class Miss:
     def magnitude(self) -> float:
         """Distance between the two impact points [m]."""
         return float(math.hypot(self.downrange, self.crossrange))
+
+    _repr_fields = ("downrange", "crossrange", "impact", "nominal_impact")
+
+    def _case_for_units(self):
+        return None
+
+    def _report(self, units) -> str:
+        from ..reports.targeting import miss_report
+
+        return miss_report(self, units)
+
+    def to_dict(self) -> dict:
+        """The miss in SI: ``downrange_m``, ``crossrange_m``, ``magnitude_m``, the impacts."""
+        data = {"downrange_m": self.downrange, "crossrange_m": self.crossrange,
+                "magnitude_m": self.magnitude,
+                "impact_m": _ground_dict(self.impact),
+                "nominal_impact_m": _ground_dict(self.nominal_impact)}
+        if self.impact_geodetic is not None:
+            data["impact_geodetic_rad"] = [float(v) for v in self.impact_geodetic]
+            data["nominal_impact_geodetic_rad"] = [float(v) for v in self.nominal_impact_geodetic]
+        return data
+
+
+def _ground_dict(vector) -> dict:
+    return {"downrange": float(vector[0]), "crossrange": float(vector[1])}
 
 
 def miss(case, earth: Earth = _FLAT, settings: IntegratorSettings = DEFAULT_INTEGRATOR,
@@ -329,9 +355,12 @@ def miss(case, earth: Earth = _FLAT, settings: IntegratorSettings = DEFAULT_INTE
                 earth=earth if earth.model == "wgs84" else None)
 
 
-@dataclass(frozen=True)
-class MissSensitivities:
+@dataclass(frozen=True, repr=False)
+class MissSensitivities(ResultMixin):
     """The linear correction coefficients of the miss (SI).
+
+    ``summary(units)`` is the table ``rvcomp compensate --sensitivities``
+    prints (:func:`rvcomp.reports.targeting.sensitivities_report`).
 
     Attributes
     ----------
@@ -350,8 +379,21 @@ class MissSensitivities:
     jacobian: np.ndarray
     units: tuple
 
+    _repr_fields = ("miss", "parameters", "jacobian")
+
+    def _case_for_units(self):
+        return None
+
+    def _report(self, units) -> str:
+        from ..reports.targeting import sensitivities_report
+
+        return sensitivities_report(self, units)
+
     def to_dict(self) -> dict:
-        """``{parameter: {"downrange": ∂/∂, "crossrange": ∂/∂, "unit": "m/<SI unit>"}}``."""
+        """``{parameter: {"downrange": ∂/∂, "crossrange": ∂/∂, "unit": "m/<SI unit>"}}``.
+
+        Keyed by parameter (the JSON of ``--sensitivities``), each with its unit.
+        """
         return {name: {"downrange": float(self.jacobian[0, j]),
                        "crossrange": float(self.jacobian[1, j]), "unit": f"m/({unit})"}
                 for j, (name, unit) in enumerate(zip(self.parameters, self.units, strict=True))}
@@ -393,9 +435,12 @@ def miss_sensitivities(case, earth: Earth = _FLAT,
 # --- the whole trajectory ----------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class Trajectory:
+@dataclass(frozen=True, repr=False)
+class Trajectory(ResultMixin):
     """A trajectory from entry to impact on an altitude grid (SI).
+
+    ``summary(units)`` gives where it lands, its time of flight and impact
+    speed; ``to_dataframe()`` its time history; ``to_dict()`` the impact (SI).
 
     Attributes
     ----------
@@ -465,6 +510,32 @@ class Trajectory:
     latitude: np.ndarray | None = field(default=None, compare=False, repr=False)
     longitude: np.ndarray | None = field(default=None, compare=False, repr=False)
     transverse_velocity: np.ndarray | None = field(default=None, compare=False, repr=False)
+
+    _repr_fields = ("time", "altitude", "wall_time")
+
+    def __repr__(self) -> str:
+        return (f"{ResultMixin.__repr__(self)[:-1]}, earth={self.earth.model!r}, "
+                f"impact={_ground_dict((self.downrange[-1], self.crossrange[-1]))}, "
+                f"case={self.case.name!r})")
+
+    def to_dict(self) -> dict:
+        """The impact in SI: ``time_of_flight_s``, ``impact_speed_m_s``, ``impact_m``, Mach."""
+        mach = [None if self.mach is None or not math.isfinite(m) else float(m)
+                for m in ((self.mach[0], self.mach[-1]) if self.mach is not None else (0, 0))]
+        data = {"case": self.case.name, "earth": self.earth.model,
+                "time_of_flight_s": float(self.time[-1]),
+                "impact_speed_m_s": float(self.speed[-1]),
+                "impact_m": _ground_dict((self.downrange[-1], self.crossrange[-1])),
+                "mach_entry": mach[0], "mach_impact": mach[1], "wall_s": self.wall_time}
+        if self.latitude is not None:
+            data["impact_geodetic_rad"] = [float(self.latitude[-1]),
+                                           float(self.longitude[-1])]
+        return data
+
+    def _report(self, units) -> str:
+        from ..reports.simulation import trajectory_report
+
+        return trajectory_report(self, units)
 
     @property
     def states(self) -> np.ndarray:

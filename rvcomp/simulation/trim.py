@@ -29,6 +29,7 @@ from ..models.trim import (
     trim_parameters,
     trim_state_index,
 )
+from ..results import ResultMixin
 from . import check_tractable, initial_state
 
 __all__ = ["trim_initial_state", "TrimResult", "simulate_trim"]
@@ -63,9 +64,12 @@ def trim_initial_state(case, trim_orientation: float = 0.0) -> np.ndarray:
     return np.array([state[name] for name in TRIM_STATE_NAMES])
 
 
-@dataclass(frozen=True)
-class TrimResult:
+@dataclass(frozen=True, repr=False)
+class TrimResult(ResultMixin):
     """A solution of the trim model on its output grid (SI).
+
+    ``summary(units)`` gives its trim angle and final V; ``to_dataframe()``
+    the solution, one row per output altitude; ``to_dict()`` the summary (SI).
 
     Attributes
     ----------
@@ -95,6 +99,41 @@ class TrimResult:
     v: np.ndarray
     w: np.ndarray
     wall_time: float = 0.0
+
+    _repr_fields = ("trim_angle", "trim_orientation", "time", "wall_time")
+
+    def __repr__(self) -> str:
+        return f"{ResultMixin.__repr__(self)[:-1]}, case={self.case.name!r})"
+
+    def _report(self, units) -> str:
+        from ..display import format_quantity
+
+        def velocity(value):
+            return format_quantity(value, "velocity", units, signed=True)
+
+        return (f"trim solution of {self.case.name}: theta_T = "
+                f"{format_quantity(self.trim_angle, 'angle', units)} in the plane "
+                f"{format_quantity(self.trim_orientation, 'angle', units)}, from "
+                f"{format_quantity(self.altitude[0], 'altitude', units)} to "
+                f"{format_quantity(self.altitude[-1], 'altitude', units)}; final "
+                f"v = {velocity(self.v[-1])}, w = {velocity(self.w[-1])}")
+
+    def to_dict(self) -> dict:
+        """The summary in SI, keys the attribute names with their unit suffix."""
+        return {"case": self.case.name, "trim_angle_rad": self.trim_angle,
+                "trim_orientation_rad": self.trim_orientation,
+                "altitude_m": [float(self.altitude[0]), float(self.altitude[-1])],
+                "final_transverse_velocity_m_s": [float(self.v[-1]), float(self.w[-1])],
+                "wall_s": self.wall_time}
+
+    def to_dataframe(self):
+        """The solution as a pandas DataFrame, one row per output altitude (SI)."""
+        import pandas as pd
+
+        return pd.DataFrame({
+            "time_s": self.time, "altitude_m": self.altitude, "speed_m_s": self.speed,
+            "theta_rad": self.theta, "psi_rad": np.angle(self.zeta), "v_m_s": self.v,
+            "w_m_s": self.w})
 
     @property
     def transverse_velocity(self) -> np.ndarray:

@@ -36,12 +36,14 @@ from ..models.trajectory import (
     trajectory_model,
     trajectory_parameters,
 )
+from ..results import GroundOffset, ResultMixin
 from ..simulation import warn_on_approximations
 from ..simulation.trajectory import miss, resolve_ground_frame
 from ..theory.ground_miss import closed_form_miss
 
 __all__ = ["CORRECTION_UNIT", "SUCCESS_STATUSES", "compensation_solver", "correction_bounds",
-           "corrected_parameters", "SolverReport", "CompensationResult", "compensate",
+           "corrected_parameters", "SolverReport", "EntryCorrection",
+           "CompensationResult", "compensate",
            "correction_matrix", "correction_weights", "ipopt_options", "run_ipopt",
            "physical_correction", "vector_dict", "geodetic_dict"]
 
@@ -286,14 +288,20 @@ def corrected_parameters(p: np.ndarray, correction: dict) -> np.ndarray:
     return q
 
 
-@dataclass(frozen=True)
-class SolverReport:
-    """What IPOPT did: ``status``, ``iterations``, ``wall_time`` [s] of the solve."""
+@dataclass(frozen=True, repr=False)
+class SolverReport(ResultMixin):
+    """What IPOPT did: ``status``, ``iterations``, ``wall_time`` [s] of the solve, ``success``."""
 
     status: str
     iterations: int
     wall_time: float
     success: bool
+
+    def _report(self, units) -> str:
+        return f"{self.status} in {self.iterations} iterations, {self.wall_time:.3f} s"
+
+    def _case_for_units(self):
+        return None
 
     def to_dict(self) -> dict:
         """``name``, ``status``, ``iterations``, ``wall_s`` [s] and ``success``, for JSON."""
@@ -344,6 +352,91 @@ def run_ipopt(solver, args: dict, where: str, hint: str):
     return solution, report
 
 
+#: The JSON key suffix of each corrected variable's unit.
+_CORRECTION_KEYS = {"flight_path_angle": "flight_path_angle_rad", "heading": "heading_rad",
+                    "speed": "speed_m_s"}
+
+
+@dataclass(frozen=True)
+class EntryCorrection:
+    """The entry correction of a compensation, one field per variable (SI).
+
+    A variable the compensation may not change is None. It also reads as the
+    mapping it replaces (``correction["heading"]``, ``.items()``,
+    ``.get(name, 0.0)``, iteration over the corrected variables in their order).
+
+    Attributes
+    ----------
+    flight_path_angle : float or None
+        Δγ [rad], positive steeper.
+    heading : float or None
+        Δχ [rad], positive to the right (wgs84: of the azimuth).
+    speed : float or None
+        Δu_0 [m/s].
+    variables : tuple of str
+        The corrected variables, in the order of the NLP.
+    """
+
+    flight_path_angle: float | None = None
+    heading: float | None = None
+    speed: float | None = None
+    variables: tuple = ()
+
+    @classmethod
+    def of(cls, correction) -> EntryCorrection:
+        """An EntryCorrection of a ``{variable: value}`` mapping (one stays itself)."""
+        if isinstance(correction, EntryCorrection):
+            return correction
+        unknown = set(correction) - set(_CORRECTION_KEYS)
+        if unknown:
+            raise ValueError(f"unknown corrected variables {sorted(unknown)}; "
+                             f"known: {', '.join(_CORRECTION_KEYS)}")
+        return cls(**{name: float(value) for name, value in correction.items()},
+                   variables=tuple(correction))
+
+    def items(self):
+        """(variable, correction) pairs of the corrected variables, in order."""
+        return [(name, getattr(self, name)) for name in self.variables]
+
+    def keys(self):
+        """The corrected variables, in order."""
+        return list(self.variables)
+
+    def values(self):
+        """The corrections [rad or m/s], in the order of :meth:`keys`."""
+        return [getattr(self, name) for name in self.variables]
+
+    def get(self, name: str, default=None):
+        """The correction of ``name``, or ``default`` if it is not corrected.
+
+        Parameters
+        ----------
+        name : str
+            ``"flight_path_angle"``, ``"heading"`` or ``"speed"``.
+        default : object
+            What an uncorrected variable gives.
+        """
+        return getattr(self, name) if name in self.variables else default
+
+    def __getitem__(self, name: str) -> float:
+        if name not in self.variables:
+            raise KeyError(name)
+        return getattr(self, name)
+
+    def __iter__(self):
+        return iter(self.variables)
+
+    def __len__(self) -> int:
+        return len(self.variables)
+
+    def __contains__(self, name) -> bool:
+        return name in self.variables
+
+    def to_dict(self) -> dict:
+        """``{"flight_path_angle_rad": .., "heading_rad": .., "speed_m_s": ..}``, corrected only."""
+        return {_CORRECTION_KEYS[name]: value for name, value in self.items()}
+
+
 def vector_dict(v) -> dict:
     """``{"downrange": v[0], "crossrange": v[1]}`` as floats [m], for JSON."""
     return {"downrange": float(v[0]), "crossrange": float(v[1])}
@@ -355,15 +448,19 @@ def geodetic_dict(point) -> dict:
             "longitude_deg": math.degrees(float(point[1]))}
 
 
-@dataclass(frozen=True)
-class CompensationResult:
+@dataclass(frozen=True, repr=False)
+class CompensationResult(ResultMixin):
     """The compensation of one misaligned entry (SI).
+
+    ``summary(units)`` is what ``rvcomp compensate`` prints
+    (:func:`rvcomp.reports.targeting.compensation_report`), ``to_dict()``
+    its ``--json`` (SI).
 
     Attributes
     ----------
     case : Case
     settings : TargetingSettings
-    target : ndarray
+    target : GroundOffset
         (downrange, crossrange) [m] (wgs84: in the ground frame at the
         target, so (0, 0) for a geodetic target).
     miss : Miss
@@ -372,11 +469,11 @@ class CompensationResult:
     closed_form : ClosedFormMiss or None
         The paper's prediction (zero-coning entries only; with Mach tables,
         the coefficients at the deflection altitude).
-    correction : dict
+    correction : EntryCorrection
         Entry correction per variable [rad, m/s].
-    corrected_impact : ndarray
+    corrected_impact : GroundOffset
         Where the corrected misaligned entry lands (independent re-simulation) [m].
-    aim_offset : ndarray
+    aim_offset : GroundOffset
         Impact of the corrected entry without misalignment minus the target [m].
     residual_miss : float
         |corrected_impact − target| [m].
@@ -392,7 +489,7 @@ class CompensationResult:
         Mach numbers of the corrected misaligned trajectory, ``entry`` and
         ``impact`` [-] (cases with Mach tables or on wgs84, when the
         atmosphere has a temperature).
-    wind_shift : ndarray or None
+    wind_shift : GroundOffset or None
         The wind's shift of the nominal impact, (downrange, crossrange) [m]:
         the θ_0 = 0 impact of the uncorrected entry minus the same without
         wind (cases with a ``[wind]``).
@@ -414,12 +511,28 @@ class CompensationResult:
     target_geodetic: np.ndarray | None = None
     corrected_impact_geodetic: np.ndarray | None = None
     mach: dict | None = None
-    wind_shift: np.ndarray | None = None
+    wind_shift: GroundOffset | None = None
+
+    _repr_fields = ("target", "aim_offset", "residual_miss")
+
+    def __post_init__(self):
+        # The computation hands over arrays and a dict; the result holds named forms.
+        for name in ("target", "corrected_impact", "aim_offset", "wind_shift"):
+            object.__setattr__(self, name, GroundOffset.of(getattr(self, name)))
+        object.__setattr__(self, "correction", EntryCorrection.of(self.correction))
+
+    def __repr__(self) -> str:
+        head = ResultMixin.__repr__(self)[:-1]
+        return (f"{head}, miss={GroundOffset.of(self.miss.vector)!r}, "
+                f"solver={self.solver.status!r}, case={self.case.name!r})")
+
+    def _report(self, units) -> str:
+        from ..reports.targeting import compensation_report
+
+        return compensation_report(self, units)
 
     def to_dict(self) -> dict:
         """JSON-ready summary in SI (what ``rvcomp compensate --json`` prints)."""
-        names = {"flight_path_angle": "flight_path_angle_rad", "heading": "heading_rad",
-                 "speed": "speed_m_s"}
         cf = self.closed_form
         data = {
             "case": self.case.name,
@@ -430,12 +543,8 @@ class CompensationResult:
             "miss_definition": "impact of the misaligned entry minus that of the same entry "
                                "with theta0 = 0",
             "closed_form_miss_m": None if cf is None else vector_dict(cf.vector),
-            "closed_form": None if cf is None else {
-                "eq27_cross_range_m": cf.magnitude,
-                "dispersion_velocity_eq23_m_s": cf.dispersion_velocity,
-                "deflection_altitude_eq30_m": cf.deflection_altitude,
-                "deflection_direction_rad": cf.deflection_direction},
-            "entry_correction": {names[k]: v for k, v in self.correction.items()},
+            "closed_form": None if cf is None else cf.to_dict(),
+            "entry_correction": self.correction.to_dict(),
             "aim_offset_m": vector_dict(self.aim_offset),
             "corrected_impact_m": vector_dict(self.corrected_impact),
             "residual_miss_m": self.residual_miss,

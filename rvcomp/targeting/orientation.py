@@ -17,6 +17,7 @@ from ..models.trajectory import (
     refuse_ascent,
     trajectory_parameters,
 )
+from ..results import ResultMixin
 from ..simulation.trajectory import resolve_ground_frame
 from ..theory.ground_miss import closed_form_miss
 
@@ -83,9 +84,14 @@ def miss_lead_angle(miss, orientations, flight_path_angle: float) -> float:
     return deflection_lead_angle(harmonic, 0.0)
 
 
-@dataclass(frozen=True)
-class OrientationSweep:
+@dataclass(frozen=True, repr=False)
+class OrientationSweep(ResultMixin):
     """The miss as the misalignment plane turns (SI).
+
+    ``summary(units)`` gives its range of |miss|, lead angle and mean part
+    (:func:`rvcomp.reports.targeting.orientation_sweep_report`), ``to_dict()``
+    what ``rvcomp compensate --plot --json`` writes of it, ``to_dataframe()``
+    one row per plane.
 
     Attributes
     ----------
@@ -114,6 +120,39 @@ class OrientationSweep:
                             "the closed form is for 'zero-coning' entries")
         return np.array([closed_form_miss(self.case, psi).vector
                          for psi in np.atleast_1d(orientations)])
+
+    _repr_fields = ("orientations", "miss", "closed_form", "plane_independent_part")
+
+    def __repr__(self) -> str:
+        return f"{ResultMixin.__repr__(self)[:-1]}, case={self.case.name!r})"
+
+    def _report(self, units) -> str:
+        from ..reports.targeting import orientation_sweep_report
+
+        return orientation_sweep_report(self, units)
+
+    def to_dict(self) -> dict:
+        """The sweep in SI: ``orientations_rad``, ``miss_m``, ``closed_form_miss_m``, ...
+
+        The keys of ``rvcomp compensate --plot --json``'s ``orientation_sweep``;
+        ``closed_form`` is written ``closed_form_miss_m`` (a miss, as the
+        compensation's own ``closed_form_miss_m``).
+        """
+        return {"orientations_rad": self.orientations, "miss_m": self.miss,
+                "closed_form_miss_m": self.closed_form,
+                "deflection_lead_rad": self.deflection_lead(),
+                "plane_independent_miss_m": self.plane_independent_part}
+
+    def to_dataframe(self):
+        """One row per plane ψ_0: ``orientation_rad``, the 3-D miss and the closed form [m]."""
+        import pandas as pd
+
+        data = {"orientation_rad": self.orientations, "miss_downrange_m": self.miss[:, 0],
+                "miss_crossrange_m": self.miss[:, 1]}
+        if self.closed_form is not None:
+            data.update({"closed_form_miss_downrange_m": self.closed_form[:, 0],
+                         "closed_form_miss_crossrange_m": self.closed_form[:, 1]})
+        return pd.DataFrame(data)
 
     def deflection_lead(self) -> float:
         """The lead angle λ [rad] of the 3-D deflection over the plane (docs/frames.md).

@@ -23,8 +23,10 @@ from ..models.trajectory import (
     parameter_index,
     trajectory_parameters,
 )
+from ..results import ResultMixin
 from .compensation import (
     CompensationResult,
+    EntryCorrection,
     SolverReport,
     compensate,
     corrected_parameters,
@@ -169,15 +171,18 @@ class StrategyStatistics:
                     self.mean_miss_vector)}
 
 
-@dataclass(frozen=True)
-class RobustCompensationResult:
+@dataclass(frozen=True, repr=False)
+class RobustCompensationResult(ResultMixin):
     """Robust against deterministic compensation, compared out of sample (SI).
+
+    ``summary(units)`` is the robust section ``rvcomp compensate --robust``
+    prints (:func:`rvcomp.reports.targeting.robust_report`).
 
     Attributes
     ----------
     deterministic : CompensationResult
         The compensation for the nominal misalignment.
-    correction : dict
+    correction : EntryCorrection
         The robust entry correction [rad, m/s].
     samples, validation_samples : int
     statistics : dict
@@ -196,18 +201,34 @@ class RobustCompensationResult:
     in_sample_rms_miss: float
     solver: SolverReport
 
+    _repr_fields = ("samples", "validation_samples", "in_sample_rms_miss")
+
+    def __post_init__(self):
+        object.__setattr__(self, "correction", EntryCorrection.of(self.correction))
+
+    def __repr__(self) -> str:
+        rms = {name: f"{stats.rms_miss:.4g}" for name, stats in self.statistics.items()}
+        return (f"{ResultMixin.__repr__(self)[:-1]}, out_of_sample_rms_miss_m={rms}, "
+                f"solver={self.solver.status!r})")
+
+    def _case_for_units(self):
+        return self.deterministic.case
+
+    def _report(self, units) -> str:
+        from ..reports.targeting import robust_report
+
+        return robust_report(self, units)
+
     def to_dict(self) -> dict:
         """What ``rvcomp compensate --robust --json`` reports of the robust solve (SI)."""
         r = self.deterministic.settings.robust
-        names = {"flight_path_angle": "flight_path_angle_rad", "heading": "heading_rad",
-                 "speed": "speed_m_s"}
         return {
             "uncertainty": {"distribution": r.distribution,
                             "orientation_spread_rad": r.orientation_spread,
                             "angle_of_attack_spread_rad": r.angle_of_attack_spread,
                             "roll_rate_spread_rad_s": r.roll_rate_spread, "seed": r.seed},
             "samples": self.samples, "validation_samples": self.validation_samples,
-            "entry_correction": {names[k]: v for k, v in self.correction.items()},
+            "entry_correction": self.correction.to_dict(),
             "in_sample_rms_miss_m": self.in_sample_rms_miss,
             "out_of_sample": {k: v.to_dict() for k, v in self.statistics.items()},
             "solver": self.solver.to_dict(),

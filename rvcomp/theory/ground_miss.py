@@ -21,6 +21,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import CaseError
+from ..results import ResultMixin
 from .case import case_deflection_altitude, case_dispersion_velocity_eq23
 from .cross_range import cross_range
 
@@ -119,8 +120,8 @@ def idealised_case(case, iterations: int = 12):
     return idealised_deflection(case, iterations)[0]
 
 
-@dataclass(frozen=True)
-class ClosedFormMiss:
+@dataclass(frozen=True, repr=False)
+class ClosedFormMiss(ResultMixin):
     """The paper's prediction of the ground miss (Eq. 27 with h_1 of Eq. 30), SI.
 
     Attributes
@@ -150,6 +151,21 @@ class ClosedFormMiss:
     def vector(self) -> np.ndarray:
         """(downrange, crossrange) ground miss [m]."""
         return np.array([self.downrange, self.crossrange])
+
+    def _case_for_units(self):
+        return None
+
+    def _report(self, units) -> str:
+        from ..reports.targeting import closed_form_report
+
+        return closed_form_report(self, units)
+
+    def to_dict(self) -> dict:
+        """The fields in SI, each key the attribute's name with its unit suffix."""
+        return {"downrange_m": self.downrange, "crossrange_m": self.crossrange,
+                "magnitude_m": self.magnitude, "dispersion_velocity_m_s": self.dispersion_velocity,
+                "deflection_altitude_m": self.deflection_altitude,
+                "deflection_direction_rad": self.deflection_direction}
 
 
 def closed_form_miss(case, orientation: float | None = None) -> ClosedFormMiss:

@@ -18,7 +18,8 @@ def _result():
         w=0.3048 * np.sin(np.linspace(0, 6, 40)), closed_form_velocity=-0.3048 * 2.9,
         closed_form_velocity_eq26=-0.3048 * 2.75, dispersion_velocity=complex(-0.3048 * 2.6,
                                                                              0.3048 * 0.1),
-        case=SimpleNamespace(name="demo", units={"entry.altitude": "kft"}), K=1.68, precession_mode="negative")
+        case=SimpleNamespace(name="demo", units={"entry.altitude": "kft"}), K=1.68,
+        precession_mode="negative")
 
 
 def test_levels_and_axes_in_ft_per_s_and_kft():

@@ -6,6 +6,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from rvcomp.display import ENGLISH_UNITS, SI_UNITS
 from rvcomp.plotting import plot_monte_carlo, plot_orientation_sweep
 
 from .display import covered_points
@@ -28,7 +29,7 @@ def _sweep(closed_form=True):
                            closed_form_at=closed_form_at, plane_independent_part=np.array([1.0,
                                                                                            0.0]),
                            deflection_lead=lambda: math.pi / 2,
-                           case=SimpleNamespace(name="demo", entry=entry))
+                           case=SimpleNamespace(name="demo", entry=entry, units={}))
 
 
 def test_ground_panel_has_downrange_on_x_like_the_monte_carlo():
@@ -63,8 +64,21 @@ def test_lead_angles_are_printed_as_defined():
 
 
 def test_without_closed_form_and_in_feet():
-    fig = plot_orientation_sweep(_sweep(closed_form=False), length_unit="ft")
+    fig = plot_orientation_sweep(_sweep(closed_form=False), units=ENGLISH_UNITS)
     ground, components = fig.axes[:2]
     assert len(components.get_lines()) == 3        # downrange, crossrange, the zero line
     assert ground.get_lines()[0].get_ydata()[0] == pytest.approx(20 / 0.3048)
     assert ground.get_xlabel() == "downrange miss [ft]"
+    assert ground.get_ylabel() == "crossrange miss, + to the right [ft]"
+    assert components.get_ylabel() == "miss component (signed) [ft]"
+
+
+@pytest.mark.parametrize(("written", "unit"), [("kft", "ft"), ("km", "m")])
+def test_the_default_axes_follow_the_case_file(written, unit):
+    sweep = _sweep()
+    sweep.case.units["entry.altitude"] = written
+    ground, components = plot_orientation_sweep(sweep).axes[:2]
+    assert ground.get_xlabel() == f"downrange miss [{unit}]"
+    assert components.get_ylabel().endswith(f"[{unit}]")
+    assert plot_orientation_sweep(sweep, units=SI_UNITS).axes[0].get_xlabel() == \
+        "downrange miss [m]"
