@@ -4,7 +4,10 @@
 numbers, Table 1 (saying which of its rows were fitted and which are
 predictions), the reference density behind Table 1, the factor of Eq. 28,
 Fig. 4, the average of G, and Figs. 7-8. Numbers are shown in the paper's
-units (ft, kft, ft/s); ``paper.json`` holds them in SI.
+units (ft, kft, ft/s) whatever the case: every row compares with a number
+the paper prints in them, so ``rvcomp paper`` has no ``--units``;
+``paper.json`` holds them in SI. Each K printed is named by the scale height
+it takes (:func:`_k_values`).
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ import pathlib
 import numpy as np
 
 from ..units import FOOT, KILOFOOT, convert
-from .numbers import PAPER_DEFLECTION_LEAD, PAPER_TABLE1
+from .numbers import PAPER_DEFLECTION_LEAD, PAPER_K, PAPER_SCALE_HEIGHT, PAPER_TABLE1
 
 __all__ = ["report_markdown"]
 
@@ -77,6 +80,25 @@ def _numbers_table(rep) -> list:
         lines.append(f"| {n.name} | {_fmt(paper)} | {_fmt(ours)} | {_fmt(ours - paper, 3)}{rel} "
                      f"| {unit} | {n.note} |")
     return lines
+
+
+def _k_values(rep) -> list:
+    """The three K of the paper's case, each named by the scale height it takes (Eq. 21)."""
+    from .. import theory
+
+    q28 = rep.eq28
+    band = rep.result.deflection_band
+    return [
+        "",
+        "K = 2 H p_r/(u_0 sin γ) (Eq. 21) depends on the scale height H, so the report names "
+        "the H of every K it prints: "
+        f"**K = {theory.case_k_parameter(rep.case, PAPER_SCALE_HEIGHT):.3f} with the paper's "
+        f"H = {_kft(PAPER_SCALE_HEIGHT):g} kft** (the row above); **K = {q28['K']:.3f} with "
+        f"H = {_kft(q28['scale_height_m']):.2f} kft fitted to the case atmosphere over the "
+        f"deflection band {_kft(band[0]):.1f} to {_kft(band[1]):g} kft** (what `rvcomp "
+        f"simulate` prints, and the K of the sections below); K = {PAPER_K:g} as the paper "
+        "rounds it, the K of its Ḡ (the averages section).",
+    ]
 
 
 def _table1(rep) -> list:
@@ -203,8 +225,9 @@ def _eq28(rep) -> list:
         "ξ = ω²/p_r² = x² − 1 with ω² = C_Nα q S x_st/I and q = ρu²/2 gives "
         "ρ_1 = **2** p_r² I (x_1² − 1)/(C_Nα u² S x_st); the printed Eq. 28 lacks the 2. "
         f"For a given ρ_0 the printed form puts h_1 higher by H ln 2 = "
-        f"{_kft(q28['h1_shift_formula_m']):.1f} kft. For the paper case (K = {q28['K']:.3f}, "
-        f"H = {_kft(q28['scale_height_m']):.2f} kft fitted, ρ_0 = US76 at h_0) Eq. 30 gives "
+        f"{_kft(q28['h1_shift_formula_m']):.1f} kft. For the paper case (K = {q28['K']:.3f} with "
+        f"H = {_kft(q28['scale_height_m']):.2f} kft fitted over the deflection band, ρ_0 = US76 "
+        "at h_0) Eq. 30 gives "
         f"h_1 = {_kft(q28['h1_corrected_m']):.1f} kft corrected, "
         f"{_kft(q28['h1_printed_m']):.1f} kft printed; the US76 atmosphere itself reaches "
         f"the corrected ρ_1 at {_kft(q28['h1_corrected_us76_m']):.1f} kft. The exact "
@@ -252,11 +275,12 @@ def _averages(rep) -> list:
         "G oscillates about a mean level with an amplitude growing as sqrt(x). Appendix A "
         "defines the average by the values of v at its inflection points (v″ = 0). Those "
         "values alternate about the mean level "
-        f"(K = {av['K']}: v = " + _joined(av["inflection_points_plain"]["v"], "{:.3f}")
+        f"(the paper's K = {av['K']}: v = " + _joined(av["inflection_points_plain"]["v"], "{:.3f}")
         + ", …), so the paper's −2.0 and −1.78 are the mean line through them. rvcomp "
         "gives three estimates, which agree:",
         "",
-        "| K = 1.68 | mean level (Abel limit) | inflection points | mean of 12 cycles |",
+        f"| the paper's K = {av['K']} | mean level (Abel limit) | inflection points "
+        "| mean of 12 cycles |",
         "|---|---|---|---|",
         f"| Eq. 22 | {_complex(p['limit'])} | {_complex(p['inflection'])} | "
         f"{_complex(p['cycle'])} |",
@@ -331,8 +355,8 @@ def _files(rep) -> list:
     return ["", "## Files", ""] + [f"* `{pathlib.Path(f).name}`" for f in rep.files]
 
 
-_SECTIONS = (_header, _numbers_table, _table1, _reference_density, _eq28, _figure4, _averages,
-             _figures_7_8, _files)
+_SECTIONS = (_header, _numbers_table, _k_values, _table1, _reference_density, _eq28, _figure4,
+             _averages, _figures_7_8, _files)
 
 
 def report_markdown(rep) -> str:

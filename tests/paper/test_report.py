@@ -99,3 +99,34 @@ def test_eq28_verdict_measures_from_the_form_it_names(rep, text):
     assert to_eq30 == pytest.approx(2.37, abs=0.005)
     assert f"{to_eq30:.2f} kft from the corrected Eq. 30 ({to_us76:.2f} kft from the US76 " \
         "altitude of the corrected ρ_1)" in text
+
+
+def test_every_k_printed_names_its_scale_height(rep, paper_case, text, capsys):
+    # K = 2 H p_r/(u_0 sin γ) (Eq. 21), by hand: p_r = p I_x/I... through the theory's p_r,
+    # with the paper's H = 20 kft and with the H simulate fits over the deflection band.
+    from rvcomp import theory
+    from rvcomp.cli import main
+
+    e = paper_case.entry
+    p_r = abs(theory.case_reduced_roll_rate(paper_case))
+
+    def k_of(h):
+        return 2 * h * p_r / (e.speed * math.sin(e.flight_path_angle))
+
+    k_paper_h = k_of(SCALE_HEIGHT_KFT * KILOFOOT)
+    k_fitted = k_of(rep.result.scale_height)
+    assert f"**K = {k_paper_h:.3f} with the paper's H = 20 kft**" in text
+    assert f"**K = {k_fitted:.3f} with H = {rep.result.scale_height / KILOFOOT:.2f} kft fitted" \
+        in text
+    assert round(k_paper_h, 3) != round(k_fitted, 3)      # 1.676 and 1.684: two K, two H
+    # Every other 3-decimal K of the report is one of the two, said with its H (just before
+    # it, as the numbers table's note does, or just after).
+    for match in re.finditer(r"K = (\d\.\d{3})", text):
+        assert float(match.group(1)) in (round(k_paper_h, 3), round(k_fitted, 3))
+        assert "H = " in text[match.end():match.end() + 24] or \
+            "H fitted" in text[max(match.start() - 90, 0):match.start()]
+    # simulate prints the fitted one, named the same way.
+    assert main(["simulate"]) == 0
+    out = capsys.readouterr().out
+    assert f"K = {k_fitted:.3f} (Eq. 21 with H = " in out and "fitted over the deflection band" \
+        in out
