@@ -1,6 +1,7 @@
 import contextlib
 import io
 import json
+import re
 import subprocess
 import sys
 
@@ -8,6 +9,8 @@ import pytest
 
 from rvcomp.case import paper_case_path
 from rvcomp.cli import main
+
+from .presentation import assert_aligned, assert_in_units, assert_no_noise, table_after
 
 
 def _case_with(tmp_path, section: str):
@@ -105,7 +108,7 @@ def test_compensate_robust_and_plot(capsys, tmp_path):
                  "--out", str(out_file)]) == 0
     text = capsys.readouterr().out
     assert "robust compensation over 4 scenarios" in text and "out of sample" in text
-    assert "RMS miss" in text and " m " not in text.split("out of sample")[1]   # feet
+    assert "RMS |miss|" in text and " m " not in text.split("out of sample")[1]   # feet
     assert plot.stat().st_size > 10_000
     data = json.loads(out_file.read_text())
     assert data["robust"]["samples"] == 4 and data["robust"]["validation_samples"] == 6
@@ -153,3 +156,116 @@ def test_the_closed_form_lead_angle_is_computed(paper_summary, tmp_path):
                                                               'roll_rate = "-2 rev/s"'))
     lead, crossrange = _lead_and_crossrange(_run(["compensate", str(mirrored)]))
     assert lead == 90.0 and crossrange > 0
+
+
+# --- presentation: --units, number formatting, the report and the result's API ------------
+
+@pytest.fixture(scope="module")
+def zero_summary(tmp_path_factory):
+    """``rvcomp compensate --sensitivities`` at theta0 = 0 (English and SI), run once."""
+    path = tmp_path_factory.mktemp("zero") / "zero.toml"
+    path.write_text(paper_case_path().read_text().replace('"20 deg"', '"0 deg"'))
+    return {units: _run(["compensate", str(path), "--sensitivities", "--units", units])
+            for units in ("english", "si")}
+
+
+@pytest.fixture(scope="module")
+def si_summary():
+    return _run(["compensate", "--sensitivities", "--units", "si"])
+
+
+def test_every_printed_number_is_in_the_chosen_units(paper_summary, si_summary, zero_summary):
+    assert_in_units(paper_summary, "english")
+    assert_in_units(zero_summary["english"], "english")
+    assert_in_units(si_summary, "si")
+    assert_in_units(zero_summary["si"], "si")
+    assert "m/deg" in si_summary and "m/cm" in si_summary and "km" in si_summary
+
+
+def test_theta0_zero_prints_no_signed_zero_residue_or_lead_angle(zero_summary):
+    for out in zero_summary.values():
+        # The residual miss is a measurement (a few micrometres), the rest is zero.
+        assert_no_noise(out.replace(next(line for line in out.splitlines()
+                                         if "residual miss" in line), ""))
+        assert "µrad (0 deg)" in out and "no deflection, so no lead angle" in out
+        assert "λ =" not in out
+
+
+def test_targets_read_in_the_larger_unit_and_vectors_are_signed(paper_summary, si_summary):
+    target = next(line for line in paper_summary.splitlines() if line.strip().startswith("target"))
+    assert "downrange +501.2 kft, crossrange -3.173 ft" in target
+    assert "downrange +152.8 km" in si_summary
+    miss = next(line for line in paper_summary.splitlines() if "uncompensated miss" in line)
+    assert re.search(r"downrange -\S+ ft, crossrange -\S+ ft   \(\|miss\| \d", miss)
+
+
+def test_the_sensitivity_table_is_aligned(paper_summary, si_summary):
+    for out in (paper_summary, si_summary):
+        table = table_after(out, "parameter")
+        assert len(table) == 7
+        assert_aligned(table, right=(1, 2), left=(0, 3))
+
+
+def test_summary_is_what_the_command_prints(paper_summary, si_summary, paper_case):
+    from rvcomp.display import display_units
+    from rvcomp.reports.targeting import compensation_report
+    from rvcomp.simulation.trajectory import miss_sensitivities
+    from rvcomp.targeting import case_targeting_settings, compensate
+
+    settings = case_targeting_settings(paper_case)
+    result = compensate(paper_case, settings)
+    sensitivities = miss_sensitivities(paper_case, settings.earth, settings.integrator)
+
+    def untimed(text):
+        return re.sub(r"iterations, \d+\.\d+ s", "iterations, … s", text)
+
+    for out, units in ((paper_summary, "case"), (si_summary, "si")):
+        assert untimed(out.split("\n\n")[0]) == untimed(result.summary(units))
+        assert untimed(out) == untimed(compensation_report(
+            result, display_units(paper_case, units), sensitivities=sensitivities) + "\n")
+
+
+def test_the_result_has_named_fields_a_short_repr_and_consistent_keys(paper_case):
+    from rvcomp.results import GroundOffset
+    from rvcomp.targeting import compensate
+
+    result = compensate(paper_case)
+    assert len(repr(result)) < 300 and "\n" not in repr(result)
+    assert isinstance(result.aim_offset, GroundOffset)
+    assert result.aim_offset.downrange == result.aim_offset[0]        # reads as the array
+    assert result.correction.heading == result.correction["heading"]  # and as the dict
+    assert result.correction.speed is None and "speed" not in result.correction
+    data = result.to_dict()
+    assert data["aim_offset_m"] == result.aim_offset.to_dict()
+    assert data["entry_correction"] == {
+        "flight_path_angle_rad": result.correction.flight_path_angle,
+        "heading_rad": result.correction.heading}
+    closed = result.closed_form
+    assert data["closed_form"] == {"downrange_m": closed.downrange,
+                                   "crossrange_m": closed.crossrange,
+                                   "magnitude_m": closed.magnitude,
+                                   "dispersion_velocity_m_s": closed.dispersion_velocity,
+                                   "deflection_altitude_m": closed.deflection_altitude,
+                                   "deflection_direction_rad": closed.deflection_direction}
+    for small in (result.miss, result.closed_form, result.solver, result.aim_offset):
+        assert len(repr(small)) < 300
+
+
+@pytest.mark.parametrize(("units", "unit"), [("case", "ft"), ("si", "m")])
+def test_the_plot_axes_carry_the_chosen_units(tmp_path, monkeypatch, units, unit):
+    import rvcomp.plotting
+
+    drawn = []
+    original = rvcomp.plotting.plot_orientation_sweep
+
+    def keep(*args, **kwargs):
+        drawn.append(original(*args, **kwargs))
+        return drawn[-1]
+
+    monkeypatch.setattr(rvcomp.plotting, "plot_orientation_sweep", keep)
+    _run(["compensate", "--plot", str(tmp_path / "sweep.png"), "--sweep-points", "4",
+          "--units", units])
+    ground, components = drawn[0].axes[:2]
+    assert ground.get_xlabel() == f"downrange miss [{unit}]"
+    assert ground.get_ylabel() == f"crossrange miss, + to the right [{unit}]"
+    assert components.get_ylabel().endswith(f"[{unit}]")
