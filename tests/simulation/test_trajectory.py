@@ -274,3 +274,23 @@ def test_impact_agrees_with_scipy_dop853_on_an_independent_numpy_model(paper_cas
     np.testing.assert_allclose(ground, np.asarray(out[0]).ravel(), atol=1e-4)
     # 0.1 mm at the impact descent rate (about 3.5 km/s) is 3e-8 s.
     assert sol.t_events[0][0] == pytest.approx(float(out[1]), abs=5e-8)
+
+
+def test_results_have_short_reprs_summaries_and_attribute_named_keys(paper_case):
+    m = miss(paper_case)
+    assert len(repr(m)) < 300
+    assert m.to_dict()["downrange_m"] == m.downrange and m.to_dict()["magnitude_m"] == m.magnitude
+    assert "ft" in m.summary("english") and "ft" not in m.summary("si")
+    assert "|miss|" in m.summary("si")
+    cf = closed_form_miss(paper_case)
+    assert len(repr(cf)) < 300 and cf.to_dict()["crossrange_m"] == cf.crossrange
+    path = simulate_trajectory(paper_case, output_points=200)
+    text = repr(path)
+    assert len(text) < 300 and "\n" not in text
+    assert path.to_dict()["time_of_flight_s"] == path.time[-1]
+    assert path.to_dict()["impact_m"]["downrange"] == path.downrange[-1]
+    assert "km" in path.summary("si") and "km" not in path.summary("english")
+    assert len(path.to_dataframe()) == path.time.size
+    s = miss_sensitivities(paper_case)
+    assert len(repr(s)) < 300
+    assert "m/deg" in s.summary("si") and "ft/deg" in s.summary("english")

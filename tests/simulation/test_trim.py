@@ -43,3 +43,12 @@ def test_bad_trim_input_is_a_case_error(paper_case):
         simulate_trim(paper_case, math.radians(45))
     with pytest.raises(CaseError, match="trim_orientation"):
         simulate_trim(paper_case, 0.001, trim_orientation=math.nan)
+
+
+def test_the_trim_result_has_a_short_repr_a_summary_and_a_table(paper_case):
+    t = simulate_trim(paper_case, 0.001, stop_altitude=60e3, output_points=101)
+    assert len(repr(t)) < 300 and "\n" not in repr(t)
+    assert t.to_dict()["trim_angle_rad"] == t.trim_angle
+    frame = t.to_dataframe()
+    assert len(frame) == 101 and frame["w_m_s"].to_numpy() == pytest.approx(t.w)
+    assert "kft" in t.summary() and "km" in t.summary("si")

@@ -209,6 +209,8 @@ def test_robust_compensation_beats_both_alternatives_out_of_sample(paper_case,
                                                     rel=1e-3)
     d = r.to_dict()
     assert set(d["out_of_sample"]) == {"none", "deterministic", "robust"}
+    assert d["entry_correction"] == r.correction.to_dict()
+    assert len(repr(r)) < 300 and "RMS |miss|" in r.summary()
 
 
 def test_scenarios_are_stratified_and_reproducible(paper_case):
@@ -236,3 +238,32 @@ def test_orientation_sweep_leads_by_90_deg_like_the_closed_form(paper_case):
     assert np.max(np.abs(turning[:, 1])) == pytest.approx(np.max(np.abs(sweep.closed_form[:, 1])),
                                                           rel=0.07)
     np.testing.assert_allclose(sweep.miss[0], miss(paper_case).vector, atol=1e-6)
+
+
+def test_the_sweep_has_a_table_a_summary_and_its_json(paper_case):
+    sweep = targeting.orientation_sweep(paper_case, points=6)
+    assert len(repr(sweep)) < 300
+    frame = sweep.to_dataframe()
+    assert len(frame) == 6
+    np.testing.assert_allclose(frame[["miss_downrange_m", "miss_crossrange_m"]], sweep.miss)
+    assert set(sweep.to_dict()) == {"orientations_rad", "miss_m", "closed_form_miss_m",
+                                    "deflection_lead_rad", "plane_independent_miss_m"}
+    assert "ft" in sweep.summary() and "ft" not in sweep.summary("si")
+
+
+def test_the_correction_and_offsets_keep_their_old_forms(paper_compensation):
+    from rvcomp.results import GroundOffset
+
+    r = paper_compensation
+    assert isinstance(r.target, GroundOffset) and isinstance(r.corrected_impact, GroundOffset)
+    np.testing.assert_array_equal(np.asarray(r.aim_offset), [r.aim_offset.downrange,
+                                                             r.aim_offset.crossrange])
+    assert r.aim_offset.magnitude == pytest.approx(np.hypot(*r.aim_offset))
+    assert dict(r.correction.items()) == {"flight_path_angle": r.correction.flight_path_angle,
+                                          "heading": r.correction.heading}
+    assert tuple(r.correction) == ("flight_path_angle", "heading")
+    assert r.correction.get("speed", 0.0) == 0.0
+    with pytest.raises(KeyError):
+        r.correction["speed"]
+    assert r.solver.summary() == (f"{r.solver.status} in {r.solver.iterations} iterations, "
+                                  f"{r.solver.wall_time:.3f} s")
