@@ -78,3 +78,13 @@ def test_table_columns_are_aligned_to_the_widest_cell():
     assert len({len(line) for line in lines}) == 1
     with pytest.raises(ValueError, match="2 columns"):
         display.format_table(["a", "b"], [["1"]])
+
+
+def test_a_table_aligns_names_left_and_numbers_right():
+    rows = [["speed", "+0.001619", "ft/(ft/s)"], ["roll_rate", "-3.273", "ft"]]
+    text = display.format_table(["parameter", "downrange", "unit"], rows, align="lrl")
+    assert text.splitlines() == ["  parameter  downrange  unit",
+                                 "  speed      +0.001619  ft/(ft/s)",
+                                 "  roll_rate     -3.273  ft"]
+    with pytest.raises(ValueError, match="align"):
+        display.format_table(["a", "b"], [["1", "2"]], align="l")

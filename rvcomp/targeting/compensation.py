@@ -394,6 +394,10 @@ class EntryCorrection:
         return cls(**{name: float(value) for name, value in correction.items()},
                    variables=tuple(correction))
 
+    def __repr__(self) -> str:
+        shown = ", ".join(f"{name}={value:.6g}" for name, value in self.items())
+        return f"EntryCorrection({shown})"
+
     def items(self):
         """(variable, correction) pairs of the corrected variables, in order."""
         return [(name, getattr(self, name)) for name in self.variables]
