@@ -101,8 +101,13 @@ def _dispersion_lines(result, units, scale: float) -> list:
                  else "")
         lines.append(f"  mean over the first three cycles:  v = {_velocity(m3.real, units, scale)},"
                      f" w = {_velocity(m3.imag, units, scale)}{paper}")
-    lines.append(f"  closed form, Eq. 23: {_velocity(result.closed_form_velocity, units, scale)}; "
-                 f"Eq. 26: {_velocity(result.closed_form_velocity_eq26, units, scale)}")
+    if result.case.entry.roll_rate == 0:
+        lines.append("  closed form, Eqs. 23 and 26: not meaningful without roll (outside the "
+                     "paper's theory)")
+    else:
+        eq23, eq26 = (_velocity(value, units, scale) for value in
+                      (result.closed_form_velocity, result.closed_form_velocity_eq26))
+        lines.append(f"  closed form, Eq. 23: {eq23}; Eq. 26: {eq26}")
     drift = result.eq6_drift
     lines.append(f"  Eq. 6 invariant drift: "
                  f"{'0' if drift == 0 else f'{drift:.2e}'} rad/s")
@@ -218,7 +223,8 @@ def simulation_report(result, units, trajectory: dict | None = None) -> str:
         f"  integrated to {format_quantity(result.altitude[-1], 'altitude', units)} with "
         f"CVODES ({case.simulation.formulation} formulation) in {result.wall_time * 1e3:.1f} ms",
         f"  precession mode: {result.precession_mode}; "
-        + k_description(result.K, result.scale_height, result.deflection_band, units),
+        + ("K undefined without roll (Eq. 21)" if case.entry.roll_rate == 0 else
+           k_description(result.K, result.scale_height, result.deflection_band, units)),
         "",
         *_cycle_table(result, units, scale),
         "",

@@ -138,6 +138,9 @@ def _closed_form_line(result, units, floor: float) -> str:
     cf = result.closed_form
     if cf is None:
         return "  closed form           (only for zero-coning entries)"
+    if result.case.entry.roll_rate == 0:
+        return ("  closed form           not meaningful without roll (outside the paper's "
+                "theory)")
     return (f"  closed form           {ground_vector_text(cf.vector, units, floor)}   (Eq. 27 "
             f"with h1 = {format_quantity(cf.deflection_altitude, 'altitude', units)} of Eq. 30; "
             f"{_lead_angle_text(result, floor)})")

@@ -269,3 +269,11 @@ def test_the_plot_axes_carry_the_chosen_units(tmp_path, monkeypatch, units, unit
     assert ground.get_xlabel() == f"downrange miss [{unit}]"
     assert ground.get_ylabel() == f"crossrange miss, + to the right [{unit}]"
     assert components.get_ylabel().endswith(f"[{unit}]")
+
+
+def test_without_roll_the_closed_form_is_not_presented(tmp_path):
+    case = tmp_path / "noroll.toml"
+    case.write_text(paper_case_path().read_text().replace('"2 rev/s"', '"0 rev/s"'))
+    out = _run(["compensate", str(case)])
+    line = next(line for line in out.splitlines() if line.strip().startswith("closed form"))
+    assert "not meaningful without roll" in line and "Eq. 27" not in line

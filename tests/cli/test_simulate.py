@@ -150,3 +150,12 @@ def test_the_plot_axes_carry_the_chosen_units(capsys, tmp_path, monkeypatch, uni
     assert ax_v.get_ylabel() == f"altitude [{altitude}]"
     assert ax_v.get_xlabel().endswith(f"[{velocity}]") and ax_w.get_xlabel().endswith(
         f"[{velocity}]")
+
+
+def test_without_roll_no_k_or_closed_form_is_presented(capsys, tmp_path):
+    case = tmp_path / "noroll.toml"
+    case.write_text(paper_case_path().read_text().replace('"2 rev/s"', '"0 rev/s"'))
+    out = _simulate(capsys, str(case))
+    assert "K undefined without roll" in out and "K = 0" not in out
+    assert "Eqs. 23 and 26: not meaningful without roll" in out and "Eq. 23: " not in out
+    assert_no_noise(out)
