@@ -5,6 +5,8 @@ from __future__ import annotations
 from ..errors import CaseError
 from ._common import HelpFormatter, add_force_argument, emit_json
 
+__all__ = ["EXAMPLES", "register", "run"]
+
 EXAMPLES = """\
 examples:
   rvcomp paper                      # report; figures, report.md, paper.json in ./rvcomp-paper
@@ -21,6 +23,10 @@ what it writes:
   report.md      every number the paper states beside rvcomp's, Table 1, the reference
                  density Table 1 implies, the factor of Eq. 28
   paper.json     what --json prints
+
+The report and the figures are in the paper's units (kft, ft, ft/s): every row
+compares with a number the paper prints in them, so there is no --units. --json
+and paper.json are in SI.
 """
 
 
@@ -63,8 +69,9 @@ def run(args) -> int:
         exit 2).
     """
     # Imported here so that building the command line (every command's start) stays light.
-    from ..paper import report_markdown, reproduce_paper, write_paper
+    from ..paper import reproduce_paper, write_paper
     from ..paper.write import check_paper_folder
+    from ..reports.paper import paper_report
 
     # Before the work: the folder's parent exists, and nothing of the user's is replaced.
     out = check_paper_folder(args.out, args.force)
@@ -76,6 +83,6 @@ def run(args) -> int:
     if args.json:
         emit_json(rep.to_dict())
     else:
-        print(report_markdown(rep))
+        print(paper_report(rep))
         print(f"written to {out}/: " + ", ".join(f.name for f in rep.files))
     return 0

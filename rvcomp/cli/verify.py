@@ -8,6 +8,8 @@ from .. import io
 from ..errors import CaseError
 from ._common import HelpFormatter, add_force_argument, check_outputs, emit_json
 
+__all__ = ["EXAMPLES", "register", "run"]
+
 EXAMPLES = """\
 examples:
   rvcomp verify                          # one line per derivation, then the misprints found
@@ -56,58 +58,6 @@ def register(subparsers) -> None:
     parser.set_defaults(func=run)
 
 
-def _equations(result) -> str:
-    return ", ".join(e.replace("Eq. ", "") for e in result.equations)
-
-
-def summary_text(results, wall: float, verbose: bool = False) -> str:
-    """One line per derivation, then the printed-paper discrepancies in full.
-
-    Parameters
-    ----------
-    results : list of DerivationResult
-        What :func:`rvcomp.derivations.verify_all` returned.
-    wall : float
-        Wall time of the derivations [s].
-    verbose : bool
-        Also every passed check and the notes.
-
-    Returns
-    -------
-    str
-        The lines printed by ``rvcomp verify``.
-    """
-    width = max(len(r.name) for r in results)
-    lines = ["rvcomp verify: the paper's derivations re-derived with sympy", ""]
-    for result in results:
-        status = "ok" if result.verified else "FAILED"
-        line = f"  {status:<6}  {result.name:<{width}}  Eqs. {_equations(result)}"
-        if result.discrepancy:
-            line += f"  | printed paper: {result.discrepancy}"
-        lines.append(line)
-        shown = result.checks if verbose else result.failed_checks
-        for check in shown:
-            mark = "pass" if check.passed else "FAIL"
-            lines.append(f"            {mark} [{check.kind}] {check.text}: {check.detail}")
-        if verbose:
-            lines += [f"            note: {note}" for note in result.notes]
-    discrepancies = [d for r in results for d in r.discrepancies]
-    if discrepancies:
-        lines += ["", "printed paper against the derivation:"]
-        for d in discrepancies:
-            lines.append(f"  {d.equation}: {d.summary}")
-            lines.append(f"      printed: {d.to_dict()['printed']}")
-            lines.append(f"      derived: {d.to_dict()['derived']}")
-            lines.append(f"      right:   the {d.correct} form; {d.reason}")
-    checks = sum(len(r.checks) for r in results)
-    verified = sum(r.verified for r in results)
-    lines += ["", f"  {verified} of {len(results)} derivations verified ({checks} checks, "
-                  f"{sum(1 for r in results for c in r.checks if c.kind == 'symbolic')} "
-                  f"symbolic), {len(discrepancies)} printed-paper discrepancies, "
-                  f"{wall:.1f} s"]
-    return "\n".join(lines)
-
-
 def run(args) -> int:
     """Run ``rvcomp verify``: re-derive the paper's equations with sympy and report.
 
@@ -124,6 +74,7 @@ def run(args) -> int:
     """
     check_outputs(args, latex="latex")
     from ..derivations import DERIVATIONS, derivation_names, latex_document, verify_all
+    from ..reports.paper import verification_report
     if args.list:
         width = max(len(name) for name in DERIVATIONS)
         for name, func in DERIVATIONS.items():
@@ -143,7 +94,7 @@ def run(args) -> int:
     if args.json:
         emit_json([r.to_dict() for r in results])
     else:
-        print(summary_text(results, wall, args.verbose))
+        print(verification_report(results, wall, args.verbose))
         if args.latex:
             print(f"  LaTeX written to {args.latex}")
     return 0 if all(r.verified for r in results) else 1

@@ -101,3 +101,21 @@ def test_building_the_parser_does_not_import_sympy():
             "print('rvcomp.derivations' in sys.modules)")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert proc.stdout.strip() == "False"
+
+
+def test_the_printed_text_is_the_library_report(capsys, monkeypatch, derivation_results):
+    import re
+
+    from rvcomp.reports.paper import verification_report
+
+    names = ["eq8_quasi_steady_precession", "eq27_31_cross_range"]
+    monkeypatch.setattr(derivations, "verify_all",
+                        lambda names=None: [derivation_results[n] for n in names])
+    assert main(["verify", *names]) == 0
+    out = capsys.readouterr().out
+    expected = verification_report([derivation_results[n] for n in names], 0.0)
+
+    def untimed(text):
+        return re.sub(r"discrepancies, \d+\.\d s", "discrepancies, … s", text)
+
+    assert untimed(out) == untimed(expected + "\n")
