@@ -515,8 +515,8 @@ class Trajectory(ResultMixin):
 
     def __repr__(self) -> str:
         return (f"{ResultMixin.__repr__(self)[:-1]}, earth={self.earth.model!r}, "
-                f"impact={_ground_dict((self.downrange[-1], self.crossrange[-1]))}, "
-                f"case={self.case.name!r})")
+                f"impact_downrange={self.downrange[-1]:.6g}, "
+                f"impact_crossrange={self.crossrange[-1]:.6g}, case={self.case.name!r})")
 
     def to_dict(self) -> dict:
         """The impact in SI: ``time_of_flight_s``, ``impact_speed_m_s``, ``impact_m``, Mach."""
