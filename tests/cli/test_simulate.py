@@ -159,3 +159,12 @@ def test_without_roll_no_k_or_closed_form_is_presented(capsys, tmp_path):
     assert "K undefined without roll" in out and "K = 0" not in out
     assert "Eqs. 23 and 26: not meaningful without roll" in out and "Eq. 23: " not in out
     assert_no_noise(out)
+
+
+def test_a_case_written_in_si_prints_si_by_default(capsys, tmp_path):
+    metric = tmp_path / "metric.toml"
+    metric.write_text(paper_case_path().read_text().replace('"300 kft"', '"91.44 km"'))
+    out = _simulate(capsys, str(metric))
+    assert_in_units(out, "si")
+    assert "h0 = 91.44 km" in out and "m/s" in out
+    assert_in_units(_simulate(capsys, str(metric), "--units", "english"), "english")
