@@ -1,0 +1,431 @@
+"""Correction tables: the exact compensation solved over a grid of case fields.
+
+A targeting system does not solve an NLP at fire time; it carries a correction
+model built from exact solves. :func:`correction_table` solves the
+compensation NLP of :func:`~rvcomp.targeting.compensate` (the same solver, the
+same bounds, the same independent re-simulation of the residual) at every
+point of a grid of study fields (:data:`rvcomp.case.fields.STUDY_FIELDS`),
+each solve warm-started from its neighbour's solution along a snake path
+through the grid, and returns the corrections as an :class:`xarray.Dataset`.
+A point whose solve fails is recorded with its status, not fatal; with
+``out`` the Dataset is written as netCDF every few points, and a rerun with the
+same inputs continues from it.
+
+The solves run serially: each takes 0.1-0.3 s, and the warm start from the
+neighbour (which a pool of workers would lose) is what keeps them short.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import pathlib
+import tempfile
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import CaseError, SolverError
+
+__all__ = ["GridAxis", "parse_grid_axis", "correction_variable_names", "correction_table",
+           "table_fingerprint", "STATUS_UNSOLVED", "STATUS_SOLVED", "STATUS_FAILED",
+           "failed_points", "grid_domain", "write_netcdf"]
+
+#: ``solver_status`` codes.
+STATUS_UNSOLVED, STATUS_SOLVED, STATUS_FAILED = -1, 0, 1
+
+#: Long names of the correction variables, by the corrected entry variable.
+_DELTA_LONG_NAMES = {"flight_path_angle": "change of the entry flight-path angle",
+                     "heading": "change of the entry heading",
+                     "azimuth": "change of the entry azimuth",
+                     "speed": "change of the entry speed"}
+
+
+@dataclass(frozen=True)
+class GridAxis:
+    """One axis of a correction table: a study field and its values.
+
+    Attributes
+    ----------
+    field : str
+        Dotted study field (``entry.angle_of_attack``).
+    values : ndarray
+        The grid values [SI], increasing.
+    spec : str
+        The specification as written (``entry.angle_of_attack=0 deg:20 deg:5``).
+    """
+
+    field: str
+    values: np.ndarray
+    spec: str
+
+    @property
+    def unit(self) -> str:
+        """The SI unit of the field (``""`` for a dimensionless one)."""
+        from ..case.fields import STUDY_FIELDS
+        from ..units import KINDS
+
+        return KINDS[STUDY_FIELDS[self.field]][0]
+
+
+def parse_grid_axis(text, source: str = "--grid") -> GridAxis:
+    """Parse ``NAME=START:STOP:N`` with units into a grid axis (at least 2 points).
+
+    Parameters
+    ----------
+    text : str or GridAxis
+        The specification (the unit may be written once, on STOP), e.g.
+        ``entry.misalignment_orientation=0:360 deg:13``; a GridAxis is returned as is.
+    source : str
+        The option named in errors.
+
+    Returns
+    -------
+    GridAxis
+
+    Raises
+    ------
+    CaseError
+        Naming ``source`` and the text: a field a study cannot vary, a bad
+        unit, N < 2, or START >= STOP.
+    """
+    if isinstance(text, GridAxis):
+        return text
+    from ..studies.sweep import parse_sweep_parameter
+
+    name, values = parse_sweep_parameter(str(text), source)
+    if len(values) < 2:
+        raise CaseError(source, text, "a grid axis needs N >= 2 points")
+    if not values[0] < values[-1]:
+        raise CaseError(source, text, "START must be below STOP")
+    return GridAxis(name, np.asarray(values, dtype=float), str(text))
+
+
+def correction_variable_names(settings) -> list:
+    """The Dataset's correction variables of the corrected entry variables.
+
+    Parameters
+    ----------
+    settings : TargetingSettings
+        Its ``variables`` and Earth (on wgs84 the heading is the azimuth).
+
+    Returns
+    -------
+    list of str
+        ``delta_flight_path_angle``, ``delta_heading`` (``delta_azimuth`` on
+        wgs84), and ``delta_speed`` when the speed is corrected.
+    """
+    wgs84 = settings.earth.model == "wgs84"
+    return [f"delta_{'azimuth' if (name == 'heading' and wgs84) else name}"
+            for name in settings.variables]
+
+
+def table_fingerprint(case, settings, axes) -> str:
+    """A hash of what determines a correction table: the case, the settings and the grid.
+
+    Parameters
+    ----------
+    case : Case
+        The nominal case.
+    settings : TargetingSettings
+        The targeting settings.
+    axes : sequence of GridAxis
+        The grid.
+
+    Returns
+    -------
+    str
+        SHA-256 hex digest, with the rvcomp version.
+    """
+    from .. import __version__
+
+    text = [f"rvcomp {__version__}", repr(case), repr(settings)]
+    text += [f"{a.field}:{np.asarray(a.values).tobytes().hex()}" for a in axes]
+    return hashlib.sha256("\n".join(text).encode()).hexdigest()
+
+
+def grid_domain(dataset) -> dict:
+    """The box a correction table covers: field -> (low, high) [SI], in grid order.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        A table of :func:`correction_table`.
+
+    Returns
+    -------
+    dict
+    """
+    return {name: (float(dataset[name].values[0]), float(dataset[name].values[-1]))
+            for name in json.loads(dataset.attrs["grid_fields"])}
+
+
+def failed_points(dataset) -> list:
+    """The grid points whose solve failed: their field values [SI] and the solver's message.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        A table of :func:`correction_table`.
+
+    Returns
+    -------
+    list of dict
+        ``{"point": {field: value}, "status": ..., "message": ...}``.
+    """
+    fields = json.loads(dataset.attrs["grid_fields"])
+    status = dataset["solver_status"].values
+    failed = []
+    for index in zip(*np.nonzero(status == STATUS_FAILED), strict=True):
+        failed.append({"point": {f: float(dataset[f].values[i])
+                                 for f, i in zip(fields, index, strict=True)},
+                       "status": "failed",
+                       "message": str(dataset["solver_message"].values[index])})
+    return failed
+
+
+def _snake_order(shape) -> list:
+    """Every index of a grid, each next to the one before (the inner axes reverse by turns)."""
+    if len(shape) == 1:
+        return [(i,) for i in range(shape[0])]
+    inner = _snake_order(shape[1:])
+    order = []
+    for i in range(shape[0]):
+        order += [(i, *rest) for rest in (inner if i % 2 == 0 else inner[::-1])]
+    return order
+
+
+def _check_grid(case, axes) -> None:
+    """Refuse grid values the case would reject, naming the axis (before any solve)."""
+    from ..case.fields import apply_values, rejected_rows
+
+    fields = [a.field for a in axes]
+    if len(set(fields)) != len(fields):
+        raise CaseError("--grid", [a.spec for a in axes], "names the same field twice")
+    for axis in axes:
+        bad = rejected_rows(case, {axis.field: axis.values})
+        if bad.any():
+            value = float(axis.values[np.argmax(bad)])
+            try:
+                apply_values(case, {axis.field: value}).validate()
+            except CaseError as exc:
+                raise CaseError("--grid", axis.spec, f"the case rejects {axis.field} = "
+                                f"{value:.6g} [SI]: {exc.allowed}") from None
+            raise CaseError("--grid", axis.spec, f"the case rejects {axis.field} = {value:.6g}")
+
+
+def _empty_dataset(case, settings, axes, fingerprint: str):
+    """The table before any solve: NaN corrections, every point unsolved."""
+    import xarray as xr
+
+    from .. import __version__
+    from ..case.fields import STUDY_FIELDS
+    from ..units import KINDS
+
+    dims = [a.field for a in axes]
+    shape = tuple(len(a.values) for a in axes)
+    coords = {a.field: (a.field, np.asarray(a.values, dtype=float),
+                        {"units": a.unit or "1", "long_name": a.field,
+                         "kind": STUDY_FIELDS[a.field]}) for a in axes}
+    nan = np.full(shape, np.nan)
+    variables = {}
+    for var, name in zip(correction_variable_names(settings), settings.variables, strict=True):
+        variables[var] = (dims, nan.copy(), {
+            "units": "m/s" if name == "speed" else "rad",
+            "long_name": _DELTA_LONG_NAMES[var[len("delta_"):]]})
+    for var, long_name in (
+            ("aim_offset_downrange", "aim-point offset: corrected entry without misalignment "
+                                     "minus the target, downrange"),
+            ("aim_offset_crossrange", "aim-point offset, crossrange"),
+            ("uncompensated_miss_downrange", "miss of the uncorrected misaligned entry, "
+                                             "downrange"),
+            ("uncompensated_miss_crossrange", "miss of the uncorrected misaligned entry, "
+                                              "crossrange"),
+            ("residual_miss", "distance of the corrected misaligned impact from the target, "
+                              "by independent re-simulation")):
+        variables[var] = (dims, nan.copy(), {"units": "m", "long_name": long_name})
+    variables["solver_status"] = (dims, np.full(shape, STATUS_UNSOLVED, dtype=np.int8), {
+        "long_name": "state of the point's compensation solve", "units": "1",
+        "flag_values": np.array([STATUS_UNSOLVED, STATUS_SOLVED, STATUS_FAILED], dtype=np.int8),
+        "flag_meanings": "unsolved solved failed"})
+    variables["solved"] = (dims, np.zeros(shape, dtype=np.int8), {
+        "long_name": "1 where the point was attempted (solved or failed)", "units": "1"})
+    variables["ipopt_iterations"] = (dims, np.full(shape, -1, dtype=np.int32), {
+        "long_name": "IPOPT iterations of the point's solve", "units": "1"})
+    variables["solver_message"] = (dims, np.full(shape, "", dtype=object), {
+        "long_name": "IPOPT's status, or why the point failed"})
+    kinds = {a.field: KINDS[STUDY_FIELDS[a.field]][0] for a in axes}
+    attrs = {"title": "rvcomp targeting correction table", "case": case.name,
+             "earth_model": settings.earth.model, "rvcomp_version": __version__,
+             "grid_specs": json.dumps([a.spec for a in axes]),
+             "grid_fields": json.dumps(dims), "grid_units": json.dumps(kinds),
+             "correction_variables": json.dumps(list(settings.variables)),
+             "residual_measured_by": f"re-simulation ({settings.reference_integrator.method}, "
+                                     f"rtol {settings.reference_integrator.rtol:g})",
+             "fingerprint": fingerprint, "complete": 0, "wall_s": 0.0}
+    return xr.Dataset(variables, coords=coords, attrs=attrs)
+
+
+def _store(dataset, index, result, names, wall: float) -> None:
+    """Put one solved point's result into the table."""
+    for var, name in zip(names, result.settings.variables, strict=True):
+        dataset[var].values[index] = result.correction[name]
+    dataset["aim_offset_downrange"].values[index] = result.aim_offset[0]
+    dataset["aim_offset_crossrange"].values[index] = result.aim_offset[1]
+    dataset["uncompensated_miss_downrange"].values[index] = result.miss.vector[0]
+    dataset["uncompensated_miss_crossrange"].values[index] = result.miss.vector[1]
+    dataset["residual_miss"].values[index] = result.residual_miss
+    dataset["solver_status"].values[index] = STATUS_SOLVED
+    dataset["ipopt_iterations"].values[index] = result.solver.iterations
+    dataset["solver_message"].values[index] = result.solver.status
+
+
+def write_netcdf(dataset, path) -> None:
+    """Write a table as netCDF-4 so that it appears whole or not at all.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        The table.
+    path : str or os.PathLike
+        The ``.nc`` file; its folder must exist.
+    """
+    path = pathlib.Path(path)
+    descriptor, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp",
+                                             dir=path.parent)
+    os.close(descriptor)
+    try:
+        dataset.to_netcdf(temporary, engine="netcdf4")
+        os.chmod(temporary, 0o666 & ~_umask())
+        os.replace(temporary, path)
+    except BaseException:
+        pathlib.Path(temporary).unlink(missing_ok=True)
+        raise
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _resume(out, fingerprint: str, force: bool):
+    """The partial table at ``out`` of the same inputs, or None to start afresh."""
+    import xarray as xr
+
+    path = pathlib.Path(out)
+    if not path.is_file():
+        return None
+    try:
+        with xr.open_dataset(path, engine="netcdf4") as stored:
+            previous = stored.load()
+    except (OSError, ValueError):
+        previous = None
+    if previous is not None and previous.attrs.get("fingerprint") == fingerprint:
+        if previous["solver_message"].dtype != object:
+            previous["solver_message"] = previous["solver_message"].astype(object)
+        return previous
+    if not force:
+        raise CaseError("--out", str(out), "holds a table of other inputs (another case, "
+                        "settings or grid); pass --force to replace it, or choose another name")
+    return None
+
+
+def correction_table(case, grid, settings=None, *, out=None, checkpoint_every: int = 10,
+                     force: bool = False, progress=None, on_write=None):
+    """Solve the exact compensation at every point of a grid of case fields.
+
+    Each point is the case with the grid's field values
+    (:func:`~rvcomp.case.fields.apply_values`), compensated by
+    :func:`~rvcomp.targeting.compensate` with the case's targeting settings,
+    warm-started from the previous point of a snake path through the grid.
+
+    Parameters
+    ----------
+    case : Case
+        The nominal case.
+    grid : sequence of str or GridAxis
+        The axes, ``"field=START:STOP:N"`` with units (:func:`parse_grid_axis`).
+    settings : TargetingSettings, optional
+        Default: the case's ``[targeting]`` section.
+    out : str or os.PathLike, optional
+        A netCDF file written every ``checkpoint_every`` points and at the end;
+        a partial table there of the same inputs (:func:`table_fingerprint`)
+        is continued, its attempted points skipped.
+    checkpoint_every : int
+        Points between writes of ``out``.
+    force : bool
+        Replace a table of other inputs at ``out`` (else a CaseError).
+    progress : callable, optional
+        Called as ``progress(done, total)`` after each point.
+    on_write : callable, optional
+        Called with ``out`` after each write (the CLI marks the file as its own).
+
+    Returns
+    -------
+    xarray.Dataset
+        One dimension per grid axis (coordinates in SI, ``units`` and
+        ``long_name`` attributes); the corrections ``delta_*`` [rad, m/s], the
+        aim offset, the uncompensated miss and the residual miss [m],
+        ``solver_status`` (:data:`STATUS_SOLVED`, :data:`STATUS_FAILED`) and
+        ``solver_message``; the attributes name the case, the Earth model, the
+        rvcomp version and the grid.
+
+    Raises
+    ------
+    CaseError
+        A bad grid specification, a grid value the case rejects, or a table
+        of other inputs at ``out`` without ``force``.
+    """
+    from ..case.fields import apply_values
+    from ..case.targeting import case_targeting_settings
+    from .compensation import compensate
+
+    axes = [parse_grid_axis(text) for text in grid]
+    if not axes:
+        raise CaseError("--grid", [], "give at least one grid axis")
+    settings = settings or case_targeting_settings(case)
+    settings.validate()
+    _check_grid(case, axes)
+    fingerprint = table_fingerprint(case, settings, axes)
+    dataset = _resume(out, fingerprint, force) if out else None
+    if dataset is None:
+        dataset = _empty_dataset(case, settings, axes, fingerprint)
+    names = correction_variable_names(settings)
+    order = _snake_order(tuple(len(a.values) for a in axes))
+    started = time.perf_counter() - float(dataset.attrs.get("wall_s", 0.0))
+    previous, since_write = None, 0
+    for done, index in enumerate(order, 1):
+        if dataset["solved"].values[index]:
+            previous = None
+            continue
+        values = {a.field: float(a.values[i]) for a, i in zip(axes, index, strict=True)}
+        point = apply_values(case, values)
+        try:
+            previous = compensate(point, settings, warm_start=previous)
+            _store(dataset, index, previous, names, 0.0)
+        except SolverError as exc:
+            previous = None
+            dataset["solver_status"].values[index] = STATUS_FAILED
+            dataset["solver_message"].values[index] = str(exc)
+        dataset["solved"].values[index] = 1
+        since_write += 1
+        if out and since_write >= checkpoint_every:
+            dataset.attrs["wall_s"] = time.perf_counter() - started
+            _write(dataset, out, on_write)
+            since_write = 0
+        if progress is not None:
+            progress(done, len(order))
+    dataset.attrs["wall_s"] = time.perf_counter() - started
+    dataset.attrs["complete"] = 1
+    if out:
+        _write(dataset, out, on_write)
+    return dataset
+
+
+def _write(dataset, out, on_write) -> None:
+    write_netcdf(dataset, out)
+    if on_write is not None:
+        on_write(out)
