@@ -33,6 +33,12 @@ of scenarios (plane, magnitude and roll rate drawn from
 by ``Function.map(N, "thread", 2)``, and compares it out of sample with no
 compensation and with the deterministic compensation.
 :func:`orientation_sweep` turns the misalignment plane through 360 deg.
+
+:func:`correction_table` solves the compensation over a grid of case fields
+(an :class:`xarray.Dataset`, netCDF on disk); :func:`correction_model` fits a
+smooth CasADi Function to it, :func:`validate_correction_model` measures its
+residual miss by re-simulation, and :func:`write_correction_c_code` exports it
+as dependency-free C.
 """
 
 from ..case.targeting import (
@@ -44,6 +50,7 @@ from ..case.targeting import (
                               case_targeting_settings,
                               parse_targeting_section,
 )
+from .ccode import ENTRY_POINT, write_correction_c_code
 from .compensation import (
                               CORRECTION_UNIT,
                               SUCCESS_STATUSES,
@@ -54,6 +61,13 @@ from .compensation import (
                               corrected_parameters,
                               correction_bounds,
 )
+from .correction_model import (
+                              MODEL_METHODS,
+                              ModelValidation,
+                              correction_model,
+                              model_outputs,
+                              validate_correction_model,
+)
 from .orientation import OrientationSweep, deflection_lead_angle, miss_lead_angle, orientation_sweep
 from .robust import (
                               ROBUST_REGULARISATION,
@@ -63,6 +77,17 @@ from .robust import (
                               robust_compensation_solver,
                               sample_scenarios,
 )
+from .tables import (
+                              STATUS_FAILED,
+                              STATUS_SOLVED,
+                              STATUS_UNSOLVED,
+                              GridAxis,
+                              correction_table,
+                              failed_points,
+                              grid_domain,
+                              parse_grid_axis,
+                              write_netcdf,
+)
 
 __all__ = ["CORRECTION_VARIABLES", "DEFAULT_ANGLE_BOUND", "DEFAULT_SPEED_FRACTION",
            "RobustSettings", "TargetingSettings", "case_targeting_settings",
@@ -71,4 +96,8 @@ __all__ = ["CORRECTION_VARIABLES", "DEFAULT_ANGLE_BOUND", "DEFAULT_SPEED_FRACTIO
            "corrected_parameters", "correction_bounds", "OrientationSweep", "orientation_sweep",
            "deflection_lead_angle", "miss_lead_angle",
            "ROBUST_REGULARISATION", "RobustCompensationResult", "StrategyStatistics",
-           "robust_compensate", "robust_compensation_solver", "sample_scenarios"]
+           "robust_compensate", "robust_compensation_solver", "sample_scenarios",
+           "ENTRY_POINT", "write_correction_c_code", "MODEL_METHODS", "ModelValidation",
+           "correction_model", "model_outputs", "validate_correction_model",
+           "STATUS_FAILED", "STATUS_SOLVED", "STATUS_UNSOLVED", "GridAxis", "correction_table",
+           "failed_points", "grid_domain", "parse_grid_axis", "write_netcdf"]
