@@ -19,7 +19,8 @@ import warnings
 from ..errors import CaseError, PhysicsWarning, RvcompError, SolverError
 
 #: Sub-commands, in the order ``rvcomp --help`` lists them.
-COMMANDS = ("simulate", "paper", "verify", "compensate", "montecarlo", "sweep", "trade")
+COMMANDS = ("simulate", "paper", "verify", "compensate", "montecarlo", "sweep", "trade",
+            "table")
 
 
 def build_parser() -> argparse.ArgumentParser:

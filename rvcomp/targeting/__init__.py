@@ -65,6 +65,7 @@ from .correction_model import (
                               MODEL_METHODS,
                               ModelValidation,
                               correction_model,
+                              harmonic_degree,
                               model_outputs,
                               validate_correction_model,
 )
@@ -98,6 +99,6 @@ __all__ = ["CORRECTION_VARIABLES", "DEFAULT_ANGLE_BOUND", "DEFAULT_SPEED_FRACTIO
            "ROBUST_REGULARISATION", "RobustCompensationResult", "StrategyStatistics",
            "robust_compensate", "robust_compensation_solver", "sample_scenarios",
            "ENTRY_POINT", "write_correction_c_code", "MODEL_METHODS", "ModelValidation",
-           "correction_model", "model_outputs", "validate_correction_model",
+           "correction_model", "harmonic_degree", "model_outputs", "validate_correction_model",
            "STATUS_FAILED", "STATUS_SOLVED", "STATUS_UNSOLVED", "GridAxis", "correction_table",
            "failed_points", "grid_domain", "parse_grid_axis", "write_netcdf"]

@@ -42,7 +42,7 @@ import numpy as np
 from ..errors import CaseError
 
 __all__ = ["MODEL_METHODS", "correction_model", "model_outputs", "ModelValidation",
-           "validate_correction_model", "MISS_FLOOR_FRACTION", "MAX_DEGREE"]
+           "validate_correction_model", "MISS_FLOOR_FRACTION", "MAX_DEGREE", "harmonic_degree"]
 
 #: The methods of :func:`correction_model`.
 MODEL_METHODS = ("harmonic", "bspline")
@@ -184,14 +184,34 @@ def _determined(design: np.ndarray) -> bool:
             == design.shape[1])
 
 
+def harmonic_degree(dataset) -> int:
+    """The default degree of the ``"harmonic"`` model of a table.
+
+    The highest degree up to :data:`MAX_DEGREE` whose basis the table's
+    solved points determine (the design matrix has full column rank), or 1.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        A correction table.
+
+    Returns
+    -------
+    int
+    """
+    fields = json.loads(dataset.attrs["grid_fields"])
+    inputs = [ca.SX.sym(_symbol_name(f)) for f in fields]
+    _, solved = _solved_values(dataset, model_outputs(dataset))
+    for degree in range(MAX_DEGREE, 1, -1):
+        if _determined(_design(dataset, fields, solved, inputs, degree)[1]):
+            return degree
+    return 1
+
+
 def _harmonic_fit(dataset, fields, values, solved, inputs, degree) -> list:
     if degree is None:
-        for degree in range(MAX_DEGREE, 0, -1):
-            basis, design = _design(dataset, fields, solved, inputs, degree)
-            if _determined(design) or degree == 1:
-                break
-    else:
-        basis, design = _design(dataset, fields, solved, inputs, int(degree))
+        degree = harmonic_degree(dataset)
+    basis, design = _design(dataset, fields, solved, inputs, int(degree))
     if not _determined(design):
         raise CaseError("degree", degree, f"the grid's {design.shape[0]} solved points do not "
                         f"determine the {design.shape[1]} functions of the basis; lower the "

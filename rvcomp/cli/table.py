@@ -1,0 +1,252 @@
+"""``rvcomp table``: a targeting correction table, its validated model, and the model as C."""
+
+from __future__ import annotations
+
+import math
+import pathlib
+import time
+
+from ..errors import CaseError
+from ._common import (
+    HelpFormatter,
+    add_case_argument,
+    add_force_argument,
+    case_from_args,
+    check_outputs,
+    emit_json,
+    report_written,
+    save_plot,
+)
+
+__all__ = ["EXAMPLES", "register", "summary_text", "run"]
+
+EXAMPLES = """\
+examples:
+  rvcomp table --grid "angle_of_attack=0:20 deg:5" --grid "misalignment_orientation=0:360 deg:13" \\
+               --out corrections.nc
+  rvcomp table --grid "angle_of_attack=0:20 deg:5" --grid "misalignment_orientation=0:360 deg:13" \\
+               --out corrections.nc --c-code corrections.c --validate 200 --plot residual.png
+  rvcomp table my_case.toml --grid "angle_of_attack=0:10 deg:4" \\
+               --grid "misalignment_orientation=0:360 deg:9" --grid "roll_rate=1:3 rev/s:3" \\
+               --out table.nc --json
+
+Each --grid is NAME=START:STOP:N (N >= 2, START < STOP, units on both or only on STOP);
+NAME is any case field a sweep accepts. The model's inputs, and the C function's in[],
+are the --grid fields in the order given, in SI. A rerun with the same inputs continues
+a table left unfinished in --out.
+"""
+
+
+def register(subparsers) -> None:
+    """Add the ``table`` sub-command to the ``rvcomp`` parser.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        What ``ArgumentParser.add_subparsers`` returned.
+    """
+    parser = subparsers.add_parser(
+        "table", help="solve the compensation over a grid, fit and validate a correction "
+                      "model, export it as C",
+        description=(
+            "Solve the exact compensation (the NLP of 'rvcomp compensate') at every point of a "
+            "grid of case fields, warm-started along the grid, and write the corrections, aim "
+            "offsets, uncompensated and residual misses as netCDF. Fit a smooth correction "
+            "model (a CasADi Function) to the table, validate it by re-simulation at random "
+            "points of the domain, and optionally write it as self-contained C."),
+        epilog=EXAMPLES, formatter_class=HelpFormatter)
+    add_case_argument(parser)
+    parser.add_argument("--grid", action="append", required=True, metavar="NAME=START:STOP:N",
+                        help="a grid axis; repeat for each field, in the model's input order")
+    parser.add_argument("--out", required=True, metavar="FILE.nc",
+                        help="the table (netCDF-4; written every few points, so that a rerun "
+                             "continues it)")
+    parser.add_argument("--c-code", metavar="FILE.c",
+                        help="write the model as C: FILE.c and FILE.h beside it")
+    parser.add_argument("--validate", type=int, default=200, metavar="N",
+                        help="random points of the domain where the model's residual miss is "
+                             "measured by re-simulation (0: none)")
+    parser.add_argument("--seed", type=int, default=1, metavar="S",
+                        help="seed of the validation points")
+    parser.add_argument("--method", choices=("harmonic", "bspline"), default="harmonic",
+                        help="the model: least squares in (theta0 cos psi0, theta0 sin psi0) "
+                             "polynomials, or CasADi's bspline through the grid")
+    parser.add_argument("--degree", type=int, metavar="D",
+                        help="degree of the harmonic model (default: the highest up to 5 the "
+                             "grid determines)")
+    parser.add_argument("--plot", metavar="FILE",
+                        help="draw the validation residual over the domain (.png, .pdf, .svg, "
+                             "...: the extension's format)")
+    add_force_argument(parser)
+    parser.add_argument("--json", action="store_true", help="print the results as JSON (SI)")
+    parser.set_defaults(func=run)
+
+
+def _check_file(args, option: str, path, suffix: str) -> None:
+    """The output policy of :mod:`rvcomp.io` for a file kind it does not know (.nc, .c, .h)."""
+    from ..io import written_by
+
+    path = pathlib.Path(path)
+    if path.suffix.lower() != suffix:
+        raise CaseError(option, str(path), f"must end in {suffix}")
+    if not path.parent.is_dir():
+        raise CaseError(option, str(path), f"the folder {str(path.parent)!r} does not exist; "
+                        "create it first (rvcomp does not create folders)")
+    if path.is_dir():
+        raise CaseError(option, str(path), "is an existing folder, not a file")
+    previous = written_by(path)
+    if (path.exists() or path.is_symlink()) and not args.force and (
+            previous is None or previous.get("command") != args.command):
+        who = (f"was written by 'rvcomp {previous['command']}'" if previous is not None
+               else "exists and was not written by rvcomp")
+        raise CaseError(option, str(path), f"{who}; pass --force to replace it, or choose "
+                        "another name")
+
+
+def _check_options(args) -> None:
+    check_outputs(args, plot="figure")
+    _check_file(args, "--out", args.out, ".nc")
+    if args.c_code:
+        _check_file(args, "--c-code", args.c_code, ".c")
+        _check_file(args, "--c-code", pathlib.Path(args.c_code).with_suffix(".h"), ".h")
+        if not pathlib.Path(args.c_code).stem.isidentifier():
+            raise CaseError("--c-code", args.c_code, "the file's name (without .c) must be a C "
+                            "identifier: letters, digits and underscores")
+    if not 0 <= args.validate <= 100_000:
+        raise CaseError("--validate", args.validate, "must be a number of points from 0 to "
+                        "100000")
+    if args.degree is not None and not 1 <= args.degree <= 8:
+        raise CaseError("--degree", args.degree, "must be from 1 to 8")
+    if args.plot and args.validate == 0:
+        raise CaseError("--plot", args.plot, "draws the validation: give --validate N > 0")
+
+
+def _quantity(field: str, value: float) -> str:
+    from ..case.fields import STUDY_FIELDS
+    from ..units import KINDS
+
+    kind = STUDY_FIELDS[field]
+    if kind == "angle":
+        return f"{math.degrees(value):.4g} deg"
+    if kind == "angular_rate":
+        return f"{value / (2 * math.pi):.4g} rev/s"
+    return f"{value:.5g} {KINDS[kind][0]}".rstrip()
+
+
+def summary_text(data: dict) -> str:
+    """The readable summary of ``rvcomp table``'s JSON results.
+
+    Parameters
+    ----------
+    data : dict
+        What ``rvcomp table --json`` prints.
+
+    Returns
+    -------
+    str
+    """
+    lines = [f"rvcomp table: {data['case']} ({data['earth']} Earth), {data['points']} grid "
+             f"points: {data['solved']} solved, {len(data['failed'])} failed, "
+             f"{data['table_wall_s']:.1f} s of solves"]
+    for spec in data["grid"]:
+        lines.append(f"  grid                  {spec}")
+    for failure in data["failed"]:
+        point = ", ".join(f"{k} = {_quantity(k, v)}" for k, v in failure["point"].items())
+        lines.append(f"  failed at {point}: {failure['message']}")
+    model = data["model"]
+    lines.append(f"  model                 {model['method']}"
+                 + (f" (degree {model['degree']})" if model.get("degree") else "")
+                 + f", outputs {', '.join(model['outputs'])}")
+    v = data["validation"]
+    if v is not None:
+        worst = ", ".join(f"{k} = {_quantity(k, val)}" for k, val in v["worst_point"].items()
+                          if k not in ("residual_m", "uncompensated_miss_m"))
+        lines += [
+            f"  validation            {v['samples']} random points, residual miss by "
+            "re-simulation:",
+            f"    max {v['max_residual_m']:.3g} m, RMS {v['rms_residual_m']:.3g} m, 95th "
+            f"percentile {v['p95_residual_m']:.3g} m",
+            f"    at most {100 * v['max_fraction_of_uncompensated']:.3g} % of the uncompensated "
+            f"miss (worst at {worst})",
+        ]
+    lines.append(f"  wall time             {data['wall_s']:.1f} s")
+    return "\n".join(lines)
+
+
+def run(args) -> int:
+    """Run ``rvcomp table``: solve the grid, fit, validate, export; print the summary or JSON.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        Exit status 0 (errors raise :class:`~rvcomp.errors.CaseError`, exit 2,
+        or :class:`~rvcomp.errors.SolverError`, exit 1).
+    """
+    started = time.perf_counter()
+    _check_options(args)
+    # Imported here, not at module level: building the command line imports every command.
+    from ..io import record_output
+    from ..targeting import (
+        correction_model,
+        correction_table,
+        failed_points,
+        grid_domain,
+        harmonic_degree,
+        model_outputs,
+        parse_grid_axis,
+        validate_correction_model,
+        write_correction_c_code,
+    )
+
+    axes = [parse_grid_axis(text) for text in args.grid]
+    case = case_from_args(args)
+    dataset = correction_table(case, axes, out=args.out, force=args.force,
+                               on_write=lambda path: record_output(path, args.command))
+    degree = (harmonic_degree(dataset) if args.degree is None else args.degree) \
+        if args.method == "harmonic" else None
+    model = correction_model(dataset, args.method, degree)
+    validation = None
+    if args.validate:
+        validation = validate_correction_model(case, model, dataset, samples=args.validate,
+                                               seed=args.seed)
+    if args.c_code:
+        source, header = write_correction_c_code(model, args.c_code, grid_domain(dataset),
+                                                 validation)
+        record_output(source, args.command)
+        record_output(header, args.command)
+    if args.plot:
+        import numpy as np
+
+        from ..plotting.correction import plot_correction_validation
+
+        mesh = np.meshgrid(*[dataset[a.field].values for a in axes], indexing="ij")
+        grid_points = np.column_stack([m.ravel() for m in mesh])
+        save_plot(args, plot_correction_validation(validation, grid_points,
+                                                   f"{case.name}: correction model"))
+    solved = int((dataset["solver_status"].values == 0).sum())
+    data = {
+        "case": case.name, "earth": dataset.attrs["earth_model"],
+        "grid": [a.spec for a in axes], "fields": [a.field for a in axes],
+        "points": int(dataset["solver_status"].size), "solved": solved,
+        "failed": failed_points(dataset),
+        "table_wall_s": float(dataset.attrs["wall_s"]),
+        "model": {"method": args.method, "degree": degree,
+                  "outputs": model_outputs(dataset)},
+        "validation": None if validation is None else validation.to_dict(),
+        "files": {"table": args.out, "c_code": args.c_code,
+                  "header": (str(pathlib.Path(args.c_code).with_suffix(".h"))
+                             if args.c_code else None), "plot": args.plot},
+        "wall_s": time.perf_counter() - started,
+    }
+    if args.json:
+        emit_json(data)
+    else:
+        print(summary_text(data))
+        report_written(("table", args.out), ("C code", args.c_code),
+                       ("C header", data["files"]["header"]), ("figure", args.plot))
+    return 0
