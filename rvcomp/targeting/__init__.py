@@ -87,6 +87,7 @@ from .tables import (
                               failed_points,
                               grid_domain,
                               parse_grid_axis,
+                              snake_order,
                               write_netcdf,
 )
 
@@ -101,4 +102,4 @@ __all__ = ["CORRECTION_VARIABLES", "DEFAULT_ANGLE_BOUND", "DEFAULT_SPEED_FRACTIO
            "ENTRY_POINT", "write_correction_c_code", "MODEL_METHODS", "ModelValidation",
            "correction_model", "harmonic_degree", "model_outputs", "validate_correction_model",
            "STATUS_FAILED", "STATUS_SOLVED", "STATUS_UNSOLVED", "GridAxis", "correction_table",
-           "failed_points", "grid_domain", "parse_grid_axis", "write_netcdf"]
+           "failed_points", "grid_domain", "parse_grid_axis", "snake_order", "write_netcdf"]

@@ -31,7 +31,7 @@ from ..errors import CaseError, SolverError
 
 __all__ = ["GridAxis", "parse_grid_axis", "correction_variable_names", "correction_table",
            "table_fingerprint", "STATUS_UNSOLVED", "STATUS_SOLVED", "STATUS_FAILED",
-           "failed_points", "grid_domain", "write_netcdf"]
+           "failed_points", "grid_domain", "write_netcdf", "snake_order"]
 
 #: ``solver_status`` codes.
 STATUS_UNSOLVED, STATUS_SOLVED, STATUS_FAILED = -1, 0, 1
@@ -95,7 +95,13 @@ def parse_grid_axis(text, source: str = "--grid") -> GridAxis:
         return text
     from ..studies.sweep import parse_sweep_parameter
 
-    name, values = parse_sweep_parameter(str(text), source)
+    try:
+        name, values = parse_sweep_parameter(str(text), source)
+    except CaseError as exc:
+        if exc.value == text:
+            raise
+        # Echo the whole specification, and name the part that is wrong.
+        raise CaseError(source, text, f"{exc.value!r}: {exc.allowed}") from None
     if len(values) < 2:
         raise CaseError(source, text, "a grid axis needs N >= 2 points")
     if not values[0] < values[-1]:
@@ -186,11 +192,14 @@ def failed_points(dataset) -> list:
     return failed
 
 
-def _snake_order(shape) -> list:
-    """Every index of a grid, each next to the one before (the inner axes reverse by turns)."""
+def snake_order(shape) -> list:
+    """Every index of a grid, each next to the one before (the inner axes reverse by turns).
+
+    The path along which :func:`correction_table` warm-starts each solve from the last.
+    """
     if len(shape) == 1:
         return [(i,) for i in range(shape[0])]
-    inner = _snake_order(shape[1:])
+    inner = snake_order(shape[1:])
     order = []
     for i in range(shape[0]):
         order += [(i, *rest) for rest in (inner if i % 2 == 0 else inner[::-1])]
@@ -394,7 +403,7 @@ def correction_table(case, grid, settings=None, *, out=None, checkpoint_every: i
     if dataset is None:
         dataset = _empty_dataset(case, settings, axes, fingerprint)
     names = correction_variable_names(settings)
-    order = _snake_order(tuple(len(a.values) for a in axes))
+    order = snake_order(tuple(len(a.values) for a in axes))
     started = time.perf_counter() - float(dataset.attrs.get("wall_s", 0.0))
     previous, since_write = None, 0
     for done, index in enumerate(order, 1):
