@@ -20,8 +20,9 @@ Two methods:
     every plane is the same entry. Without both axes the basis is the
     Legendre tensor product alone.
 ``"bspline"``
-    ``casadi.interpolant(..., "bspline")`` through the grid values (a
-    periodic plane axis is handled by the grid covering 0-360 deg).
+    ``casadi.interpolant(..., "bspline")`` through the grid values, cubic
+    on axes of 4 points or more (a periodic plane axis is handled by the
+    grid covering 0-360 deg).
 
 :func:`validate_correction_model` measures the model where it is used: at
 points drawn uniformly inside the grid's box (off the grid), it applies the
@@ -228,7 +229,9 @@ def _bspline(dataset, fields, values, solved, inputs) -> list:
     shape = tuple(len(g) for g in grid)
     columns = [values[:, k].reshape(shape).ravel(order="F") for k in range(values.shape[1])]
     data = np.column_stack(columns).ravel()
-    spline = ca.interpolant("table", "bspline", grid, data)
+    # Cubic where an axis has 4 points or more; lower where it has fewer.
+    spline = ca.interpolant("table", "bspline", grid, data,
+                            {"degree": [min(3, len(g) - 1) for g in grid]})
     out = spline(ca.vertcat(*inputs))
     return [out[k] for k in range(values.shape[1])]
 
