@@ -113,3 +113,21 @@ def test_a_c_file_name_must_be_a_c_identifier(table, tmp_path):
     with pytest.raises(CaseError, match="--c-code"):
         targeting.write_correction_c_code(model, tmp_path / "table.cpp",
                                           targeting.grid_domain(table))
+
+
+@needs_compiler
+@pytest.mark.slow
+def test_the_correction_table_example(tmp_path):
+    """examples/correction_table.py --fast: builds, validates, exports, compiles and calls C."""
+    from tests.test_examples import NUMBER, run_example
+
+    out = run_example("correction_table.py", "--fast", cwd=tmp_path, timeout=300)
+    assert "table: 36 grid points, 36 solved" in out
+    fraction = re.search(rf"max fraction of the uncompensated miss ({NUMBER})", out)
+    # Measured with --fast (36 solves, degree 3): 0.00137.
+    assert fraction and float(fraction.group(1)) < 0.01
+    assert "goal (under 1 % of the uncompensated miss): met" in out
+    assert "returned 0" in out and "largest difference C - CasADi: 0" in out
+    assert "outside the domain (theta0 = 25 deg): returned 1" in out
+    for name in ("corrections.nc", "corrections.c", "corrections.h"):
+        assert (tmp_path / name).is_file()
