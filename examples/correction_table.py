@@ -99,7 +99,8 @@ def main(argv=None) -> int:
           f"returned {status}")
     for name, c_value, py_value in zip(model.name_out(), out, expected, strict=True):
         print(f"  {name:<26} C {c_value:+.15e}   CasADi {py_value:+.15e}")
-    print(f"largest difference C - CasADi: {np.max(np.abs(out - expected)):.3g}")
+    relative = np.max(np.abs(out - expected) / np.abs(expected))
+    print(f"largest relative difference C - CasADi: {relative:.3g}")
     outside, _ = call_c(lib, [math.radians(25.0), 0.0], model.n_out())
     print(f"outside the domain (theta0 = 25 deg): returned {outside}")
     return 0

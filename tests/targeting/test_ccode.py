@@ -127,7 +127,10 @@ def test_the_correction_table_example(tmp_path):
     # Measured with --fast (36 solves, degree 3): 0.00137.
     assert fraction and float(fraction.group(1)) < 0.01
     assert "goal (under 1 % of the uncompensated miss): met" in out
-    assert "returned 0" in out and "largest difference C - CasADi: 0" in out
+    assert "returned 0" in out
+    difference = re.search(rf"largest relative difference C - CasADi: ({NUMBER})", out)
+    # Measured 0 (the same operations in the same order); 1e-12 allows a compiler's FMA.
+    assert difference and float(difference.group(1)) < 1e-12
     assert "outside the domain (theta0 = 25 deg): returned 1" in out
     for name in ("corrections.nc", "corrections.c", "corrections.h"):
         assert (tmp_path / name).is_file()
