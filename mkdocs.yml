@@ -24,6 +24,7 @@ nav:
       - Simulate: howto/simulate.md
       - Compensate a misalignment: howto/compensate.md
       - Target on a rotating Earth: howto/rotating-earth.md
+      - Build a targeting correction table: howto/correction-table.md
       - Run a Monte Carlo (and on Dask): howto/montecarlo.md
       - Sweep parameters, trade the roll rate: howto/studies.md
       - Reproduce the paper: howto/paper.md
