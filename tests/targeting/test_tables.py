@@ -150,3 +150,44 @@ def testsnake_order_visits_every_point_by_neighbours():
     assert sorted(order) == sorted(np.ndindex(3, 2, 4))
     steps = [np.abs(np.subtract(a, b)).sum() for a, b in zip(order[:-1], order[1:], strict=True)]
     assert steps == [1] * (len(order) - 1)
+
+
+def _case_with_targeting(targeting_section: dict, entry: dict | None = None):
+    import tomllib
+
+    from rvcomp.case import case_from_dict, paper_case_path
+
+    data = tomllib.loads(paper_case_path().read_text())
+    data["entry"].update(entry or {})
+    data["targeting"] = targeting_section
+    return case_from_dict(data)
+
+
+def test_on_wgs84_the_heading_correction_is_the_azimuth():
+    case = _case_with_targeting({"earth": "wgs84"}, {"latitude": "28.5 deg",
+                                                     "longitude": "-80.6 deg",
+                                                     "azimuth": "90 deg"})
+    table = targeting.correction_table(case, ["angle_of_attack=5:20 deg:2",
+                                              "misalignment_orientation=0:270 deg:4"])
+    assert table.attrs["earth_model"] == "wgs84"
+    assert "delta_azimuth" in table and "delta_heading" not in table
+    assert table["delta_azimuth"].attrs["long_name"] == "change of the entry azimuth"
+    # The exact solves' residuals, re-simulated: measured at most 3.6e-6 m.
+    assert float(table["residual_miss"].max()) < 1e-4
+    model = targeting.correction_model(table, degree=1)
+    assert model.name_out()[1] == "delta_azimuth"
+
+
+@pytest.mark.slow
+def test_a_speed_correction_is_tabulated_when_the_speed_is_varied():
+    case = _case_with_targeting({"vary": ["flight_path_angle", "heading", "speed"]})
+    table = targeting.correction_table(case, ["angle_of_attack=5:20 deg:2",
+                                              "misalignment_orientation=0:270 deg:4"])
+    assert table["delta_speed"].attrs["units"] == "m/s"
+    direct = targeting.compensate(case.with_entry(angle_of_attack=math.radians(20),
+                                                  misalignment_orientation=math.pi))
+    assert float(table["delta_speed"].values[1, 2]) == pytest.approx(
+        # Warm against cold start: measured 9.5e-6 m/s apart. With three variables the
+        # objective sets the split, to IPOPT's tol of 1e-5 units of 1e-3 u0 = 7e-5 m/s.
+        direct.correction["speed"], abs=1e-4)
+    assert targeting.correction_model(table).name_out()[2] == "delta_speed"
