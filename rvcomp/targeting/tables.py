@@ -277,7 +277,7 @@ def _empty_dataset(case, settings, axes, fingerprint: str):
     return xr.Dataset(variables, coords=coords, attrs=attrs)
 
 
-def _store(dataset, index, result, names, wall: float) -> None:
+def _store(dataset, index, result, names) -> None:
     """Put one solved point's result into the table."""
     for var, name in zip(names, result.settings.variables, strict=True):
         dataset[var].values[index] = result.correction[name]
@@ -388,9 +388,7 @@ def correction_table(case, grid, settings=None, *, out=None, checkpoint_every: i
         A bad grid specification, a grid value the case rejects, or a table
         of other inputs at ``out`` without ``force``.
     """
-    from ..case.fields import apply_values
     from ..case.targeting import case_targeting_settings
-    from .compensation import compensate
 
     axes = [parse_grid_axis(text) for text in grid]
     if not axes:
@@ -402,9 +400,31 @@ def correction_table(case, grid, settings=None, *, out=None, checkpoint_every: i
     dataset = _resume(out, fingerprint, force) if out else None
     if dataset is None:
         dataset = _empty_dataset(case, settings, axes, fingerprint)
-    names = correction_variable_names(settings)
     order = snake_order(tuple(len(a.values) for a in axes))
     started = time.perf_counter() - float(dataset.attrs.get("wall_s", 0.0))
+    try:
+        _solve_points(case, settings, axes, dataset, order, out, checkpoint_every, progress,
+                      on_write, started)
+    except KeyboardInterrupt:
+        # Keep what was solved since the last write: the rerun continues from there.
+        if out:
+            dataset.attrs["wall_s"] = time.perf_counter() - started
+            _write(dataset, out, on_write)
+        raise
+    dataset.attrs["wall_s"] = time.perf_counter() - started
+    dataset.attrs["complete"] = 1
+    if out:
+        _write(dataset, out, on_write)
+    return dataset
+
+
+def _solve_points(case, settings, axes, dataset, order, out, checkpoint_every, progress,
+                  on_write, started) -> None:
+    """Solve the grid's unattempted points in ``order``, each warm-started from the last."""
+    from ..case.fields import apply_values
+    from .compensation import compensate
+
+    names = correction_variable_names(settings)
     previous, since_write = None, 0
     for done, index in enumerate(order, 1):
         if dataset["solved"].values[index]:
@@ -414,7 +434,7 @@ def correction_table(case, grid, settings=None, *, out=None, checkpoint_every: i
         point = apply_values(case, values)
         try:
             previous = compensate(point, settings, warm_start=previous)
-            _store(dataset, index, previous, names, 0.0)
+            _store(dataset, index, previous, names)
         except SolverError as exc:
             previous = None
             dataset["solver_status"].values[index] = STATUS_FAILED
@@ -427,11 +447,6 @@ def correction_table(case, grid, settings=None, *, out=None, checkpoint_every: i
             since_write = 0
         if progress is not None:
             progress(done, len(order))
-    dataset.attrs["wall_s"] = time.perf_counter() - started
-    dataset.attrs["complete"] = 1
-    if out:
-        _write(dataset, out, on_write)
-    return dataset
 
 
 def _write(dataset, out, on_write) -> None:

@@ -111,6 +111,20 @@ def test_an_interrupted_table_resumes(case, table, tmp_path):
                                           "misalignment_orientation=0:180 deg:2"], out=out)
 
 
+def test_ctrl_c_keeps_the_points_solved_since_the_last_write(case, tmp_path):
+    out = tmp_path / "interrupted.nc"
+
+    def interrupt_after_two(done, total):
+        if done == 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        targeting.correction_table(case, GRID, out=out, checkpoint_every=10,
+                                   progress=interrupt_after_two)
+    with xr.open_dataset(out) as partial:
+        assert int(partial["solved"].sum()) == 2 and partial.attrs["complete"] == 0
+
+
 def test_a_failed_point_is_recorded_not_fatal(case):
     """Bounds of 10 µrad reach the target at θ0 = 0.5 deg (about 4 µrad) but not at 20 deg."""
     settings = dataclasses.replace(targeting.case_targeting_settings(case), bounds={
