@@ -61,6 +61,9 @@ def register(subparsers) -> None:
     parser.add_argument("--out", required=True, metavar="FILE.nc",
                         help="the table (netCDF-4; written every few points, so that a rerun "
                              "continues it)")
+    parser.add_argument("--workers", type=int, default=1, metavar="W",
+                        help="local worker processes, each solving a chunk of neighbouring "
+                             "points")
     parser.add_argument("--c-code", metavar="FILE.c",
                         help="write the model as C: FILE.c and FILE.h beside it")
     parser.add_argument("--validate", type=int, default=200, metavar="N",
@@ -115,6 +118,8 @@ def _check_options(args) -> None:
     if not 0 <= args.validate <= 100_000:
         raise CaseError("--validate", args.validate, "must be a number of points from 0 to "
                         "100000")
+    if not 1 <= args.workers <= 256:
+        raise CaseError("--workers", args.workers, "must be a number of processes from 1 to 256")
     if args.degree is not None and not 1 <= args.degree <= 8:
         raise CaseError("--degree", args.degree, "must be from 1 to 8")
     if args.plot and args.validate == 0:
@@ -206,6 +211,7 @@ def run(args) -> int:
     axes = [parse_grid_axis(text) for text in args.grid]
     case = case_from_args(args)
     dataset = correction_table(case, axes, out=args.out, force=args.force,
+                               workers=args.workers,
                                on_write=lambda path: record_output(path, args.command))
     degree = (harmonic_degree(dataset) if args.degree is None else args.degree) \
         if args.method == "harmonic" else None

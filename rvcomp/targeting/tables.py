@@ -11,8 +11,9 @@ A point whose solve fails is recorded with its status, not fatal; with
 ``out`` the Dataset is written as netCDF every few points, and a rerun with the
 same inputs continues from it.
 
-The solves run serially: each takes 0.1-0.3 s, and the warm start from the
-neighbour (which a pool of workers would lose) is what keeps them short.
+The points are solved as a study (:func:`rvcomp.studies.run_study`): in
+chunks of consecutive points along the snake path, in this process, in
+worker processes or on Dask; ``out`` is written after each chunk.
 """
 
 from __future__ import annotations
@@ -31,7 +32,8 @@ from ..errors import CaseError, SolverError
 
 __all__ = ["GridAxis", "parse_grid_axis", "correction_variable_names", "correction_table",
            "table_fingerprint", "STATUS_UNSOLVED", "STATUS_SOLVED", "STATUS_FAILED",
-           "failed_points", "grid_domain", "write_netcdf", "snake_order"]
+           "failed_points", "grid_domain", "write_netcdf", "snake_order",
+           "CompensationTableStudy"]
 
 #: ``solver_status`` codes.
 STATUS_UNSOLVED, STATUS_SOLVED, STATUS_FAILED = -1, 0, 1
@@ -277,18 +279,98 @@ def _empty_dataset(case, settings, axes, fingerprint: str):
     return xr.Dataset(variables, coords=coords, attrs=attrs)
 
 
-def _store(dataset, index, result, names) -> None:
-    """Put one solved point's result into the table."""
-    for var, name in zip(names, result.settings.variables, strict=True):
-        dataset[var].values[index] = result.correction[name]
-    dataset["aim_offset_downrange"].values[index] = result.aim_offset[0]
-    dataset["aim_offset_crossrange"].values[index] = result.aim_offset[1]
-    dataset["uncompensated_miss_downrange"].values[index] = result.miss.vector[0]
-    dataset["uncompensated_miss_crossrange"].values[index] = result.miss.vector[1]
-    dataset["residual_miss"].values[index] = result.residual_miss
-    dataset["solver_status"].values[index] = STATUS_SOLVED
-    dataset["ipopt_iterations"].values[index] = result.solver.iterations
-    dataset["solver_message"].values[index] = result.solver.status
+#: The per-point results a study chunk returns, besides the corrections.
+_POINT_COLUMNS = ("aim_offset_downrange", "aim_offset_crossrange",
+                  "uncompensated_miss_downrange", "uncompensated_miss_crossrange",
+                  "residual_miss", "solver_status", "ipopt_iterations", "solver_message")
+
+
+def _point_record(result, names) -> dict:
+    """One solved point's row: the corrections, aim offset, misses and IPOPT's report."""
+    record = {var: result.correction[name]
+              for var, name in zip(names, result.settings.variables, strict=True)}
+    record.update(aim_offset_downrange=result.aim_offset[0],
+                  aim_offset_crossrange=result.aim_offset[1],
+                  uncompensated_miss_downrange=result.miss.vector[0],
+                  uncompensated_miss_crossrange=result.miss.vector[1],
+                  residual_miss=result.residual_miss, solver_status=STATUS_SOLVED,
+                  ipopt_iterations=result.solver.iterations,
+                  solver_message=result.solver.status)
+    return record
+
+
+@dataclass(frozen=True)
+class CompensationTableStudy:
+    """The study evaluator of a correction table (:func:`rvcomp.studies.run_study`).
+
+    Called with rows of grid points (study fields [SI], indexed by the point's
+    flat index in the grid), it compensates each in turn, warm-started from
+    the row before, and returns one row of results per point; a failed solve
+    gives a row with ``solver_status`` :data:`STATUS_FAILED` and the message.
+
+    Attributes
+    ----------
+    case : Case
+        The nominal case.
+    settings : TargetingSettings
+        The targeting settings of every point.
+    fields : tuple of str
+        The grid's study fields, the columns of the rows.
+    """
+
+    case: object
+    settings: object
+    fields: tuple
+
+    def fingerprint(self) -> str:
+        """Text that identifies what the study computes (the case, settings and fields)."""
+        return f"correction-table:{self.case!r}:{self.settings!r}:{self.fields!r}"
+
+    def __call__(self, rows, threads: int = 1):
+        """The results of ``rows`` (one per grid point), in their order.
+
+        Parameters
+        ----------
+        rows : pandas.DataFrame
+            One column per field of :attr:`fields` [SI]; the index is kept.
+        threads : int
+            Unused: the solves are sequential, each warm-started from the last.
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
+        import pandas as pd
+
+        from ..case.fields import apply_values
+        from .compensation import compensate
+
+        names = correction_variable_names(self.settings)
+        records, previous = [], None
+        for values in rows[list(self.fields)].to_numpy(dtype=float):
+            point = apply_values(self.case, dict(zip(self.fields, values, strict=True)))
+            try:
+                previous = compensate(point, self.settings, warm_start=previous)
+                records.append(_point_record(previous, names))
+            except SolverError as exc:
+                previous = None
+                records.append({"solver_status": STATUS_FAILED, "solver_message": str(exc)})
+        table = pd.DataFrame.from_records(records, index=rows.index)
+        return table.reindex(columns=[*names, *_POINT_COLUMNS])
+
+
+def _store_chunk(dataset, table) -> None:
+    """Put a chunk's results into the table, at the points its index names."""
+    shape = dataset["solver_status"].shape
+    indices = np.unravel_index(table.index.to_numpy(dtype=np.int64), shape)
+    for name in table.columns:
+        column = table[name].to_numpy()
+        if name == "solver_message":
+            column = np.array([v if isinstance(v, str) else "" for v in column], dtype=object)
+        elif name == "ipopt_iterations":
+            column = np.nan_to_num(column.astype(float), nan=-1).astype(np.int32)
+        dataset[name].values[indices] = column
+    dataset["solved"].values[indices] = 1
 
 
 def write_netcdf(dataset, path) -> None:
@@ -343,7 +425,8 @@ def _resume(out, fingerprint: str, force: bool):
 
 
 def correction_table(case, grid, settings=None, *, out=None, checkpoint_every: int = 10,
-                     force: bool = False, progress=None, on_write=None):
+                     workers: int = 1, client=None, force: bool = False, progress=None,
+                     on_write=None):
     """Solve the exact compensation at every point of a grid of case fields.
 
     Each point is the case with the grid's field values
@@ -364,11 +447,17 @@ def correction_table(case, grid, settings=None, *, out=None, checkpoint_every: i
         a partial table there of the same inputs (:func:`table_fingerprint`)
         is continued, its attempted points skipped.
     checkpoint_every : int
-        Points between writes of ``out``.
+        Points per chunk of the study (:func:`rvcomp.studies.run_study`):
+        ``out`` is written after each chunk.
+    workers : int
+        Local worker processes solving chunks side by side (the points of a
+        chunk warm-started one from the other).
+    client : distributed.Client, optional
+        Solve the chunks on this Dask cluster instead.
     force : bool
         Replace a table of other inputs at ``out`` (else a CaseError).
     progress : callable, optional
-        Called as ``progress(done, total)`` after each point.
+        Called as ``progress(done, total)`` after each chunk (points attempted).
     on_write : callable, optional
         Called with ``out`` after each write (the CLI marks the file as its own).
 
@@ -400,17 +489,11 @@ def correction_table(case, grid, settings=None, *, out=None, checkpoint_every: i
     dataset = _resume(out, fingerprint, force) if out else None
     if dataset is None:
         dataset = _empty_dataset(case, settings, axes, fingerprint)
-    order = snake_order(tuple(len(a.values) for a in axes))
     started = time.perf_counter() - float(dataset.attrs.get("wall_s", 0.0))
-    try:
-        _solve_points(case, settings, axes, dataset, order, out, checkpoint_every, progress,
-                      on_write, started)
-    except KeyboardInterrupt:
-        # Keep what was solved since the last write: the rerun continues from there.
-        if out:
-            dataset.attrs["wall_s"] = time.perf_counter() - started
-            _write(dataset, out, on_write)
-        raise
+    # On Ctrl-C the chunks finished are in ``out`` already: the rerun continues from them.
+    _solve_points(CompensationTableStudy(case, settings, tuple(a.field for a in axes)),
+                  axes, dataset, out, checkpoint_every, workers, client, progress, on_write,
+                  started)
     dataset.attrs["wall_s"] = time.perf_counter() - started
     dataset.attrs["complete"] = 1
     if out:
@@ -418,35 +501,37 @@ def correction_table(case, grid, settings=None, *, out=None, checkpoint_every: i
     return dataset
 
 
-def _solve_points(case, settings, axes, dataset, order, out, checkpoint_every, progress,
-                  on_write, started) -> None:
-    """Solve the grid's unattempted points in ``order``, each warm-started from the last."""
-    from ..case.fields import apply_values
-    from .compensation import compensate
+def _unsolved_rows(axes, dataset):
+    """The grid points not yet attempted, in snake order, indexed by their flat index."""
+    import pandas as pd
 
-    names = correction_variable_names(settings)
-    previous, since_write = None, 0
-    for done, index in enumerate(order, 1):
-        if dataset["solved"].values[index]:
-            previous = None
-            continue
-        values = {a.field: float(a.values[i]) for a, i in zip(axes, index, strict=True)}
-        point = apply_values(case, values)
-        try:
-            previous = compensate(point, settings, warm_start=previous)
-            _store(dataset, index, previous, names)
-        except SolverError as exc:
-            previous = None
-            dataset["solver_status"].values[index] = STATUS_FAILED
-            dataset["solver_message"].values[index] = str(exc)
-        dataset["solved"].values[index] = 1
-        since_write += 1
-        if out and since_write >= checkpoint_every:
+    shape = tuple(len(a.values) for a in axes)
+    order = [index for index in snake_order(shape) if not dataset["solved"].values[index]]
+    flat = [int(np.ravel_multi_index(index, shape)) for index in order]
+    return pd.DataFrame({a.field: [float(a.values[index[k]]) for index in order]
+                         for k, a in enumerate(axes)}, index=pd.Index(flat, name="point"))
+
+
+def _solve_points(study, axes, dataset, out, checkpoint_every, workers, client, progress,
+                  on_write, started) -> None:
+    """Solve the unattempted points as a study, chunk by chunk, writing ``out`` after each."""
+    from ..studies.runner import run_study
+
+    rows = _unsolved_rows(axes, dataset)
+    if rows.empty:
+        return
+    total = int(dataset["solved"].size)
+
+    def stored(index, table):
+        _store_chunk(dataset, table)
+        if out:
             dataset.attrs["wall_s"] = time.perf_counter() - started
             _write(dataset, out, on_write)
-            since_write = 0
         if progress is not None:
-            progress(done, len(order))
+            progress(int(dataset["solved"].sum()), total)
+
+    run_study(study, rows, chunk_size=checkpoint_every, workers=workers, client=client,
+              progress=False, command="table", on_chunk=stored)
 
 
 def _write(dataset, out, on_write) -> None:

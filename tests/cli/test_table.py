@@ -95,6 +95,7 @@ def test_an_unknown_option_exits_2(capsys):
     (["--out", "t.nc", "--c-code", "t.cpp"], "--c-code"),
     (["--out", "t.nc", "--c-code", "my-table.c"], "--c-code"),
     (["--out", "t.nc", "--validate", "-1"], "--validate"),
+    (["--out", "t.nc", "--workers", "0"], "--workers"),
     (["--out", "t.nc", "--validate", "0", "--plot", "r.png"], "--plot"),
     (["--out", "t.nc", "--plot", "r.docx"], "--plot"),
 ])

@@ -111,18 +111,17 @@ def test_an_interrupted_table_resumes(case, table, tmp_path):
                                           "misalignment_orientation=0:180 deg:2"], out=out)
 
 
-def test_ctrl_c_keeps_the_points_solved_since_the_last_write(case, tmp_path):
+def test_ctrl_c_keeps_the_finished_chunks(case, tmp_path):
     out = tmp_path / "interrupted.nc"
 
-    def interrupt_after_two(done, total):
-        if done == 2:
-            raise KeyboardInterrupt
+    def interrupt_after_the_first_chunk(done, total):
+        raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        targeting.correction_table(case, GRID, out=out, checkpoint_every=10,
-                                   progress=interrupt_after_two)
+        targeting.correction_table(case, GRID, out=out, checkpoint_every=3,
+                                   progress=interrupt_after_the_first_chunk)
     with xr.open_dataset(out) as partial:
-        assert int(partial["solved"].sum()) == 2 and partial.attrs["complete"] == 0
+        assert int(partial["solved"].sum()) == 3 and partial.attrs["complete"] == 0
 
 
 def test_a_failed_point_is_recorded_not_fatal(case):
@@ -205,3 +204,13 @@ def test_a_speed_correction_is_tabulated_when_the_speed_is_varied():
         # objective sets the split, to IPOPT's tol of 1e-5 units of 1e-3 u0 = 7e-5 m/s.
         direct.correction["speed"], abs=1e-4)
     assert targeting.correction_model(table).name_out()[2] == "delta_speed"
+
+
+def test_worker_processes_give_the_same_table(case, table):
+    """Two workers, chunks of 4 points: the same solves, warm-started differently."""
+    parallel = targeting.correction_table(case, GRID, workers=2, checkpoint_every=4)
+    for name in ("delta_flight_path_angle", "delta_heading"):
+        # Measured 1.3e-11 rad apart on a 102-point grid (warm starts differ).
+        np.testing.assert_allclose(parallel[name].values, table[name].values, atol=1e-10)
+    np.testing.assert_array_equal(parallel["uncompensated_miss_crossrange"].values,
+                                  table["uncompensated_miss_crossrange"].values)
