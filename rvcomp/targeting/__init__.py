@@ -82,6 +82,7 @@ from .tables import (
                               STATUS_FAILED,
                               STATUS_SOLVED,
                               STATUS_UNSOLVED,
+                              CompensationTableStudy,
                               GridAxis,
                               correction_table,
                               failed_points,
@@ -101,5 +102,6 @@ __all__ = ["CORRECTION_VARIABLES", "DEFAULT_ANGLE_BOUND", "DEFAULT_SPEED_FRACTIO
            "robust_compensate", "robust_compensation_solver", "sample_scenarios",
            "ENTRY_POINT", "write_correction_c_code", "MODEL_METHODS", "ModelValidation",
            "correction_model", "harmonic_degree", "model_outputs", "validate_correction_model",
-           "STATUS_FAILED", "STATUS_SOLVED", "STATUS_UNSOLVED", "GridAxis", "correction_table",
+           "STATUS_FAILED", "STATUS_SOLVED", "STATUS_UNSOLVED", "CompensationTableStudy",
+           "GridAxis", "correction_table",
            "failed_points", "grid_domain", "parse_grid_axis", "snake_order", "write_netcdf"]

@@ -515,23 +515,32 @@ def _unsolved_rows(axes, dataset):
 def _solve_points(study, axes, dataset, out, checkpoint_every, workers, client, progress,
                   on_write, started) -> None:
     """Solve the unattempted points as a study, chunk by chunk, writing ``out`` after each."""
-    from ..studies.runner import run_study
+    from ..studies.runner import StudyInterrupted, run_study
 
     rows = _unsolved_rows(axes, dataset)
     if rows.empty:
         return
     total = int(dataset["solved"].size)
+    stored_chunks = []
 
     def stored(index, table):
         _store_chunk(dataset, table)
         if out:
             dataset.attrs["wall_s"] = time.perf_counter() - started
             _write(dataset, out, on_write)
+        stored_chunks.append(index)
         if progress is not None:
             progress(int(dataset["solved"].sum()), total)
 
-    run_study(study, rows, chunk_size=checkpoint_every, workers=workers, client=client,
-              progress=False, command="table", on_chunk=stored)
+    try:
+        run_study(study, rows, chunk_size=checkpoint_every, workers=workers, client=client,
+                  progress=False, command="table", on_chunk=stored)
+    except StudyInterrupted:
+        if not out:
+            raise
+        # The runner stored nothing itself: say what this table kept, and where.
+        raise StudyInterrupted(len(stored_chunks), -(-len(rows) // checkpoint_every),
+                               out) from None
 
 
 def _write(dataset, out, on_write) -> None:

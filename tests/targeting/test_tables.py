@@ -117,9 +117,11 @@ def test_ctrl_c_keeps_the_finished_chunks(case, tmp_path):
     def interrupt_after_the_first_chunk(done, total):
         raise KeyboardInterrupt
 
-    with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(KeyboardInterrupt) as info:
         targeting.correction_table(case, GRID, out=out, checkpoint_every=3,
                                    progress=interrupt_after_the_first_chunk)
+    # What the command line prints: 1 of the 3 chunks of this run is in the file.
+    assert (info.value.done, info.value.chunks, info.value.out) == (1, 3, out)
     with xr.open_dataset(out) as partial:
         assert int(partial["solved"].sum()) == 3 and partial.attrs["complete"] == 0
 
