@@ -12,7 +12,8 @@ Two methods:
 ``"harmonic"`` (the default when the grid has θ_0 and its plane ψ_0)
     A least-squares fit in polynomials of total degree ``degree`` in
     x = θ_0 cos ψ_0, y = θ_0 sin ψ_0 (scaled by the grid's largest θ_0), times
-    Legendre polynomials in each other axis (scaled to [-1, 1]). The miss of
+    Legendre polynomials in each other axis (scaled to [-1, 1]); a plane
+    axis without θ_0 gets harmonics cos kψ_0, sin kψ_0 instead. The miss of
     a misalignment is nearly a first harmonic in the plane, its size nearly
     linear in θ_0 (Eq. 27), with a plane-independent part even in θ_0 (the
     extra drag); monomials x^a y^b are exactly the harmonics of order
@@ -91,20 +92,29 @@ def _legendre(t, degree: int) -> list:
 
 
 def _basis(symbols: dict, domain: dict, degree: int):
-    """The fit's basis functions of the inputs (casadi expressions), in a fixed order."""
-    others = [name for name in symbols if not (name in (_THETA, _PLANE)
-                                               and _THETA in symbols and _PLANE in symbols)]
+    """The fit's basis functions of the inputs (casadi expressions), in a fixed order.
+
+    ``domain`` maps each field to (low, high, points) of its grid axis.
+    """
+    disc = _THETA in symbols and _PLANE in symbols
     factors = []
-    if _THETA in symbols and _PLANE in symbols:
+    if disc:
         scale = domain[_THETA][1] or 1.0
         x = symbols[_THETA] * ca.cos(symbols[_PLANE]) / scale
         y = symbols[_THETA] * ca.sin(symbols[_PLANE]) / scale
         factors.append([x**a * y**(total - a) for total in range(degree + 1)
                         for a in range(total + 1)])
-    for name in others:
-        low, high = domain[name]
+    elif _PLANE in symbols:
+        # The plane alone (θ_0 fixed): harmonics, periodic as the plane is.
+        plane = symbols[_PLANE]
+        factors.append([1] + [f(k * plane) for k in range(1, degree + 1)
+                              for f in (ca.cos, ca.sin)])
+    for name in symbols:
+        if name == _PLANE or (disc and name == _THETA):
+            continue
+        low, high, points = domain[name]
         t = (2 * symbols[name] - (low + high)) / (high - low)
-        factors.append(_legendre(t, min(degree, domain[name][2] - 1, _MAX_OTHER_DEGREE)))
+        factors.append(_legendre(t, min(degree, points - 1, _MAX_OTHER_DEGREE)))
     basis = [1]
     for factor in factors:
         basis = [b * f for b in basis for f in factor]

@@ -99,3 +99,33 @@ def test_the_table_corrections_follow_the_deflection(paper_table):
     heading = paper_table["delta_heading"].values[-1, :-1]  # θ0 = 20 deg, 12 planes
     spectrum = np.abs(np.fft.rfft(heading))
     assert spectrum[1] > 5 * max(spectrum[0], *spectrum[2:])
+
+
+def test_a_plane_axis_alone_gets_a_periodic_basis(case):
+    """θ0 fixed at the case's 20 deg, 8 planes: harmonics in ψ0 up to the third."""
+    table = targeting.correction_table(case, ["misalignment_orientation=0:360 deg:9"])
+    assert targeting.harmonic_degree(table) == 3
+    model = targeting.correction_model(table)
+    check = targeting.validate_correction_model(case, model, table, samples=30, seed=1)
+    # Measured at 50 points: 7e-8 of the miss, 1.3e-6 m.
+    assert check.max_fraction_of_uncompensated < 1e-5
+    # Periodic: the same correction at 0 and 360 deg, to rounding.
+    np.testing.assert_allclose([float(v) for v in model(0.0)],
+                               [float(v) for v in model(2 * np.pi)], rtol=1e-12, atol=1e-15)
+
+
+@pytest.mark.slow
+def test_a_third_axis_gets_legendre_polynomials(case):
+    """θ0 x ψ0 x roll rate, 108 solves: the harmonic model meets the goal, the bspline not."""
+    table = targeting.correction_table(case, ["angle_of_attack=0:20 deg:4",
+                                              "misalignment_orientation=0:360 deg:9",
+                                              "roll_rate=1.5:2.5 rev/s:3"], workers=2)
+    assert targeting.harmonic_degree(table) == 3
+    model = targeting.correction_model(table)
+    assert model.n_in() == 3
+    check = targeting.validate_correction_model(case, model, table, samples=100, seed=1)
+    # Measured: 0.16 % (0.019 m) for the harmonic model, 1.5 % (0.28 m) for the bspline.
+    assert check.max_fraction_of_uncompensated < GOAL
+    spline = targeting.correction_model(table, "bspline")
+    assert targeting.validate_correction_model(
+        case, spline, table, samples=100, seed=1).max_fraction_of_uncompensated > GOAL
