@@ -157,8 +157,9 @@ def correction_model(dataset, method: str | None = None, degree: int | None = No
     Returns
     -------
     casadi.Function
-        One scalar input per grid field (grid order, SI), one scalar output
-        per :func:`model_outputs` name (rad, m/s, m).
+        One scalar input per grid field (grid order, SI; named as the field
+        with ``_`` for ``.``, e.g. ``entry_angle_of_attack``), one scalar
+        output per :func:`model_outputs` name (rad, m/s, m).
 
     Raises
     ------
@@ -267,6 +268,8 @@ class ModelValidation:
         The points drawn [SI].
     residuals, uncompensated : ndarray
         Residual miss and |uncompensated miss| per point [m].
+    fields : tuple of str
+        The grid's study fields, the columns of ``points``.
     """
 
     samples: int
