@@ -59,7 +59,7 @@ def register(subparsers) -> None:
     parser.add_argument("--grid", action="append", required=True, metavar="NAME=START:STOP:N",
                         help="a grid axis; repeat for each field, in the model's input order")
     parser.add_argument("--out", required=True, metavar="FILE.nc",
-                        help="the table (netCDF-4; written every few points, so that a rerun "
+                        help="the table (netCDF-4; written after every 10 points, so that a rerun "
                              "continues it)")
     parser.add_argument("--workers", type=int, default=1, metavar="W",
                         help="local worker processes, each solving a chunk of neighbouring "
