@@ -72,6 +72,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     case = rvcomp.load_case(args.case) if args.case else rvcomp.paper_case()
     folder = pathlib.Path(args.out_dir)
+    folder.mkdir(parents=True, exist_ok=True)
     grid, samples = (GRID_FAST, 50) if args.fast else (GRID, 200)
 
     table = targeting.correction_table(case, grid, out=folder / "corrections.nc")

@@ -44,7 +44,8 @@ from .errors import CaseError
 __all__ = ["atomic_write", "to_jsonable", "dumps_json", "write_json", "save_figure",
            "MARKER_FILE", "TABLE_FORMATS", "JSON_FORMATS", "DATASET_MANIFEST", "OutputPath",
            "output_format", "figure_formats", "check_output_path", "record_output",
-           "written_by", "file_digest", "require_parquet", "LATEX_FORMATS",
+           "written_by", "file_digest", "require_parquet", "LATEX_FORMATS", "NETCDF_FORMATS",
+           "C_FORMATS",
            "check_output_folder"]
 
 #: The hidden file in each folder that records what rvcomp wrote there (the marker).
@@ -62,6 +63,12 @@ JSON_FORMATS = {".json": "json"}
 
 #: LaTeX sources (``rvcomp verify --latex``).
 LATEX_FORMATS = {".tex": "latex"}
+
+#: netCDF datasets (``rvcomp table --out``).
+NETCDF_FORMATS = {".nc": "netcdf"}
+
+#: C sources and headers (``rvcomp table --c-code``).
+C_FORMATS = {".c": "c", ".h": "c"}
 
 
 @contextlib.contextmanager
@@ -242,6 +249,10 @@ def _formats(kind: str) -> dict:
         return JSON_FORMATS
     if kind == "latex":
         return LATEX_FORMATS
+    if kind == "netcdf":
+        return NETCDF_FORMATS
+    if kind == "c":
+        return C_FORMATS
     if kind == "figure":
         return figure_formats()
     raise ValueError(f"unknown output kind {kind!r}")
@@ -257,7 +268,8 @@ def output_format(option: str, path, kinds) -> tuple[str, str]:
     path : str or os.PathLike
         The output path.
     kinds : str or sequence of str
-        The kinds accepted: ``"table"``, ``"figure"``, ``"json"``, ``"latex"``.
+        The kinds accepted: ``"table"``, ``"figure"``, ``"json"``, ``"latex"``,
+        ``"netcdf"``, ``"c"``.
 
     Returns
     -------

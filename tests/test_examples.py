@@ -41,7 +41,8 @@ def numbers(line: str) -> list[float]:
 
 TESTED = {"verify_appendix_a.py", "targeting_table.py", "roll_rate_design.py",
           "monte_carlo_compensation.py",
-          "geodetic_targeting.py"}  # tested in tests/test_geodetic_targeting_example.py
+          "geodetic_targeting.py",  # tested in tests/test_geodetic_targeting_example.py
+          "correction_table.py"}  # tested in tests/targeting/test_ccode.py (slow)
 FT = 0.3048
 
 

@@ -62,6 +62,10 @@ def test_the_format_is_the_extensions(tmp_path):
     assert io.output_format("--out", "a/b.PQ", "table") == ("table", "parquet")
     assert io.output_format("--plot", "x.jpeg", "figure") == ("figure", "jpeg")
     assert io.output_format("--x", "x.json", ("table", "json")) == ("json", "json")
+    assert io.output_format("--out", "t.nc", "netcdf") == ("netcdf", "netcdf")
+    assert io.output_format("--c-code", "m.h", "c") == ("c", "c")
+    with pytest.raises(CaseError, match=r"--out.*\.nc"):
+        io.output_format("--out", "t.csv", "netcdf")
 
 
 def test_a_missing_folder_is_refused_not_created(tmp_path):

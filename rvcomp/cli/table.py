@@ -2,20 +2,22 @@
 
 from __future__ import annotations
 
-import math
 import pathlib
 import time
 
 from ..errors import CaseError
+from ..io import check_output_path
 from ._common import (
     HelpFormatter,
     add_case_argument,
     add_force_argument,
+    add_units_argument,
     case_from_args,
     check_outputs,
     emit_json,
     report_written,
     save_plot,
+    units_from_args,
 )
 
 __all__ = ["EXAMPLES", "register", "summary_text", "run"]
@@ -80,38 +82,21 @@ def register(subparsers) -> None:
     parser.add_argument("--plot", metavar="FILE",
                         help="draw the validation residual over the domain (.png, .pdf, .svg, "
                              "...: the extension's format)")
+    add_units_argument(parser)
     add_force_argument(parser)
     parser.add_argument("--json", action="store_true", help="print the results as JSON (SI)")
     parser.set_defaults(func=run)
 
 
-def _check_file(args, option: str, path, suffix: str) -> None:
-    """The output policy of :mod:`rvcomp.io` for a file kind it does not know (.nc, .c, .h)."""
-    from ..io import written_by
-
-    path = pathlib.Path(path)
-    if path.suffix.lower() != suffix:
-        raise CaseError(option, str(path), f"must end in {suffix}")
-    if not path.parent.is_dir():
-        raise CaseError(option, str(path), f"the folder {str(path.parent)!r} does not exist; "
-                        "create it first (rvcomp does not create folders)")
-    if path.is_dir():
-        raise CaseError(option, str(path), "is an existing folder, not a file")
-    previous = written_by(path)
-    if (path.exists() or path.is_symlink()) and not args.force and (
-            previous is None or previous.get("command") != args.command):
-        who = (f"was written by 'rvcomp {previous['command']}'" if previous is not None
-               else "exists and was not written by rvcomp")
-        raise CaseError(option, str(path), f"{who}; pass --force to replace it, or choose "
-                        "another name")
-
-
 def _check_options(args) -> None:
-    check_outputs(args, plot="figure")
-    _check_file(args, "--out", args.out, ".nc")
+    check_outputs(args, out="netcdf", plot="figure")
     if args.c_code:
-        _check_file(args, "--c-code", args.c_code, ".c")
-        _check_file(args, "--c-code", pathlib.Path(args.c_code).with_suffix(".h"), ".h")
+        if pathlib.Path(args.c_code).suffix.lower() != ".c":
+            raise CaseError("--c-code", args.c_code, "must end in .c (the header is written "
+                            "beside it, as .h)")
+        check_outputs(args, c_code="c")
+        check_output_path("--c-code", pathlib.Path(args.c_code).with_suffix(".h"), "c",
+                          force=args.force, command=args.command)
         if not pathlib.Path(args.c_code).stem.isidentifier():
             raise CaseError("--c-code", args.c_code, "the file's name (without .c) must be a C "
                             "identifier: letters, digits and underscores")
@@ -126,37 +111,37 @@ def _check_options(args) -> None:
         raise CaseError("--plot", args.plot, "draws the validation: give --validate N > 0")
 
 
-def _quantity(field: str, value: float) -> str:
-    from ..case.fields import STUDY_FIELDS
-    from ..units import KINDS
+def _quantity(field: str, value: float, units) -> str:
+    from ..reports.studies import format_field_value
 
-    kind = STUDY_FIELDS[field]
-    if kind == "angle":
-        return f"{math.degrees(value):.4g} deg"
-    if kind == "angular_rate":
-        return f"{value / (2 * math.pi):.4g} rev/s"
-    return f"{value:.5g} {KINDS[kind][0]}".rstrip()
+    return format_field_value(field, value, units)
 
 
-def summary_text(data: dict) -> str:
+def summary_text(data: dict, units=None) -> str:
     """The readable summary of ``rvcomp table``'s JSON results.
 
     Parameters
     ----------
     data : dict
-        What ``rvcomp table --json`` prints.
+        What ``rvcomp table --json`` prints (SI).
+    units : rvcomp.display.DisplayUnits, optional
+        The unit system of the numbers shown; default SI.
 
     Returns
     -------
     str
     """
+    from ..display import SI_UNITS, format_quantity
+
+    units = units or SI_UNITS
     lines = [f"rvcomp table: {data['case']} ({data['earth']} Earth), {data['points']} grid "
              f"points: {data['solved']} solved, {len(data['failed'])} failed, "
              f"{data['table_wall_s']:.1f} s of solves"]
     for spec in data["grid"]:
         lines.append(f"  grid                  {spec}")
     for failure in data["failed"]:
-        point = ", ".join(f"{k} = {_quantity(k, v)}" for k, v in failure["point"].items())
+        point = ", ".join(f"{k} = {_quantity(k, v, units)}"
+                          for k, v in failure["point"].items())
         lines.append(f"  failed at {point}: {failure['message']}")
     model = data["model"]
     lines.append(f"  model                 {model['method']}"
@@ -164,13 +149,18 @@ def summary_text(data: dict) -> str:
                  + f", outputs {', '.join(model['outputs'])}")
     v = data["validation"]
     if v is not None:
-        worst = ", ".join(f"{k} = {_quantity(k, val)}" for k, val in v["worst_point"].items()
+        worst = ", ".join(f"{k} = {_quantity(k, val, units)}"
+                          for k, val in v["worst_point"].items()
                           if k not in ("residual_m", "uncompensated_miss_m"))
+
+        def length(value):
+            return format_quantity(value, "length", units, digits=3, autoscale=False)
+
         lines += [
             f"  validation            {v['samples']} random points, residual miss by "
             "re-simulation:",
-            f"    max {v['max_residual_m']:.3g} m, RMS {v['rms_residual_m']:.3g} m, 95th "
-            f"percentile {v['p95_residual_m']:.3g} m",
+            f"    max {length(v['max_residual_m'])}, RMS {length(v['rms_residual_m'])}, 95th "
+            f"percentile {length(v['p95_residual_m'])}",
             f"    at most {100 * v['max_fraction_of_uncompensated']:.3g} % of the uncompensated "
             f"miss (worst at {worst})",
         ]
@@ -233,7 +223,8 @@ def run(args) -> int:
         mesh = np.meshgrid(*[dataset[a.field].values for a in axes], indexing="ij")
         grid_points = np.column_stack([m.ravel() for m in mesh])
         save_plot(args, plot_correction_validation(validation, grid_points,
-                                                   f"{case.name}: correction model"))
+                                                   f"{case.name}: correction model",
+                                                   units=units_from_args(args, case)))
     solved = int((dataset["solver_status"].values == 0).sum())
     data = {
         "case": case.name, "earth": dataset.attrs["earth_model"],
@@ -252,7 +243,7 @@ def run(args) -> int:
     if args.json:
         emit_json(data)
     else:
-        print(summary_text(data))
+        print(summary_text(data, units_from_args(args, case)))
         report_written(("table", args.out), ("C code", args.c_code),
                        ("C header", data["files"]["header"]), ("figure", args.plot))
     return 0

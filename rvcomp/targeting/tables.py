@@ -486,15 +486,19 @@ def correction_table(case, grid, settings=None, *, out=None, checkpoint_every: i
     settings.validate()
     _check_grid(case, axes)
     fingerprint = table_fingerprint(case, settings, axes)
+    if out and not pathlib.Path(out).parent.is_dir():
+        raise CaseError("out", str(out), f"the folder {str(pathlib.Path(out).parent)!r} does "
+                        "not exist; create it first")
     dataset = _resume(out, fingerprint, force) if out else None
     if dataset is None:
         dataset = _empty_dataset(case, settings, axes, fingerprint)
     started = time.perf_counter() - float(dataset.attrs.get("wall_s", 0.0))
     # On Ctrl-C the chunks finished are in ``out`` already: the rerun continues from them.
-    _solve_points(CompensationTableStudy(case, settings, tuple(a.field for a in axes)),
-                  axes, dataset, out, checkpoint_every, workers, client, progress, on_write,
-                  started)
-    dataset.attrs["wall_s"] = time.perf_counter() - started
+    solved = _solve_points(CompensationTableStudy(case, settings, tuple(a.field for a in axes)),
+                           axes, dataset, out, checkpoint_every, workers, client, progress,
+                           on_write, started)
+    if solved:  # a finished table read back keeps the time its solves took
+        dataset.attrs["wall_s"] = time.perf_counter() - started
     dataset.attrs["complete"] = 1
     if out:
         _write(dataset, out, on_write)
@@ -513,13 +517,16 @@ def _unsolved_rows(axes, dataset):
 
 
 def _solve_points(study, axes, dataset, out, checkpoint_every, workers, client, progress,
-                  on_write, started) -> None:
-    """Solve the unattempted points as a study, chunk by chunk, writing ``out`` after each."""
+                  on_write, started) -> bool:
+    """Solve the unattempted points as a study, chunk by chunk, writing ``out`` after each.
+
+    Returns whether there was any point left to solve.
+    """
     from ..studies.runner import StudyInterrupted, run_study
 
     rows = _unsolved_rows(axes, dataset)
     if rows.empty:
-        return
+        return False
     total = int(dataset["solved"].size)
     stored_chunks = []
 
@@ -541,6 +548,7 @@ def _solve_points(study, axes, dataset, out, checkpoint_every, workers, client, 
         # The runner stored nothing itself: say what this table kept, and where.
         raise StudyInterrupted(len(stored_chunks), -(-len(rows) // checkpoint_every),
                                out) from None
+    return True
 
 
 def _write(dataset, out, on_write) -> None:

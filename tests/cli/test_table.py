@@ -77,7 +77,7 @@ def test_a_rerun_finds_the_table_complete(first_run, capsys):
 def test_bad_grid_exits_2_naming_the_flag_and_the_text(spec, part, tmp_path, capsys):
     assert main(["table", "--grid", spec, "--out", str(tmp_path / "t.nc")]) == 2
     err = capsys.readouterr().err
-    assert f"--grid = {spec!r}" in err and part in err
+    assert f'--grid = "{spec}"' in err and part in err
     assert "Traceback" not in err
     assert not (tmp_path / "t.nc").exists()
 
@@ -131,3 +131,22 @@ def test_building_the_parser_imports_no_table_machinery():
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           check=True)
     assert proc.stdout.strip() == "[]"
+
+
+@pytest.mark.parametrize("system, unit, other", [("case", "ft", " m,"), ("english", "ft", " m,"),
+                                                 ("si", "m", " ft,")])
+def test_the_summary_and_the_plot_follow_units(first_run, system, unit, other, capsys,
+                                               monkeypatch):
+    from rvcomp.cli import _common
+
+    figures = []
+    monkeypatch.setattr(_common, "save_figure", lambda fig, *a, **k: figures.append(fig))
+    argv, data = first_run
+    assert main([a for a in argv if a != "--json"] + ["--units", system, "--force"]) == 0
+    out = capsys.readouterr().out
+    v = data["validation"]
+    shown = v["max_residual_m"] / (0.3048 if unit == "ft" else 1.0)   # the foot, by hand
+    assert f"max {shown:.3g} {unit}," in out and other not in out
+    (figure,) = figures
+    labels = [ax.get_ylabel() for ax in figure.axes]
+    assert f"miss [{unit}]" in labels and f"residual miss [{unit}]" in labels

@@ -150,7 +150,7 @@ def test_a_failed_point_is_recorded_not_fatal(case):
 def test_bad_grid_axis_names_the_option_and_the_text(text, part):
     with pytest.raises(CaseError) as info:
         targeting.parse_grid_axis(text)
-    assert str(info.value).startswith(f"--grid = {text!r}")
+    assert str(info.value).startswith(f'--grid = "{text}"')
     assert part in str(info.value)
 
 
@@ -160,7 +160,14 @@ def test_grid_values_the_case_rejects_are_refused_before_solving(case):
                                           "misalignment_orientation=0:90 deg:2"])
 
 
-def testsnake_order_visits_every_point_by_neighbours():
+def test_a_table_into_a_missing_folder_is_refused_before_solving(case, tmp_path):
+    missing = tmp_path / "missing"
+    with pytest.raises(CaseError, match="does not exist"):
+        targeting.correction_table(case, GRID, out=missing / "t.nc")
+    assert not missing.exists()
+
+
+def test_snake_order_visits_every_point_by_neighbours():
     order = targeting.snake_order((3, 2, 4))
     assert sorted(order) == sorted(np.ndindex(3, 2, 4))
     steps = [np.abs(np.subtract(a, b)).sum() for a, b in zip(order[:-1], order[1:], strict=True)]
