@@ -57,6 +57,7 @@ ROLES = {
     "angular_rate": ("rad/s", "rev/s", "rev/s", 1e-15),
     "time": ("s", "s", "s", 0.0),
     "per_angle": ("1/rad", "1/rad", "1/rad", 0.0),
+    "length_per_angle": ("m/rad", "m/rad", "ft/rad", 0.0),
 }
 
 # A length whose magnitude reaches this many display units is shown in the

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ..display import ENGLISH_UNITS, DisplayUnits, format_number, to_display
 from ..units import FOOT, KILOFOOT, convert
 
 __all__ = [
@@ -95,9 +96,15 @@ class PaperNumber:
     unit : str
         SI unit (``""`` for dimensionless).
     display_unit : str
-        The paper's unit, used in the report.
+        The paper's unit.
     note : str
         How rvcomp computed it, and why it differs where it does.
+    role : str
+        The display role of the number (:data:`rvcomp.display.ROLES`), whose unit the
+        report shows it in; ``""`` for a dimensionless number.
+    paper_digits : int
+        The significant digits the paper printed its value with (``-2.60 ft/s``: 3): the
+        paper's value converted to another unit is shown with no more.
     """
 
     name: str
@@ -106,6 +113,8 @@ class PaperNumber:
     unit: str
     display_unit: str
     note: str = ""
+    role: str = ""
+    paper_digits: int = 3
 
     @property
     def difference(self) -> float:
@@ -133,6 +142,36 @@ class PaperNumber:
         if self.unit == self.display_unit:
             return value
         return convert(value, self.unit or "dimensionless", self.display_unit)
+
+    def shown(self, value: float, units: DisplayUnits = ENGLISH_UNITS) -> float:
+        """``value`` [SI ``unit``] in the unit ``units`` shows the number's ``role`` in.
+
+        Parameters
+        ----------
+        value : float
+            A value in the SI ``unit`` (the paper's, rvcomp's or their difference).
+        units : rvcomp.display.DisplayUnits
+            The unit system (default English, the paper's).
+        """
+        return to_display(value, self.role, units) if self.role else value
+
+    def shown_unit(self, units: DisplayUnits = ENGLISH_UNITS) -> str:
+        """The unit ``units`` shows the number in (``""`` for dimensionless)."""
+        return units.unit(self.role) if self.role else self.display_unit
+
+    def is_converted(self, units: DisplayUnits = ENGLISH_UNITS) -> bool:
+        """Whether ``units`` shows the number in another unit than the paper printed it in."""
+        return self.shown_unit(units) != self.display_unit
+
+    def paper_text(self, units: DisplayUnits = ENGLISH_UNITS) -> str | None:
+        """The paper's value converted to ``units`` with the digits it was printed with.
+
+        None when ``units`` shows the number in the paper's own unit: then the
+        value is the paper's as printed, and needs no rounding.
+        """
+        if not self.is_converted(units):
+            return None
+        return format_number(self.shown(self.paper, units), self.paper_digits)
 
     def to_dict(self) -> dict:
         """The number for JSON: both values, their difference and relative difference (SI)."""

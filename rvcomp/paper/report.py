@@ -14,9 +14,11 @@ from __future__ import annotations
 
 import math
 import pathlib
+import re
 
 import numpy as np
 
+from ..display import ENGLISH_UNITS, ROLES, DisplayUnits, format_number, to_display
 from ..units import FOOT, KILOFOOT, convert
 from .numbers import PAPER_DEFLECTION_LEAD, PAPER_K, PAPER_SCALE_HEIGHT, PAPER_TABLE1
 
@@ -27,6 +29,15 @@ _TABLE1_COLUMNS = (("implied", "implied ρ_0"), ("us76", "US76 ρ_0"),
                    ("us76_printed", "US76 ρ_0, Eq. 28 printed"),
                    ("us76_atmosphere", "US76 inverted"))
 
+#: How the report writes the display units whose pint spelling differs.
+_WRITTEN_UNIT = {"kg/m**3": "kg/m³", "slug/ft**3": "slug/ft³", "m/s**2": "m/s²",
+                 "ft/s**2": "ft/s²"}
+
+#: The paper's units in the prose of names and notes, and the role of each.
+_ROLE_OF_PAPER_UNIT = {"kft": "altitude", "ft/s": "velocity", "ft/rad": "length_per_angle",
+                       "ft": "length"}
+_PROSE_QUANTITY = re.compile(r"([-−]?\d+(?:\.\d+)?) (kft|ft/s|ft/rad|ft)(?![\w/])")
+
 
 def _fmt(value: float, digits: int = 4) -> str:
     if value is None or not math.isfinite(value):
@@ -36,20 +47,98 @@ def _fmt(value: float, digits: int = 4) -> str:
     return f"{value:.{digits}g}"
 
 
-def _q(value, unit_from, unit_to):
-    return convert(value, unit_from, unit_to)
-
-
 def _joined(values, template: str) -> str:
     return ", ".join(template.format(value) for value in values)
 
 
-def _kft(value: float) -> float:
-    return value / KILOFOOT
+def _unit(role: str, units: DisplayUnits) -> str:
+    """The display unit of ``role`` as the report writes it (``kg/m³``, not ``kg/m**3``)."""
+    unit = units.unit(role)
+    return _WRITTEN_UNIT.get(unit, unit)
 
 
-def _ft(value: float) -> float:
-    return value / FOOT
+def _extra_decimals(role: str, units: DisplayUnits) -> int:
+    """Decimals to add to a figure written for the paper's unit, to keep its resolution.
+
+    0.1 kft is 0.03 km: a value with one decimal in kft takes two in km.
+    """
+    si_unit = ROLES[role][0]
+    one_paper_unit = convert(1.0, ENGLISH_UNITS.unit(role), si_unit)
+    ratio = abs(to_display(one_paper_unit, role, units))
+    return max(0, math.ceil(-math.log10(ratio) - 1e-9))
+
+
+def _fixed(value_si: float, role: str, units: DisplayUnits, decimals: int,
+           sign: str = "") -> str:
+    """``value_si`` in the display unit of ``role``, without the unit.
+
+    With ``decimals`` as written for the paper's unit, more where the display unit is
+    smaller.
+
+    Parameters
+    ----------
+    value_si : float
+        The value [SI].
+    role : str
+        Its display role.
+    units : rvcomp.display.DisplayUnits
+        The unit system.
+    decimals : int
+        Decimals in the paper's unit.
+    sign : str
+        ``"+"`` to show the sign of positive values.
+    """
+    places = decimals + _extra_decimals(role, units)
+    return f"{to_display(value_si, role, units):{sign}.{places}f}"
+
+
+def _many(values_si, role: str, units: DisplayUnits, decimals: int) -> str:
+    return ", ".join(_fixed(value, role, units, decimals) for value in values_si)
+
+
+def _exact(value_si: float, role: str, units: DisplayUnits) -> str:
+    """An exact quantity (an input such as the paper's H = 20 kft, a case value) with its unit."""
+    return f"{format_number(to_display(value_si, role, units), 4)} {_unit(role, units)}"
+
+
+def _stated(value_si: float, role: str, units: DisplayUnits, digits: int) -> str:
+    """A value the paper printed with ``digits`` significant digits, without the unit.
+
+    In the paper's unit, as printed; converted, with no more digits than printed.
+
+    Parameters
+    ----------
+    value_si : float
+        The paper's value [SI].
+    role : str
+        Its display role.
+    units : rvcomp.display.DisplayUnits
+        The unit system.
+    digits : int
+        The significant digits the paper printed.
+    """
+    value = to_display(value_si, role, units)
+    if units.unit(role) == ENGLISH_UNITS.unit(role):
+        return f"{value:g}"
+    return format_number(value, digits)
+
+
+def _prose(text: str, units: DisplayUnits) -> str:
+    """``text`` (a number's name or note) with its quantities in ``units``.
+
+    The names and notes of :class:`~rvcomp.paper.numbers.PaperNumber` are written in
+    the paper's units; the quantities they hold are exact inputs (``H = 20 kft``) or
+    rvcomp's own values, shown with 4 significant digits when converted.
+    """
+    def shown(match):
+        role = _ROLE_OF_PAPER_UNIT[match.group(2)]
+        if units.unit(role) == ENGLISH_UNITS.unit(role):
+            return match.group(0)
+        value = convert(float(match.group(1).replace("−", "-")), match.group(2),
+                        ROLES[role][0])
+        return _exact(value, role, units)
+
+    return _PROSE_QUANTITY.sub(shown, text)
 
 
 def _deg(angle: float) -> str:
@@ -58,77 +147,97 @@ def _deg(angle: float) -> str:
 
 
 # --- the sections -----------------------------------------------------------------------
+# Each takes the reproduction and the display units; lengths, altitudes and velocities go
+# through their role (rvcomp.display), so that one section serves every unit system.
 
 
-def _header(rep) -> list:
-    return [
+def _header(rep, units: DisplayUnits) -> list:
+    lines = [
         f"# Platus's paper reproduced by rvcomp ({rep.case.name})",
         "",
-        "Every number the paper states, with rvcomp's value and the difference "
-        "(rvcomp − paper), in the paper's units. SI values are in `paper.json`.",
     ]
+    if any(n.is_converted(units) for n in rep.numbers):
+        return lines + [
+            "Every number the paper states, with rvcomp's value and the difference "
+            f"(rvcomp − paper), in {units.system.upper()} units. The paper's values are "
+            "converted from its English units, with no more significant digits than it "
+            "printed them with. SI values are in `paper.json`."]
+    return lines + [
+        "Every number the paper states, with rvcomp's value and the difference "
+        "(rvcomp − paper), in the paper's units. SI values are in `paper.json`."]
 
 
-def _numbers_table(rep) -> list:
+def _numbers_table(rep, units: DisplayUnits) -> list:
     lines = ["", "| quantity | paper | rvcomp | difference | unit | how rvcomp computed it |",
              "|---|---|---|---|---|---|"]
     for n in rep.numbers:
-        unit = n.display_unit or "-"
-        paper = n.display(n.paper)
-        ours = n.display(n.rvcomp)
+        unit = n.shown_unit(units)
+        unit = _WRITTEN_UNIT.get(unit, unit) or "-"
+        paper = n.shown(n.paper, units)
+        ours = n.shown(n.rvcomp, units)
+        printed = n.paper_text(units) or _fmt(paper)
         rel = f" ({100 * n.relative_difference:+.1f}%)" if n.paper else ""
-        lines.append(f"| {n.name} | {_fmt(paper)} | {_fmt(ours)} | {_fmt(ours - paper, 3)}{rel} "
-                     f"| {unit} | {n.note} |")
+        lines.append(f"| {_prose(n.name, units)} | {printed} | {_fmt(ours)} | "
+                     f"{_fmt(ours - paper, 3)}{rel} | {unit} | {_prose(n.note, units)} |")
     return lines
 
 
-def _k_values(rep) -> list:
+def _k_values(rep, units: DisplayUnits) -> list:
     """The three K of the paper's case, each named by the scale height it takes (Eq. 21)."""
     from .. import theory
 
     q28 = rep.eq28
     band = rep.result.deflection_band
+    alt = _unit("altitude", units)
     return [
         "",
         "K = 2 H p_r/(u_0 sin γ) (Eq. 21) depends on the scale height H, so the report names "
         "the H of every K it prints: "
         f"**K = {theory.case_k_parameter(rep.case, PAPER_SCALE_HEIGHT):.3f} with the paper's "
-        f"H = {_kft(PAPER_SCALE_HEIGHT):g} kft** (the row above); **K = {q28['K']:.3f} with "
-        f"H = {_kft(q28['scale_height_m']):.2f} kft fitted to the case atmosphere over the "
-        f"deflection band {_kft(band[0]):.1f} to {_kft(band[1]):g} kft** (what `rvcomp "
+        f"H = {_exact(PAPER_SCALE_HEIGHT, 'altitude', units)}** (the row above); "
+        f"**K = {q28['K']:.3f} with "
+        f"H = {_fixed(q28['scale_height_m'], 'altitude', units, 2)} {alt} fitted to the case "
+        f"atmosphere over the deflection band {_fixed(band[0], 'altitude', units, 1)} to "
+        f"{_exact(band[1], 'altitude', units)}** (what `rvcomp "
         f"simulate` prints, and the K of the sections below); K = {PAPER_K:g} as the paper "
         "rounds it, the K of its Ḡ (the averages section).",
     ]
 
 
-def _table1(rep) -> list:
-    headings = " | ".join(f"{title} h_1 [kft] | CR/θ_0 [ft/rad]" for _, title in _TABLE1_COLUMNS)
+def _table1(rep, units: DisplayUnits) -> list:
+    alt, per_rad = _unit("altitude", units), _unit("length_per_angle", units)
+    headings = " | ".join(f"{title} h_1 [{alt}] | CR/θ_0 [{per_rad}]"
+                          for _, title in _TABLE1_COLUMNS)
     lines = ["", "## Table 1 (altitude of trajectory deflection)", "",
-             f"| K | paper h_1 [kft] | paper CR/θ_0 [ft/rad] | {headings} |",
+             f"| K | paper h_1 [{alt}] | paper CR/θ_0 [{per_rad}] | {headings} |",
              "|---" * (3 + 2 * len(_TABLE1_COLUMNS)) + "|"]
     for i, (k, h1, cr) in enumerate(PAPER_TABLE1):
-        cells = [f"{k:g}", f"{h1:g}", f"{cr:g}"]
+        cells = [f"{k:g}", _stated(h1 * KILOFOOT, "altitude", units, 3),
+                 _stated(cr * FOOT, "length_per_angle", units, 3)]
         for key, _ in _TABLE1_COLUMNS:
             row = rep.tables[key]["rows"][i]
-            cells += [f"{_kft(row['h1_m']):.1f}", f"{_ft(row['cr_per_theta0_m_per_rad']):.1f}"]
+            cells += [_fixed(row["h1_m"], "altitude", units, 1),
+                      _fixed(row["cr_per_theta0_m_per_rad"], "length_per_angle", units, 1)]
         lines.append("| " + " | ".join(cells) + " |")
     lines += [
         "",
-        "All columns use H = 20 kft and Eqs. 29-31; they differ only in ρ_0 and Eq. 28. "
+        f"All columns use H = {_exact(PAPER_SCALE_HEIGHT, 'altitude', units)} and Eqs. 29-31; "
+        "they differ only in ρ_0 and Eq. 28. "
         "'US76 inverted' solves ρ_US76(h_1) = ρ_1 in the standard atmosphere itself.",
     ]
-    return lines + _table1_fitted_and_predicted(rep)
+    return lines + _table1_fitted_and_predicted(rep, units)
 
 
-def _table1_fitted_and_predicted(rep) -> list:
+def _table1_fitted_and_predicted(rep, units: DisplayUnits) -> list:
     """Which of Table 1's numbers the implied-ρ_0 reading fits, and which it predicts."""
     rows = rep.tables["implied"]["rows"]
-    paper_h1 = np.array([h1 for _, h1, _ in PAPER_TABLE1])
-    ours_h1 = np.array([_kft(r["h1_m"]) for r in rows])
+    alt = _unit("altitude", units)
+    paper_h1 = np.array([h1 for _, h1, _ in PAPER_TABLE1]) * KILOFOOT
+    ours_h1 = np.array([r["h1_m"] for r in rows])
     residuals = ours_h1 - paper_h1
     last_k = PAPER_TABLE1[-1][0]
     ours_spacing, paper_spacing = ours_h1[:-1] - ours_h1[-1], paper_h1[:-1] - paper_h1[-1]
-    cr_gap = max(abs(_ft(r["cr_per_theta0_m_per_rad"]) / cr - 1.0)
+    cr_gap = max(abs(r["cr_per_theta0_m_per_rad"] / (cr * FOOT) - 1.0)
                  for (_, _, cr), r in zip(PAPER_TABLE1, rows, strict=True))
     return [
         "",
@@ -136,14 +245,18 @@ def _table1_fitted_and_predicted(rep) -> list:
         "",
         "* **Fitted:** the h_1 of the 'implied ρ_0' column. Its ρ_0 is the one number chosen so "
         "that Eq. 30 matches the five printed h_1 (below), so their agreement "
-        f"(residuals {residuals.min():+.2f} to {residuals.max():+.2f} kft) is a fit, not a check.",
+        f"(residuals {_fixed(residuals.min(), 'altitude', units, 2, '+')} to "
+        f"{_fixed(residuals.max(), 'altitude', units, 2, '+')} {alt}) is a fit, not a check.",
         f"* **Predicted:** the spacing of the rows, h_1(K) − h_1({last_k:g}) = "
         f"H ln[ρ_1({last_k:g})/ρ_1(K)], which no ρ_0 changes (it is the same in every column but "
-        "'US76 inverted'): rvcomp " + _joined(ours_spacing, "{:.1f}") + " kft against the "
-        "paper's " + _joined(paper_spacing, "{:g}") + " kft for K = "
-        + _joined([k for k, _, _ in PAPER_TABLE1[:-1]], "{:g}")
-        + " (the paper's differences carry ±1 kft of rounding).",
-        "* **Predicted:** the CR/θ_0 columns, Eq. 31 with the paper's H = 20 kft. No parameter "
+        "'US76 inverted'): rvcomp " + _many(ours_spacing, "altitude", units, 1)
+        + f" {alt} against the paper's "
+        + ", ".join(_stated(d, "altitude", units, 2) for d in paper_spacing)
+        + f" {alt} for K = " + _joined([k for k, _, _ in PAPER_TABLE1[:-1]], "{:g}")
+        + " (the paper's differences carry ±"
+        + _exact(KILOFOOT, "altitude", units) + " of rounding).",
+        "* **Predicted:** the CR/θ_0 columns, Eq. 31 with the paper's "
+        f"H = {_exact(PAPER_SCALE_HEIGHT, 'altitude', units)}. No parameter "
         "is fitted to them; they depend on the fitted ρ_0 only through h_1, linearly "
         f"({100 * max(abs(residuals / paper_h1)):.1f}% at most). The 'implied ρ_0' column is "
         f"within {100 * cr_gap:.1f}% of the printed one. The 'US76' columns take nothing from "
@@ -151,47 +264,60 @@ def _table1_fitted_and_predicted(rep) -> list:
     ]
 
 
-def _reference_density(rep) -> list:
+def _density_aside(value_kg_m3: float, units: DisplayUnits) -> str:
+    """`` (x slug/ft³)`` beside a density in kg/m³ where ``units`` shows densities otherwise."""
+    if units.unit("density") == ROLES["density"][0]:
+        return ""
+    return (f" ({to_display(value_kg_m3, 'density', units):.3e} "
+            f"{_unit('density', units)})")
+
+
+def _reference_density(rep, units: DisplayUnits) -> list:
     e = rep.case.entry
     rd = rep.reference_density
-    h1_cr = np.array(rd["h1_from_cr_column_m"]) / KILOFOOT
-    odd = int(np.argmax(np.abs(h1_cr - np.array([r[1] for r in PAPER_TABLE1]))))
+    alt = _unit("altitude", units)
+    h1_cr = np.array(rd["h1_from_cr_column_m"])
+    odd = int(np.argmax(np.abs(h1_cr / KILOFOOT - np.array([r[1] for r in PAPER_TABLE1]))))
     deviations = np.array(rd["per_row_eq28_corrected_kg_m3"]) / rd[
         "implied_eq28_corrected_kg_m3"] - 1.0
     outside = [i for i, d in enumerate(deviations) if abs(d) > rd["rounding_allowance"]]
+    printed = rd["implied_eq28_printed_kg_m3"]
     return [
         "",
         "### The reference density behind Table 1",
         "",
         "* The CR/θ_0 column fixes H: Eq. 31 gives CR/θ_0 = I K h_1/(m H x_st), so each row "
         "implies H = I K h_1/(m x_st CR/θ_0) = "
-        + _joined((_kft(h) for h in rd["scale_height_per_row_m"]), "{:.2f}")
-        + " kft: the paper's H = 20 kft. With H = 20 kft the CR/θ_0 entries belong to h_1 = "
-        + _joined(h1_cr, "{:.1f}") + " kft; the largest mismatch with the printed "
-        f"h_1 is the K = {PAPER_TABLE1[odd][0]:g} row ({h1_cr[odd]:.1f} against "
-        f"{PAPER_TABLE1[odd][1]:g} kft), a rounding or typesetting slip of the paper.",
+        + _many(rd["scale_height_per_row_m"], "altitude", units, 2)
+        + f" {alt}: the paper's H = {_exact(PAPER_SCALE_HEIGHT, 'altitude', units)}. With "
+        f"H = {_exact(PAPER_SCALE_HEIGHT, 'altitude', units)} the CR/θ_0 entries belong to "
+        "h_1 = " + _many(h1_cr, "altitude", units, 1) + f" {alt}; the largest mismatch with "
+        f"the printed h_1 is the K = {PAPER_TABLE1[odd][0]:g} row "
+        f"({_fixed(h1_cr[odd], 'altitude', units, 1)} against "
+        f"{_stated(PAPER_TABLE1[odd][1] * KILOFOOT, 'altitude', units, 3)} {alt}), a rounding "
+        "or typesetting slip of the paper.",
         "* With H fixed, each h_1 fixes ρ_0 by Eq. 30 solved for ρ_0, "
         "ρ_0 = ρ_1 exp[−(h_0 − h_1)/H]: "
         + _joined(rd["per_row_eq28_corrected_kg_m3"], "{:.3e}")
         + " kg/m³ (corrected Eq. 28), within " + _joined(100 * deviations, "{:+.1f}%")
         + " of their geometric mean. "
-        f"Rounding h_1 to 1 kft allows ±{100 * rd['rounding_allowance']:.1f}%; "
-        + _rows_outside_rounding(outside) + ".",
+        f"Rounding h_1 to {_exact(KILOFOOT, 'altitude', units)} allows "
+        f"±{100 * rd['rounding_allowance']:.1f}%; " + _rows_outside_rounding(outside) + ".",
         "* Their geometric mean (the least-squares fit of the five h_1) is "
         f"**ρ_0 = {rd['implied_eq28_corrected_kg_m3']:.3e} kg/m³** with the corrected Eq. 28, "
-        f"or {rd['implied_eq28_printed_kg_m3']:.3e} kg/m³ "
-        f"({_q(rd['implied_eq28_printed_kg_m3'], 'kg/m**3', 'slug/ft**3'):.3e} slug/ft³) if "
+        f"or {printed:.3e} kg/m³{_density_aside(printed, units)} if "
         "the table was computed with Eq. 28 as printed: Table 1 pins only ρ_0/c.",
-        f"* The US 1976 density at h_0 = {_kft(e.altitude):g} kft is "
+        f"* The US 1976 density at h_0 = {_exact(e.altitude, 'altitude', units)} is "
         f"{rd['us76_at_entry_kg_m3']:.3e} kg/m³: "
-        f"{rd['implied_eq28_printed_kg_m3'] / rd['us76_at_entry_kg_m3']:.2f} times the implied "
+        f"{printed / rd['us76_at_entry_kg_m3']:.2f} times the implied "
         "value with the printed Eq. 28, "
         f"{rd['implied_eq28_corrected_kg_m3'] / rd['us76_at_entry_kg_m3']:.2f} times with the "
         "corrected one. The paper does not name its standard atmosphere; in US 1976 terms, "
         "Table 1's exponential atmosphere is anchored at the density US 1976 has at "
-        f"{_kft(rd['us76_altitude_of_implied_eq28_corrected_m']):.1f} kft (corrected Eq. 28) "
-        f"or {_kft(rd['us76_altitude_of_implied_eq28_printed_m']):.1f} kft (printed), not at "
-        f"{_kft(e.altitude):g} kft.",
+        f"{_fixed(rd['us76_altitude_of_implied_eq28_corrected_m'], 'altitude', units, 1)} "
+        f"{alt} (corrected Eq. 28) or "
+        f"{_fixed(rd['us76_altitude_of_implied_eq28_printed_m'], 'altitude', units, 1)} {alt} "
+        f"(printed), not at {_exact(e.altitude, 'altitude', units)}.",
     ]
 
 
@@ -204,20 +330,27 @@ def _rows_outside_rounding(outside: list) -> str:
             "slightly (a coarse solution of Eq. 29, which the paper writes with ≈, would do it)")
 
 
-def _verdict(q28) -> str:
+def _verdict(q28, units: DisplayUnits) -> str:
     """How far the simulated quarter cycle lies from Eq. 30 in each form, and which is right."""
     sim = q28["simulated_quarter_cycle_altitude_m"]
     corrected = abs(q28["h1_corrected_m"] - sim)
     printed = abs(q28["h1_printed_m"] - sim)
     us76 = abs(q28["h1_corrected_us76_m"] - sim)
     better = "corrected" if corrected < printed else "printed"
-    return (f"{_kft(corrected):.2f} kft from the corrected Eq. 30 ({_kft(us76):.2f} kft from "
-            f"the US76 altitude of the corrected ρ_1) and {_kft(printed):.2f} kft from the "
+    alt = _unit("altitude", units)
+    return (f"{_fixed(corrected, 'altitude', units, 2)} {alt} from the corrected Eq. 30 "
+            f"({_fixed(us76, 'altitude', units, 2)} {alt} from the US76 altitude of the "
+            f"corrected ρ_1) and {_fixed(printed, 'altitude', units, 2)} {alt} from the "
             f"printed one: the {better} form is right")
 
 
-def _eq28(rep) -> list:
+def _eq28(rep, units: DisplayUnits) -> list:
     q28 = rep.eq28
+    alt = _unit("altitude", units)
+
+    def h(key: str) -> str:
+        return f"{_fixed(q28[key], 'altitude', units, 1)} {alt}"
+
     return [
         "",
         "### The factor of Eq. 28",
@@ -225,19 +358,19 @@ def _eq28(rep) -> list:
         "ξ = ω²/p_r² = x² − 1 with ω² = C_Nα q S x_st/I and q = ρu²/2 gives "
         "ρ_1 = **2** p_r² I (x_1² − 1)/(C_Nα u² S x_st); the printed Eq. 28 lacks the 2. "
         f"For a given ρ_0 the printed form puts h_1 higher by H ln 2 = "
-        f"{_kft(q28['h1_shift_formula_m']):.1f} kft. For the paper case (K = {q28['K']:.3f} with "
-        f"H = {_kft(q28['scale_height_m']):.2f} kft fitted over the deflection band, ρ_0 = US76 "
-        "at h_0) Eq. 30 gives "
-        f"h_1 = {_kft(q28['h1_corrected_m']):.1f} kft corrected, "
-        f"{_kft(q28['h1_printed_m']):.1f} kft printed; the US76 atmosphere itself reaches "
-        f"the corrected ρ_1 at {_kft(q28['h1_corrected_us76_m']):.1f} kft. The exact "
+        f"{h('h1_shift_formula_m')}. For the paper case (K = {q28['K']:.3f} with "
+        f"H = {_fixed(q28['scale_height_m'], 'altitude', units, 2)} {alt} fitted over the "
+        "deflection band, ρ_0 = US76 at h_0) Eq. 30 gives "
+        f"h_1 = {h('h1_corrected_m')} corrected, "
+        f"{h('h1_printed_m')} printed; the US76 atmosphere itself reaches "
+        f"the corrected ρ_1 at {h('h1_corrected_us76_m')}. The exact "
         "simulation's lift vector completes its first quarter cycle at "
-        f"**{_kft(q28['simulated_quarter_cycle_altitude_m']):.1f} kft**, "
-        + _verdict(q28) + ".",
+        f"**{h('simulated_quarter_cycle_altitude_m')}**, "
+        + _verdict(q28, units) + ".",
     ]
 
 
-def _figure4(rep) -> list:
+def _figure4(rep, units: DisplayUnits) -> list:
     f4 = rep.figure4
     neg, pos = f4["negative"], f4["positive"]
     return [
@@ -264,7 +397,7 @@ def _per_k(k_values, values) -> str:
     return ", ".join(f"{k:g}: {value:.3f}" for k, value in zip(k_values, values, strict=True))
 
 
-def _averages(rep) -> list:
+def _averages(rep, units: DisplayUnits) -> list:
     av = rep.averages
     c, p = av["corrected"], av["plain"]
     over_k = av["plain_over_K"]
@@ -303,39 +436,49 @@ def _averages(rep) -> list:
     ]
 
 
-def _figures_7_8(rep) -> list:
+def _figures_7_8(rep, units: DisplayUnits) -> list:
     e = rep.case.entry
     x = rep.explanation
     sim = x["simulation_mean_all_cycles_m_s"]
     cf = x["closed_form_corrected_m_s"]
     cf0 = x["closed_form_from_entry_x_m_s"]
+    alt, vel = _unit("altitude", units), _unit("velocity", units)
+
+    def v(value: float, sign: str = "") -> str:
+        return _fixed(value, "velocity", units, 3, sign)
+
+    def h(value: float, decimals: int) -> str:
+        return f"{_fixed(value, 'altitude', units, decimals)} {alt}"
+
     return [
         "",
         "## Figs. 7 and 8: the exact solution against the closed form",
         "",
         f"The exact solution's mean over {x['cycles']} complete cycles (to "
-        f"{_kft(x['stop_altitude_m']):.0f} kft) is v̄ = {_ft(sim[0]):.3f} ft/s, "
-        f"w̄ = {_ft(sim[1]):.3f} ft/s; the corrected closed form gives "
-        f"{_ft(cf[0]):.3f} {_ft(cf[1]):+.3f}i ft/s, Eq. 23 "
-        f"{_ft(rep.number('V̄− from Eq. 23').rvcomp):.3f} "
-        f"and Eq. 26 {_ft(rep.number('V̄− from Eq. 26').rvcomp):.3f} ft/s. As the paper says, "
+        f"{h(x['stop_altitude_m'], 0)}) is v̄ = {v(sim[0])} {vel}, "
+        f"w̄ = {v(sim[1])} {vel}; the corrected closed form gives "
+        f"{v(cf[0])} {v(cf[1], '+')}i {vel}, Eq. 23 "
+        f"{v(rep.number('V̄− from Eq. 23').rvcomp)} "
+        f"and Eq. 26 {v(rep.number('V̄− from Eq. 26').rvcomp)} {vel}. As the paper says, "
         f"Eq. 23 is high, by {100 * (x['eq23_over_simulation'] - 1):.1f}%, and the Eq. 25 "
         f"correction leaves {100 * (cf[0] / sim[0] - 1):+.1f}%. What remains:",
         "",
-        f"* The theory starts at ξ = 0; the entry at {_kft(e.altitude):g} kft is already at "
-        f"ξ_0 = {x['entry_xi']:.3f} (x_0 = {x['entry_x']:.3f}), where the vehicle is released "
-        "without precession while the quasi-steady theory has it precessing. Integrating G "
-        f"from x_0 instead of 1 gives {_ft(cf0[0]):.3f} {_ft(cf0[1]):+.3f}i ft/s.",
+        f"* The theory starts at ξ = 0; the entry at {_exact(e.altitude, 'altitude', units)} is "
+        f"already at ξ_0 = {x['entry_xi']:.3f} (x_0 = {x['entry_x']:.3f}), where the vehicle is "
+        "released without precession while the quasi-steady theory has it precessing. "
+        f"Integrating G from x_0 instead of 1 gives {v(cf0[0])} {v(cf0[1], '+')}i {vel}.",
         "* The atmosphere is not exponential: the local scale height of US 1976 is "
-        + ", ".join(f"{_kft(val):.1f} kft at {key}"
+        + ", ".join(f"{h(val, 1)} at {_prose(key, units)}"
                     for key, val in x["local_scale_height_m"].items())
-        + f"; the fit over 220-300 kft gives {_kft(x['scale_height_220_300_kft_m']):.2f} kft, "
-        f"over the deflection band {_kft(x['band_m'][0]):.0f}-{_kft(x['band_m'][1]):.0f} kft "
-        f"{_kft(x['scale_height_band_m']):.2f} kft.",
+        + f"; the fit over {format_number(to_display(220 * KILOFOOT, 'altitude', units), 4)}-"
+        f"{_exact(300 * KILOFOOT, 'altitude', units)} gives "
+        f"{h(x['scale_height_220_300_kft_m'], 2)}, "
+        f"over the deflection band {_fixed(x['band_m'][0], 'altitude', units, 0)}-"
+        f"{h(x['band_m'][1], 0)} {h(x['scale_height_band_m'], 2)}.",
         "* The exact motion has nutation about the quasi-steady precession (θ̈, θ̇ ≠ 0), the "
         "exact large-angle convergence (Eq. 9, not Eq. 10), the sin θ cos θ lift, and drag "
         "slows the vehicle; the per-cycle means of v wander up to "
-        f"{_ft(x['cycle_mean_v_max_deviation_m_s'] or 0.0):.3f} ft/s about their mean.",
+        f"{v(x['cycle_mean_v_max_deviation_m_s'] or 0.0)} {vel} about their mean.",
         "* The imaginary part differs most (w̄ is the small difference of large oscillations): "
         "the closed form's w̄ is the Im Ḡ that Eq. A15 neglects.",
         "",
@@ -349,7 +492,7 @@ def _figures_7_8(rep) -> list:
     ]
 
 
-def _files(rep) -> list:
+def _files(rep, units: DisplayUnits) -> list:
     if not rep.files:
         return []
     return ["", "## Files", ""] + [f"* `{pathlib.Path(f).name}`" for f in rep.files]
@@ -359,18 +502,22 @@ _SECTIONS = (_header, _numbers_table, _k_values, _table1, _reference_density, _e
              _averages, _figures_7_8, _files)
 
 
-def report_markdown(rep) -> str:
+def report_markdown(rep, units: DisplayUnits = ENGLISH_UNITS) -> str:
     """The Markdown report: every number the paper states, rvcomp's value, the difference.
 
     Parameters
     ----------
     rep : PaperReproduction
         What :func:`rvcomp.paper.reproduce_paper` computed.
+    units : rvcomp.display.DisplayUnits
+        The unit system of its altitudes, lengths and velocities (default English, the
+        paper's own: its values as printed). In another system the paper's values are
+        shown converted, with no more significant digits than it printed.
 
     Returns
     -------
     str
         The report, one section per part of the paper, ending with a newline.
     """
-    lines = [line for section in _SECTIONS for line in section(rep)]
+    lines = [line for section in _SECTIONS for line in section(rep, units)]
     return "\n".join(lines + [""])

@@ -317,11 +317,12 @@ def _stated_numbers(case, result, averages: dict, deflection_plane: dict, k_case
                     f"(h_1 to h_0): K = {k_case:.3f}"),
         PaperNumber("V̄− from Eq. 23", PAPER_EQ23_VELOCITY,
                     theory.case_dispersion_velocity_eq23(case), "m/s", "ft/s",
-                    "−I_x p θ_0/(m x_st)"),
+                    "−I_x p θ_0/(m x_st)", role="velocity"),
         PaperNumber("average v of the exact solution (Fig. 7)", PAPER_SIMULATED_MEAN_VELOCITY,
                     result.dispersion_velocity.real, "m/s", "ft/s",
                     f"CVODES solution of Eqs. 1-5, mean of v over all {len(result.cycles)} "
-                    f"complete precession cycles; over the first three: {mean3 / FOOT:.3f} ft/s"),
+                    f"complete precession cycles; over the first three: {mean3 / FOOT:.3f} ft/s",
+                    role="velocity"),
         PaperNumber("Ḡ, negative precession, Eq. 22 (Figs. 6, A15)", PAPER_NEGATIVE_AVERAGE,
                     plain["limit"][0], "", "",
                     f"mean level of Re G at K = {PAPER_K}; from K = 1 to 8 it lies in "
@@ -338,10 +339,10 @@ def _stated_numbers(case, result, averages: dict, deflection_plane: dict, k_case
                     f"inflection-point average {corrected['inflection'][0]:.4f}, cycle "
                     f"average {corrected['cycle'][0]:.4f}"),
         PaperNumber("V̄− from the corrected Ḡ", PAPER_CORRECTED_VELOCITY, corrected_velocity.real,
-                    "m/s", "ft/s", "V̄ = l p_r θ_0 Ḡ (Eq. 17 with Eq. 21)"),
+                    "m/s", "ft/s", "V̄ = l p_r θ_0 Ḡ (Eq. 17 with Eq. 21)", role="velocity"),
         PaperNumber("V̄− from Eq. 26", PAPER_EQ26_VELOCITY,
                     theory.case_dispersion_velocity_eq26(case), "m/s", "ft/s",
-                    "Eq. 23 × (1 − C_A/C_Nα)"),
+                    "Eq. 23 × (1 − C_A/C_Nα)", role="velocity"),
         PaperNumber("b (Eq. B4, C_mq + C_mα̇ = −5)", PAPER_DAMPING_EXPONENT,
                     averages["damping_b"], "", "",
                     f"with H = 20 kft; with the fitted H: {b_case:.4g}"),
@@ -351,7 +352,8 @@ def _stated_numbers(case, result, averages: dict, deflection_plane: dict, k_case
                     "(frames); of the simulation's net V̄; of the corrected closed-form Ḡ: "
                     f"{math.degrees(deflection_plane['lead_closed_form_rad']):.1f} deg "
                     "(Ḡ has an imaginary part); of Eq. 23 (real V̄): "
-                    f"{math.degrees(deflection_plane['lead_eq23_rad']):.1f} deg"),
+                    f"{math.degrees(deflection_plane['lead_eq23_rad']):.1f} deg", role="angle",
+                    paper_digits=2),
     ]
 
 
@@ -368,10 +370,10 @@ def _table1_numbers(tables: dict) -> list:
     numbers = []
     for (k, h1, cr), row in zip(PAPER_TABLE1, tables["implied"]["rows"], strict=True):
         numbers.append(PaperNumber(f"Table 1 h_1 at K = {k:g}", h1 * KILOFOOT, row["h1_m"], "m",
-                                   "kft", _TABLE1_H1_NOTE))
+                                   "kft", _TABLE1_H1_NOTE, role="altitude"))
         numbers.append(PaperNumber(f"Table 1 CR/θ_0 at K = {k:g}", cr * FOOT,
                                    row["cr_per_theta0_m_per_rad"], "m/rad", "ft/rad",
-                                   _TABLE1_CR_NOTE))
+                                   _TABLE1_CR_NOTE, role="length_per_angle"))
     return numbers
 
 
