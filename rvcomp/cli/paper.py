@@ -3,7 +3,13 @@
 from __future__ import annotations
 
 from ..errors import CaseError
-from ._common import HelpFormatter, add_force_argument, emit_json
+from ._common import (
+    HelpFormatter,
+    add_force_argument,
+    add_units_argument,
+    emit_json,
+    units_from_args,
+)
 
 __all__ = ["EXAMPLES", "register", "run"]
 
@@ -12,6 +18,7 @@ examples:
   rvcomp paper                      # report; figures, report.md, paper.json in ./rvcomp-paper
   rvcomp paper --out build/paper    # another folder
   rvcomp paper --json > paper.json  # the same numbers in SI, unit-suffixed keys
+  rvcomp paper --units si           # the report and Figs. 7-8 in km, m, m/s
 
 what it writes:
   fig4.png       θ/θ0 and ψ̇− against ξ, exact Eqs. 8-9 against small-angle Eqs. 10-11
@@ -24,9 +31,11 @@ what it writes:
                  density Table 1 implies, the factor of Eq. 28
   paper.json     what --json prints
 
-The report and the figures are in the paper's units (kft, ft, ft/s): every row
-compares with a number the paper prints in them, so there is no --units. --json
-and paper.json are in SI.
+By default (--units case) the report and Figs. 7-8 are in the paper's own
+English units (kft, ft, ft/s), its values as printed. With --units si they are
+in km, m and m/s, and the paper's values are shown converted, with no more
+significant digits than it printed them with (its -2.60 ft/s is -0.792 m/s).
+The other figures are dimensionless. --json and paper.json are always SI.
 """
 
 
@@ -50,6 +59,7 @@ def register(subparsers) -> None:
     parser.add_argument("--json", action="store_true",
                         help="print the results as JSON (SI, unit-suffixed keys) instead of "
                              "the report")
+    add_units_argument(parser)
     add_force_argument(parser)
     parser.set_defaults(func=run)
 
@@ -69,20 +79,23 @@ def run(args) -> int:
         exit 2).
     """
     # Imported here so that building the command line (every command's start) stays light.
+    from ..case import paper_case
     from ..paper import reproduce_paper, write_paper
     from ..paper.write import check_paper_folder
     from ..reports.paper import paper_report
 
     # Before the work: the folder's parent exists, and nothing of the user's is replaced.
     out = check_paper_folder(args.out, args.force)
+    case = paper_case()
+    units = units_from_args(args, case)
     try:
-        rep = write_paper(out, reproduce_paper(), force=args.force)
+        rep = write_paper(out, reproduce_paper(case), force=args.force, units=units)
     except OSError as exc:
         raise CaseError("--out", args.out, f"cannot be written: {exc.strerror or exc}",
                         "command line") from None
     if args.json:
         emit_json(rep.to_dict())
     else:
-        print(paper_report(rep))
+        print(paper_report(rep, units))
         print(f"written to {out}/: " + ", ".join(f.name for f in rep.files))
     return 0

@@ -47,6 +47,7 @@ from .numbers import (
     PAPER_SIMULATED_MEAN_VELOCITY,
     PAPER_TABLE1,
     PaperNumber,
+    significant,
 )
 from .report import report_markdown
 from .reproduce import (
@@ -88,6 +89,7 @@ __all__ = [
     "reference_density_summary",
     "report_markdown",
     "reproduce_paper",
+    "significant",
     "simulated_turn_altitude",
     "table1_readings",
     "write_paper",

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..display import ENGLISH_UNITS, DisplayUnits, format_number, to_display
+from ..display import ENGLISH_UNITS, DisplayUnits, to_display
 from ..units import FOOT, KILOFOOT, convert
 
 __all__ = [
@@ -30,6 +30,7 @@ __all__ = [
     "PAPER_SIMULATED_MEAN_VELOCITY",
     "PAPER_TABLE1",
     "PaperNumber",
+    "significant",
 ]
 
 PAPER_TABLE1 = ((0.5, 264.0, 56.9), (1.0, 255.0, 110.0), (2.0, 245.0, 212.0),
@@ -81,6 +82,25 @@ PAPER_DEFLECTION_LEAD = -math.pi / 2
 The paper's "about 90 deg" ahead in the sense of the negative precession, which for its
 p > 0 is that of decreasing ψ: λ = −90 deg.
 """
+
+
+def significant(value: float, digits: int) -> str:
+    """``value`` to ``digits`` significant digits, trailing zeros kept (``-0.7900``, ``4.0``).
+
+    How a converted value shows the precision it came with: the paper's ``-2.60 ft/s``
+    is ``-0.792 m/s``, its 13 kft is ``4.0 km``.
+
+    Parameters
+    ----------
+    value : float
+        The number.
+    digits : int
+        Significant digits.
+    """
+    text = f"{value:#.{digits}g}"
+    if "e" not in text:
+        text = text.rstrip(".")
+    return "0" if float(text) == 0.0 else text
 
 
 @dataclass(frozen=True)
@@ -171,7 +191,7 @@ class PaperNumber:
         """
         if not self.is_converted(units):
             return None
-        return format_number(self.shown(self.paper, units), self.paper_digits)
+        return significant(self.shown(self.paper, units), self.paper_digits)
 
     def to_dict(self) -> dict:
         """The number for JSON: both values, their difference and relative difference (SI)."""

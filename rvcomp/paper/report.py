@@ -20,7 +20,13 @@ import numpy as np
 
 from ..display import ENGLISH_UNITS, ROLES, DisplayUnits, format_number, to_display
 from ..units import FOOT, KILOFOOT, convert
-from .numbers import PAPER_DEFLECTION_LEAD, PAPER_K, PAPER_SCALE_HEIGHT, PAPER_TABLE1
+from .numbers import (
+    PAPER_DEFLECTION_LEAD,
+    PAPER_K,
+    PAPER_SCALE_HEIGHT,
+    PAPER_TABLE1,
+    significant,
+)
 
 __all__ = ["report_markdown"]
 
@@ -120,7 +126,7 @@ def _stated(value_si: float, role: str, units: DisplayUnits, digits: int) -> str
     value = to_display(value_si, role, units)
     if units.unit(role) == ENGLISH_UNITS.unit(role):
         return f"{value:g}"
-    return format_number(value, digits)
+    return significant(value, digits)
 
 
 def _prose(text: str, units: DisplayUnits) -> str:
@@ -128,15 +134,18 @@ def _prose(text: str, units: DisplayUnits) -> str:
 
     The names and notes of :class:`~rvcomp.paper.numbers.PaperNumber` are written in
     the paper's units; the quantities they hold are exact inputs (``H = 20 kft``) or
-    rvcomp's own values, shown with 4 significant digits when converted.
+    rvcomp's own values, shown converted with the digits they were written with, at
+    least 4.
     """
     def shown(match):
         role = _ROLE_OF_PAPER_UNIT[match.group(2)]
         if units.unit(role) == ENGLISH_UNITS.unit(role):
             return match.group(0)
-        value = convert(float(match.group(1).replace("−", "-")), match.group(2),
-                        ROLES[role][0])
-        return _exact(value, role, units)
+        written = match.group(1).replace("−", "-")
+        value = to_display(convert(float(written), match.group(2), ROLES[role][0]), role,
+                           units)
+        digits = max(4, sum(c.isdigit() for c in written.lstrip("-0.")))
+        return f"{significant(value, digits)} {_unit(role, units)}"
 
     return _PROSE_QUANTITY.sub(shown, text)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import pathlib
 
 from .. import io
+from ..display import ENGLISH_UNITS, DisplayUnits
 from ..errors import CaseError
 from .numbers import FIGURE4_THETA0, FIGURE56_K, PAPER_K
 from .report import report_markdown
@@ -63,7 +64,7 @@ def check_paper_folder(out_dir, force: bool = False, option: str = "--out") -> p
     return out
 
 
-def _figure_drawers(rep: PaperReproduction) -> dict:
+def _figure_drawers(rep: PaperReproduction, units: DisplayUnits) -> dict:
     """For each name of :data:`FIGURES`, a function that draws that figure."""
     # matplotlib is imported only when figures are drawn: the numbers need none of it.
     from .. import plotting
@@ -73,7 +74,7 @@ def _figure_drawers(rep: PaperReproduction) -> dict:
         "fig4.png": lambda: plotting.figure_4(FIGURE4_THETA0),
         "fig5.png": lambda: plotting.figure_5_6("positive", FIGURE56_K),
         "fig6.png": lambda: plotting.figure_5_6("negative", FIGURE56_K),
-        "fig7_fig8.png": lambda: plotting.figure_7_8(rep),
+        "fig7_fig8.png": lambda: plotting.figure_7_8(rep, units),
         "figA1.png": lambda: plotting.figure_a1(
             PAPER_K, rep.case.entry.angle_of_attack,
             v.axial_force_coefficient / v.normal_force_slope),
@@ -81,7 +82,8 @@ def _figure_drawers(rep: PaperReproduction) -> dict:
 
 
 def write_paper(out_dir, rep: PaperReproduction | None = None, *,
-                force: bool = False) -> PaperReproduction:
+                force: bool = False,
+                units: DisplayUnits = ENGLISH_UNITS) -> PaperReproduction:
     """Write the figures (PNG), ``report.md`` and ``paper.json`` to ``out_dir``.
 
     Every file is written atomically and marked as rvcomp's (:mod:`rvcomp.io`);
@@ -95,6 +97,9 @@ def write_paper(out_dir, rep: PaperReproduction | None = None, *,
         A reproduction already computed; default :func:`reproduce_paper`.
     force : bool
         Replace files in the folder that rvcomp did not write.
+    units : rvcomp.display.DisplayUnits
+        The unit system of ``report.md`` and of the axes of Figs. 7-8 (default English,
+        the paper's own); ``paper.json`` is SI.
 
     Returns
     -------
@@ -109,12 +114,12 @@ def write_paper(out_dir, rep: PaperReproduction | None = None, *,
     out = check_paper_folder(out_dir, force)
     rep = reproduce_paper() if rep is None else rep
     out.mkdir(exist_ok=True)  # its parent exists: check_paper_folder refuses a missing one
-    drawers = _figure_drawers(rep)
+    drawers = _figure_drawers(rep, units)
     for name in FIGURES:
         io.save_figure(drawers[name](), out / name, command=_COMMAND)
     rep.files = [out / name for name in PAPER_FILES]
     with io.atomic_write(out / "report.md") as f:
-        f.write(report_markdown(rep))
+        f.write(report_markdown(rep, units))
     io.record_output(out / "report.md", _COMMAND)
     io.write_json(rep.to_dict(), out / "paper.json", command=_COMMAND)
     return rep

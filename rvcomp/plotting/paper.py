@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from .. import theory
-from ..display import ENGLISH_UNITS
+from ..display import ENGLISH_UNITS, DisplayUnits
 from ._style import legend_below, new_figure
 from .simulation import plot_transverse_velocity
 
@@ -170,19 +170,23 @@ def figure_a1(k: float, theta0: float | None = None, axial_over_normal=None,
     return fig
 
 
-def figure_7_8(reproduction):
+def figure_7_8(reproduction, units: DisplayUnits = ENGLISH_UNITS):
     """Figs. 7 and 8: v and w of the exact solution, with Eqs. 23, 26 and the corrected level.
+
+    The only paper figures with dimensional axes (altitude, v and w); the others
+    are drawn in the paper's dimensionless variables.
 
     Parameters
     ----------
     reproduction : rvcomp.paper.PaperReproduction
         Its exact solution and its corrected closed-form V̄− are drawn.
+    units : rvcomp.display.DisplayUnits
+        The unit system of the axes (default English: kft and ft/s, as in the paper).
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    # In the paper's units (kft, ft/s), as every figure of the paper.
-    return plot_transverse_velocity(reproduction.result, units=ENGLISH_UNITS,
+    return plot_transverse_velocity(reproduction.result, units=units,
                                     corrected_velocity=reproduction.number(
                                         "V̄− from the corrected").rvcomp)

@@ -1,25 +1,29 @@
 """The text reports of the paper's reproduction and verification (``rvcomp paper``, ``verify``).
 
 :func:`paper_report` is the Markdown report ``rvcomp paper`` prints and writes
-as report.md (:func:`rvcomp.paper.report_markdown`). It is in the paper's
-units (kft, ft, ft/s) whatever ``--units`` would say elsewhere: every row
-compares rvcomp's value with a number the paper prints in those units, and
-``paper.json`` holds them in SI. :func:`verification_report` is what
+as report.md (:func:`rvcomp.paper.report_markdown`), in the units of
+``--units`` (English, the paper's own, for its case; in SI the paper's
+values are shown converted, with the digits it printed). ``paper.json``
+holds them in SI. :func:`verification_report` is what
 ``rvcomp verify`` prints.
 """
 
 from __future__ import annotations
 
+from ..display import ENGLISH_UNITS, DisplayUnits
+
 __all__ = ["paper_report", "verification_report"]
 
 
-def paper_report(reproduction) -> str:
-    """The Markdown report of the paper's reproduction, in the paper's units.
+def paper_report(reproduction, units: DisplayUnits = ENGLISH_UNITS) -> str:
+    """The Markdown report of the paper's reproduction, in ``units``.
 
     Parameters
     ----------
     reproduction : PaperReproduction
         What :func:`rvcomp.paper.reproduce_paper` computed.
+    units : rvcomp.display.DisplayUnits
+        The unit system (default English, the paper's own).
 
     Returns
     -------
@@ -27,7 +31,7 @@ def paper_report(reproduction) -> str:
     """
     from ..paper.report import report_markdown
 
-    return report_markdown(reproduction)
+    return report_markdown(reproduction, units)
 
 
 def _equations(result) -> str:
