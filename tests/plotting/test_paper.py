@@ -8,6 +8,7 @@ import pytest
 from matplotlib.figure import Figure
 
 from rvcomp import plotting
+from rvcomp.display import ENGLISH_UNITS, SI_UNITS
 
 from ..paper.printed import first_inflection_value, theta_exact_negative
 
@@ -69,3 +70,32 @@ def test_figure_7_8_draws_the_reproductions_corrected_level():
     fig = plotting.figure_7_8(reproduction)
     levels = [line.get_xdata()[0] for line in fig.axes[0].get_lines()[1:]]
     assert levels == pytest.approx([-2.90, -2.75, -2.59, -2.60], abs=1e-12)
+
+
+def _reproduction_stub():
+    """The parts of a reproduction figure_7_8 draws, in SI (the paper's case, roughly)."""
+    result = SimpleNamespace(
+        altitude=np.linspace(91440.0, 30480.0, 50), v=np.full(50, -0.8), w=np.zeros(50),
+        closed_form_velocity=-0.88392, closed_form_velocity_eq26=-0.8382,
+        dispersion_velocity=complex(-0.79248, 0.1), case=SimpleNamespace(name="paper"),
+        K=1.68, precession_mode="negative")
+    corrected = SimpleNamespace(rvcomp=-2.59 * 0.3048)
+    return SimpleNamespace(result=result,
+                           number=lambda name: {"V̄− from the corrected": corrected}[name])
+
+
+@pytest.mark.parametrize(("units", "altitude", "velocity", "scale"), [
+    (ENGLISH_UNITS, "[kft]", "[ft/s]", 0.3048),
+    (SI_UNITS, "[km]", "[m/s]", 1.0)])
+def test_figure_7_8_axes_in_the_chosen_units(units, altitude, velocity, scale):
+    fig = plotting.figure_7_8(_reproduction_stub(), units)
+    ax_v, ax_w = fig.axes[:2]
+    assert ax_v.get_ylabel().endswith(altitude) and ax_v.get_xlabel().endswith(velocity)
+    assert ax_w.get_xlabel().endswith(velocity)
+    # The levels in the axis unit: Eq. 23, Eq. 26, corrected, exact mean (SI / 0.3048 m/ft).
+    levels = [line.get_xdata()[0] for line in ax_v.get_lines()[1:]]
+    assert levels == pytest.approx(np.array([-0.88392, -0.8382, -2.59 * 0.3048, -0.79248])
+                                   / scale, abs=1e-12)
+    # Altitudes: 91.44 km = 300 kft at the top.
+    top = max(ax_v.get_lines()[0].get_ydata())
+    assert top == pytest.approx(91.44 if units is SI_UNITS else 300.0, rel=1e-12)
