@@ -3,11 +3,14 @@
 :func:`report_markdown` joins one section per part of the paper: its stated
 numbers, Table 1 (saying which of its rows were fitted and which are
 predictions), the reference density behind Table 1, the factor of Eq. 28,
-Fig. 4, the average of G, and Figs. 7-8. Numbers are shown in the paper's
-units (ft, kft, ft/s) whatever the case: every row compares with a number
-the paper prints in them, so ``rvcomp paper`` has no ``--units``;
-``paper.json`` holds them in SI. Each K printed is named by the scale height
-it takes (:func:`_k_values`).
+Fig. 4, the average of G, and Figs. 7-8. Altitudes, lengths and velocities
+are shown through their display role (:mod:`rvcomp.display`) in the unit
+system given (``rvcomp paper --units``): by default the paper's English units
+(kft, ft, ft/s), where its values appear as printed; in SI its values are
+converted with no more significant digits than it printed
+(:meth:`~rvcomp.paper.numbers.PaperNumber.paper_text`), and rvcomp's with
+the resolution they have in the paper's units. ``paper.json`` holds them in
+SI. Each K printed is named by the scale height it takes (:func:`_k_values`).
 """
 
 from __future__ import annotations
