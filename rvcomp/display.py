@@ -32,7 +32,7 @@ from .errors import CaseError
 from .units import convert
 
 __all__ = ["UNIT_SYSTEMS", "ROLES", "DisplayUnits", "SI_UNITS", "ENGLISH_UNITS",
-           "display_units", "case_unit_system", "format_number", "format_quantity",
+           "display_units", "case_unit_system", "format_number", "significant", "format_quantity",
            "to_display", "axis_label", "format_table", "axis_orientation_deg"]
 
 #: The values of ``--units``.
@@ -196,6 +196,25 @@ def format_number(value: float, digits: int = 4, signed: bool = False) -> str:
     if signed and not text.startswith("-"):
         text = "+" + text
     return text
+
+
+def significant(value: float, digits: int) -> str:
+    """``value`` to ``digits`` significant digits, trailing zeros kept (``-0.7900``, ``4.0``).
+
+    How a converted value shows the precision it came with: the paper's ``-2.60 ft/s``
+    is ``-0.792 m/s``, its 13 kft is ``4.0 km``.
+
+    Parameters
+    ----------
+    value : float
+        The number.
+    digits : int
+        Significant digits.
+    """
+    text = f"{value:#.{digits}g}"
+    if "e" not in text:
+        text = text.rstrip(".")
+    return "0" if float(text) == 0.0 else text
 
 
 def format_quantity(value_si: float, role: str, units: DisplayUnits, *, digits: int = 4,

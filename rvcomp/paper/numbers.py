@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..display import ENGLISH_UNITS, DisplayUnits, to_display
+from ..display import ENGLISH_UNITS, DisplayUnits, significant, to_display
 from ..units import FOOT, KILOFOOT, convert
 
 __all__ = [
@@ -82,25 +82,6 @@ PAPER_DEFLECTION_LEAD = -math.pi / 2
 The paper's "about 90 deg" ahead in the sense of the negative precession, which for its
 p > 0 is that of decreasing ψ: λ = −90 deg.
 """
-
-
-def significant(value: float, digits: int) -> str:
-    """``value`` to ``digits`` significant digits, trailing zeros kept (``-0.7900``, ``4.0``).
-
-    How a converted value shows the precision it came with: the paper's ``-2.60 ft/s``
-    is ``-0.792 m/s``, its 13 kft is ``4.0 km``.
-
-    Parameters
-    ----------
-    value : float
-        The number.
-    digits : int
-        Significant digits.
-    """
-    text = f"{value:#.{digits}g}"
-    if "e" not in text:
-        text = text.rstrip(".")
-    return "0" if float(text) == 0.0 else text
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..display import axis_label, display_units
+from ..display import axis_label, display_units, significant
 from ._style import legend_below, new_figure
 
 __all__ = ["plot_transverse_velocity"]
@@ -48,7 +48,8 @@ def _zoom_on_levels(ax, levels, units):
         inset.axvline(shown, ymin=top - 0.95 / rows, ymax=top - 0.05 / rows, color=color, ls=style,
                       lw=1.6)
         right_half = shown > 0.5 * (low + high)
-        inset.annotate(f"{_short_label(label)}: {shown:.2f}", xy=(shown, top - 0.5 / rows),
+        inset.annotate(f"{_short_label(label)}: {significant(shown, 3)}",
+                       xy=(shown, top - 0.5 / rows),
                        xycoords=("data", "axes fraction"), xytext=(-4 if right_half else 4, 0),
                        textcoords="offset points", fontsize=7, color=color, va="center",
                        ha="right" if right_half else "left")
@@ -71,7 +72,7 @@ def _draw_v(ax, result, h, units, corrected_velocity):
         shown = units.convert(value, "velocity")
         # The exact mean under the closed forms, which can lie 0.01 ft/s from it.
         ax.axvline(shown, color=color, ls=style, lw=1.2, zorder=1.5 if color == "k" else 2.5,
-                   label=f"{label}: {shown:.2f} {velocity_unit}")
+                   label=f"{label}: {significant(shown, 3)} {velocity_unit}")
     ax.set_xlabel(axis_label("v, real part of dispersion velocity", "velocity", units))
     ax.set_ylabel(axis_label("altitude", "altitude", units))
     ax.set_title("Fig. 7: v against altitude")
@@ -87,7 +88,7 @@ def _draw_w(ax, result, h, units):
             label="exact solution, w")
     mean = units.convert(result.dispersion_velocity.imag, "velocity")
     ax.axvline(mean, color="k", lw=1.2,
-               label=f"mean over complete cycles: {mean:.2f} {velocity_unit}")
+               label=f"mean over complete cycles: {significant(mean, 3)} {velocity_unit}")
     ax.axvline(0.0, color="0.6", lw=0.8)
     ax.set_xlabel(axis_label("w, imaginary part of dispersion velocity", "velocity", units))
     ax.set_title("Fig. 8: w against altitude")

@@ -101,3 +101,16 @@ def test_a_zoom_tells_the_four_levels_apart():
 def test_legends_cover_no_curve():
     fig = plot_transverse_velocity(_result(), corrected_velocity=-0.3048 * 2.59)
     assert covered_points(fig) == {}
+
+
+def test_in_si_the_zoom_still_tells_the_corrected_level_from_the_mean():
+    # In m/s the corrected -2.59 ft/s and the mean -2.60 ft/s are -0.789 and -0.792: two
+    # decimals would print both as -0.79 (the foot applied by hand: 0.3048 m).
+    from rvcomp.display import SI_UNITS
+
+    fig = draw(plot_transverse_velocity(_result(), units=SI_UNITS,
+                                        corrected_velocity=-0.3048 * 2.59))
+    (inset,) = fig.axes[0].child_axes
+    values = sorted({t.get_text().rsplit(": ", 1)[1] for t in inset.texts})
+    assert len(values) == 4, values
+    assert "-0.789" in values and "-0.792" in values
