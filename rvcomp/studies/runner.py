@@ -163,6 +163,12 @@ class StudyTable:
         if self.store is not None:
             yield from self.store.frames(columns)
             return
+        if len(self._frames) > 1:
+            # Statistics read the table in many passes: one frame in memory makes each
+            # pass one column lookup instead of one per chunk.
+            import pandas as pd
+
+            self._frames = {0: pd.concat([self._frames[k] for k in sorted(self._frames)])}
         for k in sorted(self._frames):
             frame = self._frames[k]
             yield frame if columns is None else frame[list(columns)]
@@ -457,7 +463,22 @@ def _dask_results(client, evaluate, pending, threads: int, bar):
         raise
 
 
+class _NoProgress:
+    """The progress bar where none is shown (no tqdm import)."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc_info):
+        return False
+
+    def update(self, count: int = 1) -> None:
+        """Nothing to show."""
+
+
 def _progress_bar(total: int, label: str, enabled: bool):
+    if not enabled or not sys.stderr.isatty():
+        return _NoProgress()
     from tqdm.auto import tqdm
 
     return tqdm(total=total, desc=label, unit="row", file=sys.stderr, delay=1.0, leave=False,
