@@ -380,6 +380,27 @@ def _warn_if_not_hypersonic(case) -> None:
             "cycle; the closed form may be far off", PhysicsWarning, stacklevel=4)
 
 
+def _integrate_into_array(integrator, x0: np.ndarray, params: np.ndarray) -> np.ndarray:
+    """The integrator's ``xf`` (n_states, n_outputs), written by CasADi straight into numpy.
+
+    Through the Function's buffer interface: the 8 × 4001 solution of the
+    paper case never becomes a ``casadi.DM`` (whose conversion to numpy goes
+    through a Python list of its 32,000 elements and cost a third of the
+    integration). A failed integration raises RuntimeError, as a call does.
+    """
+    x0 = np.ascontiguousarray(x0, dtype=float)
+    params = np.ascontiguousarray(params, dtype=float)
+    rows, columns = integrator.size_out("xf")
+    # CasADi's dense storage is column-major: the transpose of a C-ordered array.
+    solution = np.empty((columns, rows))
+    buffer, evaluate = integrator.buffer()
+    buffer.set_arg(integrator.index_in("x0"), memoryview(x0))
+    buffer.set_arg(integrator.index_in("p"), memoryview(params))
+    buffer.set_res(integrator.index_out("xf"), memoryview(solution))
+    evaluate()
+    return np.ascontiguousarray(solution.T)
+
+
 def simulate(case, *, stop_altitude: float | None = None, output_points: int | None = None,
              rtol: float | None = None, atol: float | None = None,
              formulation: str | None = None) -> SimulationResult:
@@ -426,16 +447,21 @@ def simulate(case, *, stop_altitude: float | None = None, output_points: int | N
     params = parameters.case_parameters(case)
     started = time.perf_counter()
     try:
-        out = integrator(x0=x0 / scale, p=params)
-    except RuntimeError as exc:
-        drop = case.entry.altitude - opts.stop_altitude
-        raise cvodes_error(
-            integrator, exc,
-            f"simulate({case.name}) from {case.entry.altitude:g} m to {opts.stop_altitude:g} m",
-            position=lambda sigma: f"altitude {case.entry.altitude - sigma * drop:.6g} m",
-        ) from None
+        X = _integrate_into_array(integrator, x0 / scale, params)
+    except RuntimeError:
+        try:
+            integrator(x0=x0 / scale, p=params)  # again, for CasADi's error and the stats
+        except RuntimeError as exc:
+            drop = case.entry.altitude - opts.stop_altitude
+            raise cvodes_error(
+                integrator, exc,
+                f"simulate({case.name}) from {case.entry.altitude:g} m to "
+                f"{opts.stop_altitude:g} m",
+                position=lambda sigma: f"altitude {case.entry.altitude - sigma * drop:.6g} m",
+            ) from None
+        raise
     wall = time.perf_counter() - started
-    X = out["xf"].full() * scale[:, None]
+    X *= scale[:, None]
     if not np.all(np.isfinite(X)):
         raise SolverError("cvodes", f"simulate({case.name})", "non-finite state in the solution")
     altitude = output_altitudes(case)
