@@ -9,6 +9,7 @@ the scale height H, and with it K (Eq. 21), b (Eq. B4) and h_1 (Eqs. 28-30).
 
 from __future__ import annotations
 
+import collections
 import math
 
 import numpy as np
@@ -122,19 +123,36 @@ def case_entry_x(case) -> float:
     return float(x_variable(xi_parameter(omega2, pr)))
 
 
+#: The uniform grid of the band's fit, as :meth:`~rvcomp.case.atmosphere.Atmosphere.scale_height`.
+_FIT_POINTS = 201
+_FIT_GRID = np.linspace(0.0, 1.0, _FIT_POINTS)
+_FIT_OFFSETS = _FIT_GRID - _FIT_GRID.mean()
+
+
 def _band_scale_height(atmosphere: Atmosphere, altitude_low: float, altitude_high: float):
-    """H fitted over [h_1, h_0], or over the kilometre below h_0 when the band is empty."""
-    if altitude_low < altitude_high:
-        return atmosphere.scale_height(altitude_low, altitude_high)
-    return atmosphere.scale_height(altitude_high - 1e3, altitude_high)
+    """H fitted over [h_1, h_0], or over the kilometre below h_0 when the band is empty.
+
+    The least-squares line through ln ρ on the uniform grid of
+    :meth:`~rvcomp.case.atmosphere.Atmosphere.scale_height`, in closed form
+    (slope = Σ(h − h̄)(ln ρ − mean) / Σ(h − h̄)²) instead of ``numpy.polyfit``:
+    the same H to rounding (1e-15 relative), for a tenth of the cost, which
+    matters because the band is fitted again at every fixed-point iteration.
+    """
+    if not altitude_low < altitude_high:
+        altitude_low = altitude_high - 1e3
+    width = altitude_high - altitude_low
+    log_density = np.log(atmosphere.density(altitude_low + width * _FIT_GRID))
+    offsets = width * _FIT_OFFSETS
+    slope = np.dot(offsets, log_density - log_density.mean()) / np.dot(offsets, offsets)
+    return -1.0 / float(slope)
 
 
 def _quarter_cycle_altitude(case, reduced_roll_rate_: float, scale_height: float,
-                            low: float) -> tuple[float, float]:
+                            low: float, entry_density: float) -> tuple[float, float]:
     """K for this H (Eq. 21), and the altitude where the case atmosphere has ρ_1 (Eqs. 28-29).
 
-    h_1 is the entry altitude when ρ_1 is already reached there, and is kept
-    above ``low`` [m].
+    h_1 is the entry altitude when ρ_1 is already reached there (``entry_density``
+    [kg/m³] is the density at entry), and is kept above ``low`` [m].
     """
     v, e, atm = case.vehicle, case.entry, case.atmosphere
     k = float(k_parameter(scale_height, reduced_roll_rate_, e.speed, e.flight_path_angle))
@@ -142,9 +160,21 @@ def _quarter_cycle_altitude(case, reduced_roll_rate_: float, scale_height: float
     rho1 = float(deflection_density(reduced_roll_rate_, v.transverse_inertia, x1,
                                     v.normal_force_slope, e.speed, v.reference_area,
                                     v.static_margin))
-    if rho1 <= float(atm.density(e.altitude)):
+    if rho1 <= entry_density:
         return k, e.altitude
     return k, float(altitude_of_density(atm, rho1, low=low, high=e.altitude)[0])
+
+
+#: Deflection bands already computed, by the inputs they depend on (at most _BAND_MEMO_SIZE).
+_BAND_MEMO: collections.OrderedDict = collections.OrderedDict()
+_BAND_MEMO_SIZE = 256
+
+
+def _band_inputs(case, iterations: int):
+    """What the deflection band depends on: vehicle, atmosphere, entry altitude, speed, γ, p."""
+    e = case.entry
+    return (case.vehicle, case.atmosphere, e.altitude, e.speed, e.flight_path_angle,
+            e.roll_rate, iterations)
 
 
 def case_deflection_band(case, iterations: int = 20) -> dict:
@@ -172,24 +202,48 @@ def case_deflection_band(case, iterations: int = 20) -> dict:
         ``deflection_altitude_m`` (h_1 [m]) and ``band_m`` (the list
         h_1, h_0 [m]).
     """
+    # simulate(), its warnings, K, b and h_1 each want the band of the same case, and a
+    # Monte Carlo the band of samples that differ only in θ_0 and the plane: a fixed-point
+    # iteration of fits and density inversions (about 1 ms), the same for equal inputs.
+    key = _band_inputs(case, iterations)
+    try:
+        band = _BAND_MEMO.get(key)
+    except TypeError:               # an input that does not hash: compute, do not keep
+        return _as_band_dict(_deflection_band(case, iterations))
+    if band is None:
+        band = _deflection_band(case, iterations)
+        _BAND_MEMO[key] = band
+        while len(_BAND_MEMO) > _BAND_MEMO_SIZE:
+            _BAND_MEMO.popitem(last=False)
+    return _as_band_dict(band)
+
+
+def _as_band_dict(band: tuple) -> dict:
+    H, K, x1, h1, h0 = band
+    return {"scale_height_m": H, "K": K, "x1": x1, "deflection_altitude_m": h1,
+            "band_m": [h1, h0]}
+
+
+def _deflection_band(case, iterations: int) -> tuple:
+    """(H, K, x_1, h_1, h_0) of :func:`case_deflection_band`, computed."""
     atm = case.atmosphere
     pr = abs(case_reduced_roll_rate(case))
     h0 = case.entry.altitude
     low = max(atm.bottom_altitude, 0.0)
     h1 = max(h0 - _FIRST_BAND_DEPTH, low)
+    entry_density = float(atm.density(h0))
     for _ in range(iterations):
         H = _band_scale_height(atm, h1, h0)
         if pr == 0:
             K = 0.0
             break
-        K, h1_new = _quarter_cycle_altitude(case, pr, H, low)
+        K, h1_new = _quarter_cycle_altitude(case, pr, H, low, entry_density)
         converged = abs(h1_new - h1) < _BAND_TOLERANCE
         h1 = h1_new
         if converged:
             break
     x1 = float(quarter_cycle_x(K)) if K > 0 else math.inf
-    return {"scale_height_m": float(H), "K": float(K), "x1": x1,
-            "deflection_altitude_m": float(h1), "band_m": [float(h1), float(h0)]}
+    return float(H), float(K), x1, float(h1), float(h0)
 
 
 def case_k_parameter(case, scale_height: float | None = None) -> float:
