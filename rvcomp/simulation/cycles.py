@@ -84,13 +84,16 @@ def unwrapped_precession(zeta: np.ndarray, psi0: float) -> tuple[np.ndarray, np.
     if not np.any(defined):
         return np.full(zeta.shape, psi0), defined
     angle = np.angle(zeta)
-    filled = np.where(defined, angle, np.nan)
-    # Carry the last defined angle across samples where ζ vanishes.
-    idx = np.where(defined, np.arange(zeta.size), 0)
-    np.maximum.accumulate(idx, out=idx)
-    first = int(np.argmax(defined))
-    filled = filled[idx]
-    filled[:first] = angle[first]
+    if defined.all():
+        filled = angle
+    else:
+        # Carry the last defined angle across samples where ζ vanishes.
+        filled = np.where(defined, angle, np.nan)
+        idx = np.where(defined, np.arange(zeta.size), 0)
+        np.maximum.accumulate(idx, out=idx)
+        first = int(np.argmax(defined))
+        filled = filled[idx]
+        filled[:first] = angle[first]
     psi = np.unwrap(filled)
     return psi + (psi0 - psi[0]), defined
 
@@ -130,10 +133,14 @@ def precession_cycles(time_, altitude, psi, v, w) -> list[Cycle]:
     def point(j, frac):
         return columns[:, j - 1] + frac * (columns[:, j] - columns[:, j - 1])
 
+    # The first sample where the progress reaches 2πk is the first where its running
+    # maximum does, and the running maximum is sorted: one search for all the cycle ends.
+    reached = np.maximum.accumulate(progress)
+    ends = np.searchsorted(reached, 2 * np.pi * np.arange(1, int(reached[-1] // (2 * np.pi)) + 1),
+                           side="left")
     cycles = []
     start_j, start = 0, columns[:, 0]
-    for k in range(1, int(progress.max() // (2 * np.pi)) + 1):
-        j = int(np.argmax(progress >= 2 * np.pi * k))
+    for k, j in enumerate(ends.tolist(), start=1):
         frac = (2 * np.pi * k - progress[j - 1]) / (progress[j] - progress[j - 1])
         end = point(j, frac)
         seg = np.column_stack([start, columns[:, start_j + 1:j], end])
