@@ -464,14 +464,113 @@ def monte_carlo(case: Case, samples: int | None = None, seed: int | None = None,
     if not (isinstance(max_residual, (int, float)) and max_residual > 0):
         raise CaseError("--max-residual", max_residual, "must be a positive length")
     source = sample_source(case, uncertainty, samples, seed)
-    extremes = source.check()
-    warn_like_simulate(case, extremes)
-    study = monte_carlo_study(case, earth=earth, settings=settings, iterations=iterations)
+    options = {"earth": earth, "settings": settings, "iterations": iterations}
+    preparing = (_StudyInChild(case, options)
+                 if workers > 1 and client is None and _forks(mp_context) else None)
+    try:
+        extremes = source.check()
+        warn_like_simulate(case, extremes)
+    except BaseException:
+        if preparing is not None:
+            preparing.cancel()
+        raise
+    study = preparing.result() if preparing is not None else monte_carlo_study(case, **options)
     run = run_study(study, source, chunk_size=chunk_size, workers=workers, threads=threads,
                     client=client, out=out, progress=progress, label="monte carlo",
                     command="montecarlo", force=force, mp_context=mp_context, notify=notify)
     return MonteCarloResult(run, study, source.seed, time.perf_counter() - started,
                             float(max_residual))
+
+
+def _forks(mp_context) -> bool:
+    """Whether the worker processes are forked from this one (Linux's default start method)."""
+    import multiprocessing
+
+    context = mp_context if mp_context is not None else multiprocessing.get_context()
+    return context.get_start_method() == "fork"
+
+
+class _StudyInChild:
+    """:func:`monte_carlo_study` (the compensation NLP, J_f) in a forked process, started now.
+
+    With worker processes, the study's preparation would leave a core idle
+    while this process imports pandas, draws and checks the samples and gives
+    the physics warnings (together about as long as the NLP): the child
+    prepares the study meanwhile, and this process builds the impact Function
+    the workers inherit. The study is the same object either way (a
+    deterministic computation, pickled back). The warnings the child gives
+    are given again here; if it fails in any way, :meth:`result` prepares the
+    study in this process instead, which raises the error as it would have.
+    """
+
+    def __init__(self, case: Case, options: dict):
+        import multiprocessing
+
+        context = multiprocessing.get_context("fork")
+        self._case, self._options = case, options
+        self._receive, send = context.Pipe(duplex=False)
+        self._process = context.Process(target=_prepare_study, args=(send, case, options),
+                                        daemon=True)
+        self._process.start()
+        send.close()
+
+    def result(self) -> "MonteCarloStudy":
+        """The study (computed here if the child failed), its warnings given again."""
+        _prebuild_impact_function(self._case, self._options)
+        try:
+            study, caught = self._receive.recv()
+        except (EOFError, OSError):
+            study, caught = None, []
+        finally:
+            self._receive.close()
+            self._process.join()
+        if study is None:
+            return monte_carlo_study(self._case, **self._options)
+        for message, category in caught:
+            warnings.warn(message, category, stacklevel=3)
+        return study
+
+    def cancel(self) -> None:
+        """Stop the child (sampling failed or was interrupted)."""
+        self._process.terminate()
+        self._process.join()
+        self._receive.close()
+
+
+def _prepare_study(send, case: Case, options: dict) -> None:
+    """The child of :class:`_StudyInChild`: send (study or None, the warnings it gave)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)    # Ctrl-C is the parent's to handle
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            study = monte_carlo_study(case, **options)
+        except Exception:
+            study = None                # the parent prepares it again, to raise the error
+    try:
+        send.send((study, [(str(w.message), w.category) for w in caught]))
+    except Exception:
+        send.send((None, []))
+    finally:
+        send.close()
+
+
+def _prebuild_impact_function(case: Case, options: dict) -> None:
+    """Build (or load) the impact Function of the study here, so that forked workers inherit it.
+
+    Only an optimisation: whatever fails here is the study's to report.
+    """
+    try:
+        earth = options["earth"] if options["earth"] is not None else (
+            case_targeting_settings(case).earth)
+        if earth.model == "wgs84":
+            return                      # its ground frame is the study's to resolve
+        settings = options["settings"] if options["settings"] is not None else (
+            monte_carlo_integrator())
+        trajectory.impact_function(trajectory.model_structure(case, earth), None, settings)
+    except Exception:
+        return
 
 
 def warn_like_simulate(case: Case, extremes) -> None:

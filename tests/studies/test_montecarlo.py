@@ -3,6 +3,8 @@ the compensations against the targeting NLP, the same table on every backend."""
 
 import json
 import math
+import os
+import warnings
 
 import numpy as np
 import pandas as pd
@@ -242,3 +244,41 @@ heading_bounds = ["-0.01 deg", "0.01 deg"]
 def test_iterations_must_be_positive(paper_case):
     with pytest.raises(rvcomp.errors.CaseError, match="--iterations"):
         studies.monte_carlo_study(paper_case, iterations=0)
+
+
+def test_with_workers_the_study_is_prepared_beside_the_sampling(uncertain_case,
+                                                                monte_carlo_result, monkeypatch):
+    # With worker processes the compensation NLP runs in a forked child while this process
+    # samples; its warnings reach the caller once, and the study is the one prepared here.
+    from rvcomp.studies import montecarlo
+
+    prepare = montecarlo.monte_carlo_study
+
+    def noisy(case, **options):
+        warnings.warn(f"prepared in process {os.getpid()}", UserWarning, stacklevel=2)
+        return prepare(case, **options)
+
+    monkeypatch.setattr(montecarlo, "monte_carlo_study", noisy)
+    with pytest.warns(UserWarning, match="prepared in process") as caught:
+        again = studies.monte_carlo(uncertain_case, 16, 7, workers=2, chunk_size=5,
+                                    progress=False)
+    prepared = [w for w in caught if "prepared in process" in str(w.message)]
+    assert len(prepared) == 1
+    assert str(prepared[0].message) != f"prepared in process {os.getpid()}"
+    assert again.study == monte_carlo_result.study
+    pd.testing.assert_frame_equal(again.table, monte_carlo_result.table, check_exact=True)
+
+
+def test_with_workers_a_failing_study_raises_as_in_one_process(uncertain_case):
+    neutral = uncertain_case.with_vehicle(static_margin=1e-9 * 0.3048)
+    with pytest.warns(PhysicsWarning, match="static_margin"), \
+            pytest.raises(rvcomp.errors.SolverError, match="ipopt"):
+        studies.monte_carlo(neutral, 4, 1, workers=2, progress=False)
+    with pytest.raises(rvcomp.errors.CaseError, match="--iterations"):
+        studies.monte_carlo(uncertain_case, 4, 1, workers=2, iterations=0, progress=False)
+    # A sample the case rejects stops the study before the child's result is awaited.
+    u = studies.parse_uncertainty_section({"angle_of_attack": {"dist": "uniform",
+                                                               "low": "91 deg",
+                                                               "high": "99 deg"}})
+    with pytest.raises(rvcomp.errors.CaseError, match="angle_of_attack"):
+        studies.monte_carlo(uncertain_case, 6, 2, uncertainty=u, workers=2, progress=False)
