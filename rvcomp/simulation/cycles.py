@@ -129,29 +129,48 @@ def precession_cycles(time_, altitude, psi, v, w) -> list[Cycle]:
         return []
     progress = direction * turned
     columns = np.vstack([progress, v, w, time_, altitude])
-
-    def point(j, frac):
-        return columns[:, j - 1] + frac * (columns[:, j] - columns[:, j - 1])
-
     # The first sample where the progress reaches 2πk is the first where its running
     # maximum does, and the running maximum is sorted: one search for all the cycle ends.
     reached = np.maximum.accumulate(progress)
-    ends = np.searchsorted(reached, 2 * np.pi * np.arange(1, int(reached[-1] // (2 * np.pi)) + 1),
-                           side="left")
-    cycles = []
-    start_j, start = 0, columns[:, 0]
-    for k, j in enumerate(ends.tolist(), start=1):
-        frac = (2 * np.pi * k - progress[j - 1]) / (progress[j] - progress[j - 1])
-        end = point(j, frac)
-        seg = np.column_stack([start, columns[:, start_j + 1:j], end])
-        dpsi = seg[0, -1] - seg[0, 0]
-        cycles.append(Cycle(
-            altitude_start=float(start[4]), altitude_end=float(end[4]),
-            time_start=float(start[3]), time_end=float(end[3]),
-            mean_v=float(np.trapezoid(seg[1], seg[0]) / dpsi),
-            mean_w=float(np.trapezoid(seg[2], seg[0]) / dpsi)))
-        start_j, start = j, end
-    return cycles
+    targets = 2 * np.pi * np.arange(1, int(reached[-1] // (2 * np.pi)) + 1)
+    if targets.size == 0:
+        return []
+    j = np.searchsorted(reached, targets, side="left")
+    frac = (targets - progress[j - 1]) / (progress[j] - progress[j - 1])
+    ends = columns[:, j - 1] + frac * (columns[:, j] - columns[:, j - 1])
+    starts = np.column_stack([columns[:, 0], ends[:, :-1]])
+    # Cycle k runs from its start (the previous end, interpolated) through the samples
+    # first_k .. j_k - 1 to its end, first_k the sample after the previous end's sample
+    # (the first sample for the first cycle): the trapezoidal rule in ψ over those points.
+    first = np.concatenate([[1], j[:-1] + 1])
+    last = j - 1
+    means = [_cycle_integrals(progress, y, starts[0], starts[row], ends[0], ends[row],
+                              first, last) / (ends[0] - starts[0]) for row, y in ((1, v), (2, w))]
+    return [Cycle(altitude_start=float(a0), altitude_end=float(a1), time_start=float(t0),
+                  time_end=float(t1), mean_v=float(mv), mean_w=float(mw))
+            for a0, a1, t0, t1, mv, mw in zip(starts[4], ends[4], starts[3], ends[3], *means,
+                                              strict=True)]
+
+
+def _cycle_integrals(x, y, x_start, y_start, x_end, y_end, first, last) -> np.ndarray:
+    """∫ y dx by the trapezoidal rule over each cycle's points (start, samples, end).
+
+    The samples of cycle k are ``first[k]`` .. ``last[k]`` (none when first > last).
+    """
+    panels = np.diff(x) * (y[1:] + y[:-1]) / 2.0      # sample i to sample i + 1
+    inside = np.zeros(first.size)
+    # Whole panels between the samples first .. last: panels first .. last - 1.
+    full = first < last
+    if np.any(full):
+        bounds = np.column_stack([first[full], last[full]]).ravel()
+        inside[full] = np.add.reduceat(panels, bounds)[::2]
+    has_samples = first <= last
+    safe_first = np.where(has_samples, first, 0)
+    safe_last = np.where(has_samples, last, 0)
+    opening = (x[safe_first] - x_start) * (y[safe_first] + y_start) / 2.0
+    closing = (x_end - x[safe_last]) * (y_end + y[safe_last]) / 2.0
+    direct = (x_end - x_start) * (y_end + y_start) / 2.0
+    return np.where(has_samples, opening + inside + closing, direct)
 
 
 def precession_angle(states: np.ndarray, formulation: str, psi0: float) -> np.ndarray:
