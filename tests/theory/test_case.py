@@ -46,6 +46,24 @@ def test_corrected_velocity_mirrors_and_rotates_like_the_simulation(paper_case):
     assert turned == pytest.approx(base * complex(math.cos(1.0), math.sin(1.0)), rel=1e-12)
 
 
+def test_deflection_band_remembered_is_the_band_computed(paper_case):
+    from rvcomp.theory import case as theory_case
+
+    theory_case._BAND_MEMO.clear()
+    first = theory.case_deflection_band(paper_case)
+    first["band_m"][0] = -1.0                      # the caller's copy, not the memo's
+    again = theory.case_deflection_band(paper_case)
+    assert again["band_m"][0] > 0
+    # θ_0 and the plane are not inputs of the band: the same band, computed afresh.
+    other = paper_case.with_entry(angle_of_attack=0.1, misalignment_orientation=2.0)
+    theory_case._BAND_MEMO.clear()
+    assert theory.case_deflection_band(other) == again
+    # A different roll rate is another band.
+    faster = theory.case_deflection_band(paper_case.with_entry(roll_rate=2 * math.pi * 3))
+    assert faster["K"] != again["K"]
+    assert len(theory_case._BAND_MEMO) == 2
+
+
 def test_deflection_band_is_its_own_fixed_point(paper_case):
     # Recomputed here without the theory: H as the least-squares slope of ln ρ over
     # [h_1, h_0] (numpy.polyfit), K by Eq. 21, x_1 by brentq on Eq. 29, ρ_1 from ξ = ω²/p_r²
