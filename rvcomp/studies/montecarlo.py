@@ -36,7 +36,7 @@ from ..simulation.trajectory import resolve_ground_frame
 from ..targeting.compensation import compensate
 from .batch import impact_batch
 from .columns import parameter_matrix
-from .runner import run_study
+from .runner import _ForkedCall, _forks, run_study
 from .sampling import sample_source
 from .statistics import streamed_impact_statistics
 
@@ -465,7 +465,10 @@ def monte_carlo(case: Case, samples: int | None = None, seed: int | None = None,
         raise CaseError("--max-residual", max_residual, "must be a positive length")
     source = sample_source(case, uncertainty, samples, seed)
     options = {"earth": earth, "settings": settings, "iterations": iterations}
-    preparing = (_StudyInChild(case, options)
+    # With worker processes, a forked child prepares the study (the compensation NLP, J_f)
+    # while this process imports pandas, draws and checks the samples and warns (each
+    # about 0.3 s), instead of leaving a core idle; the same study either way.
+    preparing = (_ForkedCall(_prepare_study, case, options)
                  if workers > 1 and client is None and _forks(mp_context) else None)
     try:
         extremes = source.check()
@@ -474,7 +477,11 @@ def monte_carlo(case: Case, samples: int | None = None, seed: int | None = None,
         if preparing is not None:
             preparing.cancel()
         raise
-    study = preparing.result() if preparing is not None else monte_carlo_study(case, **options)
+    if preparing is not None:
+        _prebuild_impact_function(case, options)    # for the workers to inherit
+        study = preparing.result()
+    else:
+        study = monte_carlo_study(case, **options)
     run = run_study(study, source, chunk_size=chunk_size, workers=workers, threads=threads,
                     client=client, out=out, progress=progress, label="monte carlo",
                     command="montecarlo", force=force, mp_context=mp_context, notify=notify)
@@ -482,78 +489,9 @@ def monte_carlo(case: Case, samples: int | None = None, seed: int | None = None,
                             float(max_residual))
 
 
-def _forks(mp_context) -> bool:
-    """Whether the worker processes are forked from this one (Linux's default start method)."""
-    import multiprocessing
-
-    context = mp_context if mp_context is not None else multiprocessing.get_context()
-    return context.get_start_method() == "fork"
-
-
-class _StudyInChild:
-    """:func:`monte_carlo_study` (the compensation NLP, J_f) in a forked process, started now.
-
-    With worker processes, the study's preparation would leave a core idle
-    while this process imports pandas, draws and checks the samples and gives
-    the physics warnings (together about as long as the NLP): the child
-    prepares the study meanwhile, and this process builds the impact Function
-    the workers inherit. The study is the same object either way (a
-    deterministic computation, pickled back). The warnings the child gives
-    are given again here; if it fails in any way, :meth:`result` prepares the
-    study in this process instead, which raises the error as it would have.
-    """
-
-    def __init__(self, case: Case, options: dict):
-        import multiprocessing
-
-        context = multiprocessing.get_context("fork")
-        self._case, self._options = case, options
-        self._receive, send = context.Pipe(duplex=False)
-        self._process = context.Process(target=_prepare_study, args=(send, case, options),
-                                        daemon=True)
-        self._process.start()
-        send.close()
-
-    def result(self) -> "MonteCarloStudy":
-        """The study (computed here if the child failed), its warnings given again."""
-        _prebuild_impact_function(self._case, self._options)
-        try:
-            study, caught = self._receive.recv()
-        except (EOFError, OSError):
-            study, caught = None, []
-        finally:
-            self._receive.close()
-            self._process.join()
-        if study is None:
-            return monte_carlo_study(self._case, **self._options)
-        for message, category in caught:
-            warnings.warn(message, category, stacklevel=3)
-        return study
-
-    def cancel(self) -> None:
-        """Stop the child (sampling failed or was interrupted)."""
-        self._process.terminate()
-        self._process.join()
-        self._receive.close()
-
-
-def _prepare_study(send, case: Case, options: dict) -> None:
-    """The child of :class:`_StudyInChild`: send (study or None, the warnings it gave)."""
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)    # Ctrl-C is the parent's to handle
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        try:
-            study = monte_carlo_study(case, **options)
-        except Exception:
-            study = None                # the parent prepares it again, to raise the error
-    try:
-        send.send((study, [(str(w.message), w.category) for w in caught]))
-    except Exception:
-        send.send((None, []))
-    finally:
-        send.close()
+def _prepare_study(case: Case, options: dict) -> "MonteCarloStudy":
+    """:func:`monte_carlo_study` with ``options`` (looked up when called, for tests' stand-ins)."""
+    return monte_carlo_study(case, **options)
 
 
 def _prebuild_impact_function(case: Case, options: dict) -> None:

@@ -43,6 +43,7 @@ import math
 import signal
 import sys
 import threading
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -349,6 +350,94 @@ def run_study(evaluate, inputs, *, chunk_size: int | None = None, workers: int =
     if store is not None:
         store.finish()
     return result
+
+
+class _ForkedCall:
+    """``function(*args)`` in a forked child process, started now, its result collected later.
+
+    For work that would leave a core idle while this process does something
+    else first (:func:`rvcomp.studies.montecarlo.monte_carlo` prepares its
+    study this way while it samples). The result comes back pickled; the
+    warnings the child gave are given again here by :meth:`result`. If the
+    child fails in any way (an exception, a result that does not pickle, a
+    crash), :meth:`result` calls ``function(*args)`` in this process instead,
+    which raises the error as it would have without the child.
+
+    Parameters
+    ----------
+    function : callable
+        A module-level function (looked up now: the child is a fork).
+    *args
+        Its arguments.
+    """
+
+    def __init__(self, function, *args):
+        import multiprocessing
+
+        context = multiprocessing.get_context("fork")
+        self._function, self._args = function, args
+        self._receive, send = context.Pipe(duplex=False)
+        self._process = context.Process(target=_forked_call_child,
+                                        args=(send, function, args), daemon=True)
+        self._process.start()
+        send.close()
+
+    def result(self):
+        """The function's result: the child's, or computed here if the child failed."""
+        try:
+            ok, value, caught = self._receive.recv()
+        except (EOFError, OSError):
+            ok, value, caught = False, None, []
+        finally:
+            self._receive.close()
+            self._process.join()
+        if not ok:
+            return self._function(*self._args)
+        for message, category in caught:
+            warnings.warn(message, category, stacklevel=3)
+        return value
+
+    def cancel(self) -> None:
+        """Stop the child without waiting for its result."""
+        self._process.terminate()
+        self._process.join()
+        self._receive.close()
+
+
+def _forked_call_child(send, function, args) -> None:
+    """The child of :class:`_ForkedCall`: send (ok, result, the warnings it gave)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)    # Ctrl-C is the parent's to handle
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            outcome = (True, function(*args))
+        except Exception:
+            outcome = (False, None)     # the parent calls again, to raise the error
+    try:
+        send.send((*outcome, [(str(w.message), w.category) for w in caught]))
+    except Exception:
+        send.send((False, None, []))
+    finally:
+        send.close()
+
+
+def _forks(mp_context=None) -> bool:
+    """Whether worker processes started with ``mp_context`` are forks of this process.
+
+    Parameters
+    ----------
+    mp_context : multiprocessing context, optional
+        The workers' start method; default the platform's (``fork`` on Linux
+        before Python 3.14).
+
+    Returns
+    -------
+    bool
+    """
+    import multiprocessing
+
+    context = mp_context if mp_context is not None else multiprocessing.get_context()
+    return context.get_start_method() == "fork"
 
 
 def run_chunks(evaluate, inputs, **options):
