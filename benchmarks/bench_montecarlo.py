@@ -24,6 +24,10 @@ the load hits both alike:
     study without the process start-up and the CLI);
 (c) the floor's compiled loop over the 4 N trajectories, one core.
 
+Each with its CPU time (every process it started included, medians): on a
+busy machine the wall-time ratio says more about the other users than about
+rvcomp, and the CPU times say what it would need of an idle one.
+
 Run: ``python benchmarks/bench_montecarlo.py [--samples N] [--repeats R]``
 (prints Markdown).
 """
@@ -34,6 +38,7 @@ import argparse
 import json
 import os
 import pathlib
+import resource
 import subprocess
 import sys
 import time
@@ -97,17 +102,27 @@ def cli_process(samples: int) -> dict:
     return json.loads(out.stdout)
 
 
+def _cpu_seconds() -> float:
+    """CPU time of this process and of every descendant it has waited for [s]."""
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
 def interleaved(methods: dict, repeats: int) -> dict:
-    """Wall time of each callable once per round, their order rotating."""
+    """Wall and CPU time (processes included) of each callable once per round, rotating."""
     names = list(methods)
     wall = {name: [] for name in names}
+    cpu = {name: [] for name in names}
     for r in range(repeats):
         shift = r % len(names)
         for name in names[shift:] + names[:shift]:
-            t0 = time.perf_counter()
+            c0, t0 = _cpu_seconds(), time.perf_counter()
             methods[name]()
             wall[name].append(time.perf_counter() - t0)
-    return {name: spread(wall[name]) for name in names}
+            cpu[name].append(_cpu_seconds() - c0)
+    return {name: {**spread(wall[name]), "cpu_median_s": float(np.median(cpu[name]))}
+            for name in names}
 
 
 def main(argv=None) -> None:
@@ -140,12 +155,13 @@ def main(argv=None) -> None:
     print(f"Monte Carlo of the paper case to impact, {samples} samples (seed {SEED}), "
           f"{TRAJECTORIES_PER_SAMPLE} trajectories each ({trajectories} in all), "
           f"{args.repeats} rounds interleaved\n")
-    print("| method | median [s] | IQR [s] | min–max [s] | trajectories/s | / floor rate |")
-    print("|---|---|---|---|---|---|")
+    print("| method | median [s] | IQR [s] | min–max [s] | CPU [s] | trajectories/s "
+          "| / floor rate |")
+    print("|---|---|---|---|---|---|---|")
     for name, t in timings.items():
         print(f"| {name} | {t['median_s']:.3f} | {t['q1_s']:.3f}–{t['q3_s']:.3f} | "
-              f"{t['min_s']:.3f}–{t['max_s']:.3f} | {trajectories / t['median_s']:.0f} | "
-              f"{floor_s / t['median_s']:.2f} |")
+              f"{t['min_s']:.3f}–{t['max_s']:.3f} | {t['cpu_median_s']:.2f} | "
+              f"{trajectories / t['median_s']:.0f} | {floor_s / t['median_s']:.2f} |")
     ratio = floor_s / timings["rvcomp montecarlo --workers 2 (process)"]["median_s"]
     print(f"\n- goal 2 ratio (rvcomp --workers 2 trajectories/s over the floor's, medians): "
           f"**{ratio:.2f}** (at least 1 meets the goal)")

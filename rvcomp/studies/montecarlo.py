@@ -427,7 +427,10 @@ def monte_carlo(case: Case, samples: int | None = None, seed: int | None = None,
     :func:`rvcomp.simulate` given for the nominal case and the most extreme
     samples before any integration; the samples are then drawn again chunk
     by chunk as the chunks are evaluated, so memory does not grow with their
-    number.
+    number. With worker processes forked from this one (``workers`` > 1, no
+    ``client``, Linux's default start method), the study itself
+    (:func:`monte_carlo_study`: the compensation NLP and J_f) is prepared in
+    a forked child meanwhile, instead of after them.
 
     Parameters
     ----------
