@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import collections
 import math
+import threading
 
 import numpy as np
 
@@ -168,6 +169,7 @@ def _quarter_cycle_altitude(case, reduced_roll_rate_: float, scale_height: float
 #: Deflection bands already computed, by the inputs they depend on (at most _BAND_MEMO_SIZE).
 _BAND_MEMO: collections.OrderedDict = collections.OrderedDict()
 _BAND_MEMO_SIZE = 256
+_BAND_LOCK = threading.Lock()
 
 
 def _band_inputs(case, iterations: int):
@@ -207,14 +209,16 @@ def case_deflection_band(case, iterations: int = 20) -> dict:
     # iteration of fits and density inversions (about 1 ms), the same for equal inputs.
     key = _band_inputs(case, iterations)
     try:
-        band = _BAND_MEMO.get(key)
+        with _BAND_LOCK:
+            band = _BAND_MEMO.get(key)
     except TypeError:               # an input that does not hash: compute, do not keep
         return _as_band_dict(_deflection_band(case, iterations))
     if band is None:
         band = _deflection_band(case, iterations)
-        _BAND_MEMO[key] = band
-        while len(_BAND_MEMO) > _BAND_MEMO_SIZE:
-            _BAND_MEMO.popitem(last=False)
+        with _BAND_LOCK:
+            _BAND_MEMO[key] = band
+            while len(_BAND_MEMO) > _BAND_MEMO_SIZE:
+                _BAND_MEMO.popitem(last=False)
     return _as_band_dict(band)
 
 
