@@ -380,6 +380,31 @@ def _warn_if_not_hypersonic(case) -> None:
             "cycle; the closed form may be far off", PhysicsWarning, stacklevel=4)
 
 
+#: The tractability checks passed, by their inputs (at most 256; see _check_tractable_once).
+_TRACTABLE: dict = {}
+
+
+def _check_tractable_once(case) -> None:
+    """:func:`check_tractable`, skipped for inputs that already passed it.
+
+    Its estimate fits a scale height (about 70 µs, 1.5 % of the paper case's
+    integration); a repeated simulation of equal inputs need not pay it again.
+    """
+    e = case.entry
+    key = (case.vehicle, case.atmosphere, e.altitude, e.speed, e.flight_path_angle,
+           e.roll_rate, case.simulation.stop_altitude)
+    try:
+        if key in _TRACTABLE:
+            return
+    except TypeError:               # an input that does not hash
+        check_tractable(case)
+        return
+    check_tractable(case)
+    if len(_TRACTABLE) >= 256:
+        _TRACTABLE.clear()
+    _TRACTABLE[key] = True
+
+
 def _integrate_into_array(integrator, x0: np.ndarray, params: np.ndarray) -> np.ndarray:
     """The integrator's ``xf`` (n_states, n_outputs), written by CasADi straight into numpy.
 
@@ -436,7 +461,7 @@ def simulate(case, *, stop_altitude: float | None = None, output_points: int | N
     if changes:
         case = case.with_simulation(**changes)
     opts = case.simulation
-    check_tractable(case)
+    _check_tractable_once(case)
     band = theory.case_deflection_band(case)
     warn_on_approximations(case, band)
     kind = parameters.atmosphere_kind(case.atmosphere)
