@@ -94,8 +94,28 @@ def unwrapped_precession(zeta: np.ndarray, psi0: float) -> tuple[np.ndarray, np.
         first = int(np.argmax(defined))
         filled = filled[idx]
         filled[:first] = angle[first]
-    psi = np.unwrap(filled)
+    psi = _unwrap(filled)
     return psi + (psi0 - psi[0]), defined
+
+
+def _unwrap(angle: np.ndarray) -> np.ndarray:
+    """``numpy.unwrap(angle)``, bit for bit, its correction computed only where angle jumps.
+
+    numpy's arithmetic (period 2π, jumps of at least π corrected, a jump of
+    exactly π kept in the direction of the step), but the modulo only on the
+    few steps that cross the branch cut of ``numpy.angle`` instead of all 4000.
+    """
+    step = np.diff(angle)
+    correction = np.zeros_like(step)
+    jumps = np.flatnonzero(~(np.abs(step) < np.pi))
+    if jumps.size:
+        jump = step[jumps]
+        wrapped = np.mod(jump + np.pi, 2 * np.pi) + -np.pi
+        wrapped[(wrapped == -np.pi) & (jump > 0)] = np.pi
+        correction[jumps] = wrapped - jump
+    unwrapped = np.array(angle, dtype=float, copy=True)
+    unwrapped[1:] = angle[1:] + correction.cumsum()
+    return unwrapped
 
 
 def precession_cycles(time_, altitude, psi, v, w) -> list[Cycle]:

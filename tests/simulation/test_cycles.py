@@ -55,3 +55,15 @@ def test_no_turn_and_no_complete_cycle():
     assert precession_cycles(*args, flat, flat, flat) == []
     assert precession_cycles(*args, np.linspace(0, 6.0, n), flat, flat) == []
     assert len(precession_cycles(*args, -np.linspace(0, 13.0, n), flat + 1, flat)) == 2
+
+
+def test_unwrap_is_numpys_bit_for_bit():
+    from rvcomp.simulation.cycles import _unwrap
+
+    rng = np.random.default_rng(3)
+    for trial in range(300):
+        n = int(rng.integers(2, 400))
+        angle = np.angle(np.exp(1j * np.cumsum(rng.normal(0.0, rng.choice([0.3, 1.5, 3.0]), n))))
+        if n > 3 and trial % 3 == 0:        # steps of exactly ±π, numpy's ambiguous case
+            angle[1], angle[2] = angle[0] + np.pi, angle[0]
+        np.testing.assert_array_equal(_unwrap(angle), np.unwrap(angle))
