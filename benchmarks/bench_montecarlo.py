@@ -168,9 +168,11 @@ def main(argv=None) -> None:
     same = all(s["cep_m"] == summaries[0]["cep_m"] for s in summaries)
     cep = reference.to_dict()["cep_m"]
     gap = max(abs(s["cep_m"][k] - cep[k]) for s in summaries for k in cep)
+    identical = all(r.table.equals(reference.table) for r in in_process)
     print(f"- CEP uncompensated {cep['uncompensated']:.3f} m, compensated "
           f"{cep['compensated']:.1e} m, fixed {cep['fixed']:.3f} m; the processes agree: "
-          f"{same}, largest CEP gap to the 1-worker run {gap:.1e} m")
+          f"{same}, largest CEP gap to the 1-worker run {gap:.1e} m; the 2-worker tables "
+          f"identical to the 1-worker table: {identical}")
     miss = np.hypot(*(np.vstack([reference.table["uncompensated_downrange_m"],
                                  reference.table["uncompensated_crossrange_m"]])
                       + np.asarray(reference.study.target)[:, None]
