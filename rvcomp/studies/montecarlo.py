@@ -37,7 +37,7 @@ from ..simulation.trajectory import resolve_ground_frame
 from ..targeting.compensation import compensate
 from .batch import impact_batch
 from .columns import parameter_matrix
-from .runner import run_study
+from .runner import _ForkedCall, _forks, run_study
 from .sampling import sample_source
 from .statistics import streamed_impact_statistics
 
@@ -428,7 +428,10 @@ def monte_carlo(case: Case, samples: int | None = None, seed: int | None = None,
     :func:`rvcomp.simulate` given for the nominal case and the most extreme
     samples before any integration; the samples are then drawn again chunk
     by chunk as the chunks are evaluated, so memory does not grow with their
-    number.
+    number. With worker processes forked from this one (``workers`` > 1, no
+    ``client``, Linux's default start method), the study itself
+    (:func:`monte_carlo_study`: the compensation NLP and J_f) is prepared in
+    a forked child meanwhile, instead of after them.
 
     Parameters
     ----------
@@ -465,14 +468,51 @@ def monte_carlo(case: Case, samples: int | None = None, seed: int | None = None,
     if not (isinstance(max_residual, (int, float)) and max_residual > 0):
         raise CaseError("--max-residual", max_residual, "must be a positive length")
     source = sample_source(case, uncertainty, samples, seed)
-    extremes = source.check()
-    warn_like_simulate(case, extremes)
-    study = monte_carlo_study(case, earth=earth, settings=settings, iterations=iterations)
+    options = {"earth": earth, "settings": settings, "iterations": iterations}
+    # With worker processes, a forked child prepares the study (the compensation NLP, J_f)
+    # while this process imports pandas, draws and checks the samples and warns (each
+    # about 0.3 s), instead of leaving a core idle; the same study either way.
+    preparing = (_ForkedCall(_prepare_study, case, options)
+                 if workers > 1 and client is None and _forks(mp_context) else None)
+    try:
+        extremes = source.check()
+        warn_like_simulate(case, extremes)
+    except BaseException:
+        if preparing is not None:
+            preparing.cancel()
+        raise
+    if preparing is not None:
+        _prebuild_impact_function(case, options)    # for the workers to inherit
+        study = preparing.result()
+    else:
+        study = monte_carlo_study(case, **options)
     run = run_study(study, source, chunk_size=chunk_size, workers=workers, threads=threads,
                     client=client, out=out, progress=progress, label="monte carlo",
                     command="montecarlo", force=force, mp_context=mp_context, notify=notify)
     return MonteCarloResult(run, study, source.seed, time.perf_counter() - started,
                             float(max_residual))
+
+
+def _prepare_study(case: Case, options: dict) -> "MonteCarloStudy":
+    """:func:`monte_carlo_study` with ``options`` (looked up when called, for tests' stand-ins)."""
+    return monte_carlo_study(case, **options)
+
+
+def _prebuild_impact_function(case: Case, options: dict) -> None:
+    """Build (or load) the impact Function of the study here, so that forked workers inherit it.
+
+    Only an optimisation: whatever fails here is the study's to report.
+    """
+    try:
+        earth = options["earth"] if options["earth"] is not None else (
+            case_targeting_settings(case).earth)
+        if earth.model == "wgs84":
+            return                      # its ground frame is the study's to resolve
+        settings = options["settings"] if options["settings"] is not None else (
+            monte_carlo_integrator())
+        trajectory.impact_function(trajectory.model_structure(case, earth), None, settings)
+    except Exception:
+        return
 
 
 def warn_like_simulate(case: Case, extremes) -> None:
