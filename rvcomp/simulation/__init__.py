@@ -471,7 +471,8 @@ def simulate(case, *, stop_altitude: float | None = None, output_points: int | N
     case : Case
         The vehicle, entry state and atmosphere.
     stop_altitude : float, optional
-        Final altitude [m]; default from ``case.simulation``.
+        Final altitude [m], or a quantity such as ``"30 km"``; default from
+        ``case.simulation``.
     output_points : int, optional
         Number of uniformly spaced output altitudes.
     rtol, atol : float, optional

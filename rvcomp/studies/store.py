@@ -40,6 +40,7 @@ from ..io import (
     write_json,
     written_by,
 )
+from .tables import exact_float
 
 __all__ = ["ChunkStore", "stored_chunk_size"]
 
@@ -325,7 +326,7 @@ class ChunkStore:
         else:
             with atomic_write(self.out) as file:
                 for index in range(self.chunks):
-                    self.read(index).to_csv(file, header=index == 0, float_format="%.17g")
+                    self.read(index).to_csv(file, header=index == 0, float_format=exact_float)
             record_output(self.out, self.command, self.fingerprint)
             self._clear()
             self.folder.rmdir()

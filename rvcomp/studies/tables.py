@@ -12,7 +12,21 @@ import pathlib
 from ..errors import CaseError
 from ..io import TABLE_FORMATS, atomic_write, require_parquet
 
-__all__ = ["write_table", "read_table", "read_csv_options"]
+__all__ = ["write_table", "read_table", "read_csv_options", "exact_float"]
+
+
+def exact_float(value) -> str:
+    """A float as CSV text that reads back as the same float, and as a float (``0.0``, not ``0``).
+
+    ``%.17g`` round-trips the value but writes an exact zero as ``0``, so a
+    column of zeros came back as integers.
+
+    Parameters
+    ----------
+    value : float
+        The number.
+    """
+    return repr(float(value))
 
 
 def _table_format(path: pathlib.Path) -> str:
@@ -36,7 +50,7 @@ def write_table(table, path) -> None:
     Parameters
     ----------
     table : pandas.DataFrame
-        The table; CSV keeps 17 significant digits, so floats round-trip.
+        The table; CSV writes each float in its shortest exact form, so floats round-trip.
     path : str or os.PathLike
         The file; its extension chooses the format (``.pq`` is Parquet too).
 
@@ -48,7 +62,7 @@ def write_table(table, path) -> None:
     path = pathlib.Path(path)
     if _table_format(path) == "csv":
         with atomic_write(path) as file:
-            table.to_csv(file, float_format="%.17g")
+            table.to_csv(file, float_format=exact_float)
         return
     require_parquet("--out", path)
     with atomic_write(path, "wb") as file:

@@ -242,3 +242,10 @@ def test_leaving_the_theorys_range_is_warned_in_simulate_and_compensate(paper_ca
 def test_the_paper_case_is_inside_every_range(paper_case, recwarn):
     rvcomp.simulation.warn_on_approximations(paper_case)
     assert not [w for w in recwarn if issubclass(w.category, rvcomp.PhysicsWarning)]
+
+
+def test_the_stop_altitude_may_be_a_quantity(paper_case):
+    result = rvcomp.simulate(paper_case, stop_altitude="150 kft", output_points=11)
+    assert result.altitude[-1] == pytest.approx(150_000 * 0.3048, rel=1e-12)  # by hand
+    with pytest.raises(rvcomp.CaseError, match='stop_altitude = "150 kg"'):
+        rvcomp.simulate(paper_case, stop_altitude="150 kg")

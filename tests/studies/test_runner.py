@@ -26,12 +26,6 @@ class CountingStudy(studies.StraightPathStudy):
         return super().__call__(inputs, threads)
 
 
-def _floats(table):
-    # The CSV store writes floats as %.17g, so a column of exact zeros (Eq. 27's downrange
-    # in the plane psi0 = 0) reads back as integers; the values are compared exactly.
-    return table.astype({"eq27_downrange_m": float})
-
-
 def _interrupt(short_case, grid, out, at=4):
     CountingStudy.calls, CountingStudy.fail_on = [], at
     with pytest.raises(studies.StudyInterrupted) as info:
@@ -56,9 +50,9 @@ def test_interrupted_run_resumes_to_the_same_table(short_case, grid, reference_t
                                  progress=False, notify=messages.append)
     assert CountingStudy.calls == [4]  # only the missing chunk was computed
     assert messages == [f"resuming: 2 of 3 chunks done ({out})"]
-    pd.testing.assert_frame_equal(_floats(resumed), reference_table, check_exact=True,
+    pd.testing.assert_frame_equal(resumed, reference_table, check_exact=True,
                                   check_index_type=False)
-    pd.testing.assert_frame_equal(_floats(studies.read_table(out)), reference_table,
+    pd.testing.assert_frame_equal(studies.read_table(out), reference_table,
                                   check_exact=True, check_index_type=False)
     assert not (tmp_path / f"{name}.parts").exists()
 
@@ -89,7 +83,7 @@ def test_a_complete_table_is_not_recomputed(short_case, grid, reference_table, t
                               chunk_size=5, notify=messages.append)
     assert CountingStudy.calls == [] and again.was_complete
     assert "is complete" in messages[0]
-    pd.testing.assert_frame_equal(_floats(again.frame()), reference_table, check_exact=True,
+    pd.testing.assert_frame_equal(again.frame(), reference_table, check_exact=True,
                                   check_index_type=False)
 
 
