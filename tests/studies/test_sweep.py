@@ -1,6 +1,8 @@
 """Sweeps: the grid, row by row against rvcomp.simulate, beside the paper's numbers."""
 
 import math
+import re
+import warnings
 
 import numpy as np
 import pytest
@@ -174,10 +176,16 @@ def test_sweep_warns_once_per_assumption_naming_the_values(paper_case):
 
 
 def test_sweep_warns_of_a_speed_that_is_not_hypersonic(paper_case):
-    with pytest.warns(rvcomp.PhysicsWarning, match=r"^sweep at entry.speed = 1 kft/s, 1 of 2 "
-                                                   r"points: entry.speed = .*not hypersonic"):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         studies.sweep(paper_case, {"speed": [1000 * FT, 23e3 * FT]},
                       miss=False, progress=False)
+    messages = [str(w.message) for w in caught if w.category is rvcomp.PhysicsWarning]
+    # At 1 kft/s K is 43.7 as well: both assumptions are named, each once.
+    assert any(re.match(r"^sweep at entry.speed = 1 kft/s, 1 of 2 points: entry.speed = .*not "
+                        r"hypersonic", m) for m in messages), messages
+    assert any("K = 43.7 is far outside" in m for m in messages), messages
+    assert len(messages) == len(set(messages))
 
 
 def test_sweep_rejects_a_bad_row(paper_case):

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+import rvcomp
 from rvcomp.errors import CaseError
 from rvcomp.models.trim import trim_state_index
 from rvcomp.simulation.trim import trim_initial_state
@@ -53,7 +54,9 @@ def test_toward_roll_resonance_the_trim_dispersion_exceeds_the_1_over_p_law(pape
 
 def test_roll_rate_trade_nlp_against_the_analytic_optimum(paper_case):
     theta0 = math.radians(5)
-    result = trade.roll_rate_trade(paper_case, theta0, math.radians(0.01), sweep_points=7)
+    # The default lower bound, 0.25 rev/s, gives K = 0.2: below the paper's range, said so.
+    with pytest.warns(rvcomp.PhysicsWarning, match="K = 0.201 is far outside"):
+        result = trade.roll_rate_trade(paper_case, theta0, math.radians(0.01), sweep_points=7)
     assert result.solver["status"] == "Solve_Succeeded"
     assert result.solver["iterations"] <= 8   # measured 4
     assert result.bounds[0] < result.roll_rate < result.bounds[1]
