@@ -21,7 +21,7 @@ from .. import theory
 from ..case import paper_case
 from ..simulation import simulate
 from ..simulation.cycles import turn_altitude
-from ..targeting.orientation import deflection_lead_angle
+from ..theory.cross_range import deflection_lead_angle
 from ..units import FOOT, KILOFOOT
 from .numbers import (
     APPENDIX_B_DAMPING_SUM,
@@ -245,7 +245,7 @@ def _eq28_check(case, result, band: dict) -> dict:
 def _deflection_plane(case, result, closed_form: complex) -> dict:
     """The lead angle λ of V̄ over the misalignment plane (Eq. 23 discussion, conclusion 1).
 
-    λ as defined in docs/frames.md (:func:`rvcomp.targeting.orientation.deflection_lead_angle`),
+    λ as defined in docs/frames.md (:func:`rvcomp.theory.cross_range.deflection_lead_angle`),
     of the physical deflection i V̄ (the paper's V is it turned by −90 deg).
     """
     psi0 = case.entry.misalignment_orientation

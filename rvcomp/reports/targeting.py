@@ -123,7 +123,7 @@ def _geodetic_lines(result) -> list:
 
 def _lead_angle_text(result, floor: float) -> str:
     """The closed form's lead angle λ (docs/frames.md), or why it has none."""
-    from ..targeting.orientation import deflection_lead_angle
+    from ..theory.cross_range import deflection_lead_angle
 
     cf = result.closed_form
     if cf.magnitude < floor:

@@ -19,40 +19,11 @@ from ..models.trajectory import (
 )
 from ..results import ResultMixin
 from ..simulation.trajectory import resolve_ground_frame
+from ..theory.cross_range import deflection_lead_angle
 from ..theory.ground_miss import closed_form_miss
 
+# deflection_lead_angle is defined with the cross-plane geometry (rvcomp.theory.cross_range).
 __all__ = ["OrientationSweep", "deflection_lead_angle", "miss_lead_angle", "orientation_sweep"]
-
-
-def deflection_lead_angle(deflection: complex, orientation: float) -> float:
-    """The lead angle λ [rad] of a deflection over the misalignment plane (docs/frames.md).
-
-    λ is the angle in the cross plane from the misalignment plane ψ_0 to the
-    direction of the deflection, the net physical change of the transverse
-    velocity ΔV_phys = Δv·e_2 + i Δv·e_3, measured like ψ from e_2 (up)
-    toward e_3 (right) and wrapped into (−π, π]. The paper's V is
-    ΔV_phys turned by −90 deg: pass ``1j * V``. For the paper's case (p > 0,
-    negative precession) the closed form of Eq. 23 gives λ = −π/2: the
-    deflection lies 90 deg from the plane in the sense of decreasing ψ, the
-    sense of the negative precession; a negative roll rate gives +π/2.
-
-    Parameters
-    ----------
-    deflection : complex
-        ΔV_phys in (e_2, e_3), or anything proportional to it with a
-        positive factor (a ground miss mapped back to the cross plane) [any].
-    orientation : float
-        ψ_0, the misalignment plane [rad].
-
-    Returns
-    -------
-    float
-        λ in (−π, π] [rad].
-    """
-    turned = complex(deflection) * complex(math.cos(orientation), -math.sin(orientation))
-    if turned == 0:
-        raise ValueError("a zero deflection has no direction")
-    return float(math.atan2(turned.imag, turned.real))
 
 
 def miss_lead_angle(miss, orientations, flight_path_angle: float) -> float:

@@ -46,6 +46,7 @@ from .cross_range import (
     deflection_altitude,
     deflection_density,
     deflection_density_k,
+    deflection_lead_angle,
     reference_density_from_deflection_altitude,
     table1,
 )
@@ -105,6 +106,7 @@ __all__ = [
     # cross_range
     "EQ28_FORMS", "deflection_density", "deflection_density_k", "deflection_altitude",
     "reference_density_from_deflection_altitude", "cross_range", "cross_range_per_unit_angle",
+    "deflection_lead_angle",
     "table1",
     # case
     "fitted_scale_height", "altitude_of_density", "case_reduced_roll_rate", "case_entry_x",

@@ -12,12 +12,15 @@ Eq. 27 (Eq. 31 with Eqs. 21 and 23). Table 1 lists h_1 and CR/θ_0 against K.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .parameters import _check_k
 from .precession import quarter_cycle_x
 
-__all__ = ["EQ28_FORMS", "deflection_density", "deflection_density_k", "deflection_altitude",
+__all__ = ["deflection_lead_angle", "EQ28_FORMS", "deflection_density", "deflection_density_k",
+           "deflection_altitude",
            "reference_density_from_deflection_altitude", "cross_range",
            "cross_range_per_unit_angle", "table1"]
 
@@ -290,3 +293,34 @@ def table1(k_values, reference_density, entry_altitude, scale_height, flight_pat
     return [{"K": float(k[i]), "x1": float(x1[i]), "rho1_kg_m3": float(rho1[i]),
              "h1_m": float(h1[i]), "cr_per_theta0_m_per_rad": float(cr[i])}
             for i in range(k.size)]
+
+
+def deflection_lead_angle(deflection: complex, orientation: float) -> float:
+    """The lead angle λ [rad] of a deflection over the misalignment plane (docs/frames.md).
+
+    λ is the angle in the cross plane from the misalignment plane ψ_0 to the
+    direction of the deflection, the net physical change of the transverse
+    velocity ΔV_phys = Δv·e_2 + i Δv·e_3, measured like ψ from e_2 (up)
+    toward e_3 (right) and wrapped into (−π, π]. The paper's V is
+    ΔV_phys turned by −90 deg: pass ``1j * V``. For the paper's case (p > 0,
+    negative precession) the closed form of Eq. 23 gives λ = −π/2: the
+    deflection lies 90 deg from the plane in the sense of decreasing ψ, the
+    sense of the negative precession; a negative roll rate gives +π/2.
+
+    Parameters
+    ----------
+    deflection : complex
+        ΔV_phys in (e_2, e_3), or anything proportional to it with a
+        positive factor (a ground miss mapped back to the cross plane) [any].
+    orientation : float
+        ψ_0, the misalignment plane [rad].
+
+    Returns
+    -------
+    float
+        λ in (−π, π] [rad].
+    """
+    turned = complex(deflection) * complex(math.cos(orientation), -math.sin(orientation))
+    if turned == 0:
+        raise ValueError("a zero deflection has no direction")
+    return float(math.atan2(turned.imag, turned.real))
