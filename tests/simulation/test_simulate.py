@@ -1,6 +1,7 @@
 """The exact simulation against the paper's numbers, limits, a conservation law and scipy."""
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -194,14 +195,11 @@ def test_roll_resonance_at_the_deflection_altitude_warns(paper_case):
                                                        v.reference_area, v.static_margin,
                                                        v.transverse_inertia))
     # K, and so h_1, depend on p: search a roll rate whose own h_1 sits at resonance.
+    # (Near resonance K is small too, 0.07: that is warned as well.)
     for factor in np.linspace(0.5, 1.5, 41):
         case = paper_case.with_entry(roll_rate=omega * factor)
-        try:
-            with pytest.warns(rvcomp.PhysicsWarning, match="resonance"):
-                rvcomp.simulate(case)
+        if any("resonance" in m for m in _physics_warnings(rvcomp.simulate, case)):
             return
-        except pytest.fail.Exception:
-            continue
     pytest.fail("no roll rate near the deflection-altitude pitch frequency warned")
 
 
@@ -222,6 +220,14 @@ def test_the_precession_mode_is_named_relative_to_the_roll(paper_case, paper_res
     assert rvcomp.simulate(coning).precession_mode == "positive"
 
 
+def _physics_warnings(function, *args) -> list:
+    """The messages of the PhysicsWarnings ``function(*args)`` gives."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        function(*args)
+    return [str(w.message) for w in caught if issubclass(w.category, rvcomp.PhysicsWarning)]
+
+
 @pytest.mark.parametrize("change, words", [
     ({"roll_rate": 0.0}, "non-spinning"),
     ({"speed": 100 * FT}, "not hypersonic"),
@@ -232,11 +238,11 @@ def test_leaving_the_theorys_range_is_warned_in_simulate_and_compensate(paper_ca
     from rvcomp import targeting
 
     case = paper_case.with_entry(**change)
-    with pytest.warns(rvcomp.PhysicsWarning, match=words):
-        rvcomp.simulation.warn_on_approximations(case)
+    # Leaving one range may leave another (at 100 ft/s K is 460): each is named.
+    assert any(words in m for m in _physics_warnings(rvcomp.simulation.warn_on_approximations,
+                                                     case))
     if "roll_rate" in change and change["roll_rate"] == 0.0:
-        with pytest.warns(rvcomp.PhysicsWarning, match=words):
-            targeting.compensate(case)
+        assert any(words in m for m in _physics_warnings(targeting.compensate, case))
 
 
 def test_the_paper_case_is_inside_every_range(paper_case, recwarn):
