@@ -27,6 +27,31 @@ import numpy as np
 __all__ = ["not_a_knot_coefficients", "evaluate_cubic", "UniformCubicSpline"]
 
 
+def _solve_141(rhs: np.ndarray) -> np.ndarray:
+    """Solve the tridiagonal [1, 4, 1] system for each column of ``rhs`` (Thomas algorithm).
+
+    The recurrences run on Python floats: numpy's per-element overhead made
+    the 2,000-row atmosphere tables cost 20 ms of every start-up. The
+    arithmetic, and so every bit of the result, is that of the numpy loop.
+    """
+    size = rhs.shape[0]
+    diagonal = [4.0] * size
+    ratios = [0.0] * size
+    for k in range(1, size):
+        ratios[k] = 1.0 / diagonal[k - 1]
+        diagonal[k] -= ratios[k]
+    solution = np.empty_like(rhs)
+    for column in range(rhs.shape[1]):
+        x = rhs[:, column].tolist()
+        for k in range(1, size):
+            x[k] -= ratios[k] * x[k - 1]
+        x[-1] /= diagonal[-1]
+        for k in range(size - 2, -1, -1):
+            x[k] = (x[k] - x[k + 1]) / diagonal[k]
+        solution[:, column] = x
+    return solution
+
+
 def not_a_knot_coefficients(step: float, values) -> np.ndarray:
     """Coefficients of the not-a-knot cubic spline through values on a uniform grid.
 
@@ -69,15 +94,7 @@ def not_a_knot_coefficients(step: float, values) -> np.ndarray:
     if len(inner):
         inner[0] -= m[1]
         inner[-1] -= m[n - 2]
-        diagonal = np.full(len(inner), 4.0)
-        for k in range(1, len(inner)):
-            ratio = 1.0 / diagonal[k - 1]
-            diagonal[k] -= ratio
-            inner[k] -= ratio * inner[k - 1]
-        inner[-1] /= diagonal[-1]
-        for k in range(len(inner) - 2, -1, -1):
-            inner[k] = (inner[k] - inner[k + 1]) / diagonal[k]
-        m[2:n - 2] = inner
+        m[2:n - 2] = _solve_141(inner)
     m[0] = 2.0 * m[1] - m[2]
     m[n - 1] = 2.0 * m[n - 2] - m[n - 3]
     slope = (y[1:] - y[:-1]) / step - step * (2.0 * m[:-1] + m[1:]) / 6.0

@@ -109,15 +109,14 @@ def run(args) -> int:
         a failed integration :class:`~rvcomp.errors.SolverError`, exit 1).
     """
     check_outputs(args, plot="figure", out="json")
-    # Imported here, not at module level: building the command line imports every command.
-    from ..simulation.history import check_history_path, write_history
-
+    # Imported here, not at module level: building the command line imports every command;
+    # the 3-D model and its time history only when this run needs them.
     if args.history:
+        from ..simulation.history import check_history_path
+
         check_history_path(args.history, force=args.force, command=args.command)
-    from ..case.targeting import case_targeting_settings
     from ..reports.simulation import simulation_report
     from ..simulation import simulate
-    from ..simulation.trajectory import simulate_trajectory
     from ..theory.ground_miss import idealised_deflection
 
     case = case_from_args(args)
@@ -127,6 +126,10 @@ def run(args) -> int:
     data = result.to_dict()
     trajectory = None
     if args.history or _has_new_features(case):
+        from ..case.targeting import case_targeting_settings
+        from ..simulation.history import write_history
+        from ..simulation.trajectory import simulate_trajectory
+
         settings = case_targeting_settings(case)
         path = simulate_trajectory(case, settings.earth, settings.integrator,
                                    impact_altitude=settings.impact_altitude)
