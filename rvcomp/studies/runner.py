@@ -43,6 +43,7 @@ import math
 import signal
 import sys
 import threading
+import time
 import warnings
 from dataclasses import dataclass, field
 
@@ -382,20 +383,38 @@ class _ForkedCall:
         self._process.start()
         send.close()
 
+    #: How long [s] the child may take before it is given up for this process's own call
+    #: (a fork can inherit a lock another thread held; the child would then never answer).
+    TIMEOUT = 120.0
+
     def result(self):
         """The function's result: the child's, or computed here if the child failed."""
+        ok, value, caught = False, None, []
         try:
-            ok, value, caught = self._receive.recv()
+            if self._answered():
+                ok, value, caught = self._receive.recv()
         except (EOFError, OSError):
-            ok, value, caught = False, None, []
+            pass
         finally:
             self._receive.close()
+            if self._process.is_alive():
+                self._process.terminate()
             self._process.join()
         if not ok:
             return self._function(*self._args)
         for message, category in caught:
             warnings.warn(message, category, stacklevel=3)
         return value
+
+    def _answered(self) -> bool:
+        """Wait for the child's answer: False if it died or took over :attr:`TIMEOUT`."""
+        deadline = time.monotonic() + self.TIMEOUT
+        while not self._receive.poll(0.05):
+            if not self._process.is_alive() and not self._receive.poll(0):
+                return False
+            if time.monotonic() > deadline:
+                return False
+        return True
 
     def cancel(self) -> None:
         """Stop the child without waiting for its result."""

@@ -3,7 +3,9 @@ submission, workers and start methods."""
 
 import json
 import multiprocessing
+import os
 import pickle
+import time
 
 import pandas as pd
 import pytest
@@ -226,3 +228,36 @@ def test_more_than_99999_chunks_are_found(tmp_path):
     store.write(3, frame)
     assert store.path(100000).name == "part-100000.parquet"
     assert store.done() == {3, 100000}
+
+
+_PARENT = os.getpid()
+
+
+def _stuck_in_a_child(x):
+    if os.getpid() != _PARENT:
+        time.sleep(60)      # as a child that inherited a lock held at the fork would be
+    return 2 * x
+
+
+def _dies_in_a_child(x):
+    if os.getpid() != _PARENT:
+        os._exit(3)
+    return 2 * x
+
+
+def test_a_forked_call_that_never_answers_is_made_here(monkeypatch):
+    from rvcomp.studies import runner
+
+    monkeypatch.setattr(runner._ForkedCall, "TIMEOUT", 0.5)
+    started = time.monotonic()
+    call = runner._ForkedCall(_stuck_in_a_child, 21)
+    assert call.result() == 42
+    assert time.monotonic() - started < 10      # not the child's 60 s
+    assert not call._process.is_alive()
+
+
+def test_a_forked_call_whose_child_dies_is_made_here():
+    from rvcomp.studies import runner
+
+    call = runner._ForkedCall(_dies_in_a_child, 21)
+    assert call.result() == 42
