@@ -42,9 +42,23 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _show_warning(message, category, filename, lineno, file=None, line=None):
-    prefix = "rvcomp: warning: " if issubclass(category, PhysicsWarning) else "warning: "
-    print(f"{prefix}{message}", file=sys.stderr)
+class WarningPrinter:
+    """The ``warnings.showwarning`` of a command: each distinct warning once, as one line.
+
+    A study can meet the same warning in many places (every grid point of a
+    table, a worker and the main process); the user needs to read it once.
+    """
+
+    def __init__(self):
+        self.seen = set()
+
+    def __call__(self, message, category, filename, lineno, file=None, line=None):
+        """Print ``rvcomp: warning: <message>`` on standard error, unless already printed."""
+        prefix = "rvcomp: warning: " if issubclass(category, PhysicsWarning) else "warning: "
+        text = f"{prefix}{message}"
+        if text not in self.seen:
+            self.seen.add(text)
+            print(text, file=sys.stderr)
 
 
 def main(argv=None) -> int:
@@ -67,7 +81,7 @@ def main(argv=None) -> int:
     # Warnings print as one line each while the command runs; the caller's hook (a test
     # runner's, a notebook's) is restored afterwards.
     previous = warnings.showwarning
-    warnings.showwarning = _show_warning
+    warnings.showwarning = WarningPrinter()
     try:
         return _run(args, argv)
     finally:
