@@ -21,7 +21,7 @@ from ..io import check_output_path, dumps_json, save_figure, write_json
 from ..units import parse_quantity
 
 __all__ = ["add_case_argument", "case_from_args", "add_force_argument", "add_units_argument",
-           "units_from_args", "option_quantity", "check_outputs",
+           "units_from_args", "option_quantity", "connect_scheduler", "check_outputs",
            "save_plot", "emit_json", "notice", "report_written", "HelpFormatter"]
 
 
@@ -91,6 +91,19 @@ def option_quantity(flag: str, text: str, kind: str, allowed: str, accept=None) 
     if accept is not None and not accept(value):
         raise CaseError(flag, text, allowed)
     return value
+
+
+def connect_scheduler(address: str):
+    """A Dask client on ``--scheduler ADDRESS``, or a CaseError saying why not."""
+    try:
+        from distributed import Client
+    except ImportError:
+        raise CaseError("--scheduler", address, "Dask is not installed: pip install "
+                        "'rvcomp[dask]'") from None
+    try:
+        return Client(address, timeout="10s")
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise CaseError("--scheduler", address, f"cannot connect: {exc}") from None
 
 
 def check_outputs(args, **kinds) -> dict:

@@ -14,6 +14,7 @@ from ._common import (
     add_units_argument,
     case_from_args,
     check_outputs,
+    connect_scheduler,
     emit_json,
     notice,
     option_quantity,
@@ -22,7 +23,7 @@ from ._common import (
     units_from_args,
 )
 
-__all__ = ["EXAMPLES", "register", "default_uncertainty", "connect", "run"]
+__all__ = ["EXAMPLES", "register", "default_uncertainty", "run"]
 
 EXAMPLES = """\
 examples:
@@ -112,19 +113,6 @@ def default_uncertainty(case):
                      {"low": 0.0, "high": 2 * math.pi})))
 
 
-def connect(address: str):
-    """A Dask client on ``address``, or a CaseError saying why not."""
-    try:
-        from distributed import Client
-    except ImportError:
-        raise CaseError("--scheduler", address, "Dask is not installed: pip install "
-                        "'rvcomp[dask]'") from None
-    try:
-        return Client(address, timeout="10s")
-    except (OSError, TimeoutError, ValueError) as exc:
-        raise CaseError("--scheduler", address, f"cannot connect: {exc}") from None
-
-
 def run(args) -> int:
     """Run ``rvcomp montecarlo``: sample, integrate to impact, print the summary or JSON (SI).
 
@@ -161,7 +149,7 @@ def run(args) -> int:
         raise CaseError("--seed", seed, "must be a non-negative integer")
     if args.chunk_size is not None and args.chunk_size < 1:
         raise CaseError("--chunk-size", args.chunk_size, "must be a positive integer")
-    client = connect(args.scheduler) if args.scheduler else None
+    client = connect_scheduler(args.scheduler) if args.scheduler else None
     try:
         result = studies.monte_carlo(
             case, samples, seed, uncertainty=uncertainty, out=args.out, workers=args.workers,

@@ -14,6 +14,7 @@ from ._common import (
     add_units_argument,
     case_from_args,
     check_outputs,
+    connect_scheduler,
     emit_json,
     report_written,
     save_plot,
@@ -31,6 +32,8 @@ examples:
   rvcomp table my_case.toml --grid "angle_of_attack=0:10 deg:4" \\
                --grid "misalignment_orientation=0:360 deg:9" --grid "roll_rate=1:3 rev/s:3" \\
                --out table.nc --json
+  rvcomp table --grid "angle_of_attack=0:20 deg:5" --grid "misalignment_orientation=0:360 deg:13" \
+               --out corrections.nc --scheduler tcp://host:8786   # on a Dask cluster
 
 Each --grid is NAME=START:STOP:N (N >= 2, START < STOP, units on both or only on STOP);
 NAME is any case field a sweep accepts. The model's inputs, and the C function's in[],
@@ -66,6 +69,9 @@ def register(subparsers) -> None:
     parser.add_argument("--workers", type=int, default=1, metavar="W",
                         help="local worker processes, each solving a chunk of neighbouring "
                              "points")
+    parser.add_argument("--scheduler", metavar="ADDRESS",
+                        help="solve the chunks on this Dask scheduler instead, e.g. "
+                             "tcp://host:8786 (pip install 'rvcomp[dask]')")
     parser.add_argument("--c-code", metavar="FILE.c",
                         help="write the model as C: FILE.c and FILE.h beside it")
     parser.add_argument("--validate", type=int, default=200, metavar="N",
@@ -200,9 +206,14 @@ def run(args) -> int:
 
     axes = [parse_grid_axis(text) for text in args.grid]
     case = case_from_args(args)
-    dataset = correction_table(case, axes, out=args.out, force=args.force,
-                               workers=args.workers,
-                               on_write=lambda path: record_output(path, args.command))
+    client = connect_scheduler(args.scheduler) if args.scheduler else None
+    try:
+        dataset = correction_table(case, axes, out=args.out, force=args.force,
+                                   workers=args.workers, client=client,
+                                   on_write=lambda path: record_output(path, args.command))
+    finally:
+        if client is not None:
+            client.close()
     degree = (harmonic_degree(dataset) if args.degree is None else args.degree) \
         if args.method == "harmonic" else None
     model = correction_model(dataset, args.method, degree)

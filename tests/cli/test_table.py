@@ -150,3 +150,30 @@ def test_the_summary_and_the_plot_follow_units(first_run, system, unit, other, c
     (figure,) = figures
     labels = [ax.get_ylabel() for ax in figure.axes]
     assert f"miss [{unit}]" in labels and f"residual miss [{unit}]" in labels
+
+
+@pytest.mark.slow
+def test_a_table_on_a_dask_scheduler_equals_the_local_one(first_run, tmp_path, capsys):
+    import distributed
+    import numpy as np
+
+    argv, _ = first_run
+    local = xr.load_dataset(argv[argv.index("--out") + 1])
+    remote_out = tmp_path / "remote.nc"
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        assert main(["table", *GRID, "--out", str(remote_out), "--validate", "0",
+                     "--scheduler", cluster.scheduler_address]) == 0
+    assert "10 solved, 0 failed" in capsys.readouterr().out
+    remote = xr.load_dataset(remote_out)
+    for name in ("delta_flight_path_angle", "delta_heading", "aim_offset_crossrange"):
+        # The same chunks, warm-started alike: measured equal to the bit; allowed the 1e-10
+        # of a different warm start.
+        np.testing.assert_allclose(remote[name].values, local[name].values, atol=1e-10, rtol=0)
+
+
+def test_an_unreachable_scheduler_exits_2_naming_it(tmp_path, capsys):
+    assert main(["table", *GRID, "--out", str(tmp_path / "t.nc"),
+                 "--scheduler", "tcp://127.0.0.1:9"]) == 2
+    err = capsys.readouterr().err
+    assert '--scheduler = "tcp://127.0.0.1:9": cannot connect' in err
