@@ -167,9 +167,8 @@ def test_a_table_on_a_dask_scheduler_equals_the_local_one(first_run, tmp_path, c
     assert "10 solved, 0 failed" in capsys.readouterr().out
     remote = xr.load_dataset(remote_out)
     for name in ("delta_flight_path_angle", "delta_heading", "aim_offset_crossrange"):
-        # The same chunks, warm-started alike: measured equal to the bit; allowed the 1e-10
-        # of a different warm start.
-        np.testing.assert_allclose(remote[name].values, local[name].values, atol=1e-10, rtol=0)
+        # The same chunks, each warm-started alike on whichever worker: equal to the bit.
+        np.testing.assert_array_equal(remote[name].values, local[name].values)
 
 
 def test_an_unreachable_scheduler_exits_2_naming_it(tmp_path, capsys):
