@@ -103,7 +103,8 @@ def test_roll_rate_trade_converges_to_the_least_simulated_rss(paper_case, theta0
     # integration noise (50 iterations, 30-50 s). The second lies toward roll resonance,
     # where the simulated optimum falls well below the analytic sqrt(b/a).
     theta0, trim = math.radians(theta0_deg), math.radians(trim_deg)
-    result = trade.roll_rate_trade(paper_case, theta0, trim, sweep_points=7)
+    with pytest.warns(rvcomp.PhysicsWarning, match="K = 0.201 is far outside"):   # 0.25 rev/s
+        result = trade.roll_rate_trade(paper_case, theta0, trim, sweep_points=7)
     assert result.solver["status"] == "Solve_Succeeded"
     assert result.solver["iterations"] <= 10   # measured 5 for both
     low, high = result.solver["bracket_rad_s"]
