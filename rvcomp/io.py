@@ -44,9 +44,8 @@ from .errors import CaseError
 __all__ = ["atomic_write", "to_jsonable", "dumps_json", "write_json", "save_figure",
            "MARKER_FILE", "TABLE_FORMATS", "JSON_FORMATS", "DATASET_MANIFEST", "OutputPath",
            "output_format", "figure_formats", "check_output_path", "record_output",
-           "written_by", "file_digest", "require_parquet", "LATEX_FORMATS", "NETCDF_FORMATS",
-           "C_FORMATS",
-           "check_output_folder"]
+           "written_by", "file_digest", "require_parquet", "require_tables", "LATEX_FORMATS",
+           "NETCDF_FORMATS", "C_FORMATS", "check_output_folder"]
 
 #: The hidden file in each folder that records what rvcomp wrote there (the marker).
 MARKER_FILE = ".rvcomp-outputs.json"
@@ -390,6 +389,24 @@ def require_parquet(option: str, path) -> None:
     if importlib.util.find_spec("pyarrow") is None:
         raise CaseError(option, str(path), "Parquet needs pyarrow: pip install "
                         "'rvcomp[parquet]' (or write .csv)")
+
+
+def require_tables(option: str, value) -> None:
+    """Refuse a correction table without xarray and netCDF4 (``pip install 'rvcomp[tables]'``).
+
+    Parameters
+    ----------
+    option : str
+        The option or argument that asked for the table (``--out``).
+    value : object
+        What it was given, echoed in the message.
+    """
+    import importlib.util
+
+    missing = [name for name in ("xarray", "netCDF4") if importlib.util.find_spec(name) is None]
+    if missing:
+        raise CaseError(option, str(value), f"correction tables need {' and '.join(missing)}: "
+                        "pip install 'rvcomp[tables]'")
 
 
 def file_digest(path) -> str:

@@ -6,7 +6,7 @@ import pathlib
 import time
 
 from ..errors import CaseError
-from ..io import check_output_path
+from ..io import check_output_path, require_tables
 from ._common import (
     HelpFormatter,
     add_case_argument,
@@ -95,6 +95,7 @@ def register(subparsers) -> None:
 
 
 def _check_options(args) -> None:
+    require_tables("--out", args.out)
     check_outputs(args, out="netcdf", plot="figure")
     if args.c_code:
         if pathlib.Path(args.c_code).suffix.lower() != ".c":

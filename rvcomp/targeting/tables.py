@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import CaseError, SolverError
+from ..io import require_tables
 
 __all__ = ["GridAxis", "parse_grid_axis", "correction_variable_names", "correction_table",
            "table_fingerprint", "STATUS_UNSOLVED", "STATUS_SOLVED", "STATUS_FAILED",
@@ -479,6 +480,7 @@ def correction_table(case, grid, settings=None, *, out=None, checkpoint_every: i
     """
     from ..case.targeting import case_targeting_settings
 
+    require_tables("out", out)
     axes = [parse_grid_axis(text) for text in grid]
     if not axes:
         raise CaseError("--grid", [], "give at least one grid axis")

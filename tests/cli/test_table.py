@@ -176,3 +176,16 @@ def test_an_unreachable_scheduler_exits_2_naming_it(tmp_path, capsys):
                  "--scheduler", "tcp://127.0.0.1:9"]) == 2
     err = capsys.readouterr().err
     assert '--scheduler = "tcp://127.0.0.1:9": cannot connect' in err
+
+
+def test_without_the_tables_extra_the_command_says_what_to_install(tmp_path, capsys,
+                                                                    monkeypatch):
+    import importlib.util
+
+    find_spec = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == "netCDF4" else find_spec(name, *a))
+    assert main(["table", *GRID, "--out", str(tmp_path / "t.nc")]) == 2
+    err = capsys.readouterr().err
+    assert "correction tables need netCDF4: pip install 'rvcomp[tables]'" in err
+    assert not (tmp_path / "t.nc").exists()
