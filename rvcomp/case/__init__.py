@@ -33,6 +33,7 @@ from ..errors import CaseError
 from ..units import as_si, display_unit, parse_quantity
 from .atmosphere import Atmosphere, ExponentialAtmosphere, US76Atmosphere, parse_temperature
 from .messages import as_written, bound, out_of_range, written_fields
+from .sections import check_section_keys
 from .vehicle import Vehicle
 
 if sys.version_info >= (3, 11):
@@ -475,18 +476,8 @@ def _deg(angle_rad: float) -> str:
     return f"{math.degrees(angle_rad):g} deg"
 
 
-def _check_keys(section: str, mapping, allowed, source) -> None:
-    if not isinstance(mapping, dict):
-        raise CaseError(section, mapping, "must be a TOML table ([section])", source)
-    for key in mapping:
-        if key not in allowed:
-            raise CaseError(f"{section}.{key}", mapping[key],
-                            f"unknown key; allowed keys are {', '.join(sorted(allowed))}",
-                            source)
-
-
 def _parse_fields(section: str, mapping, spec, source, units) -> dict:
-    _check_keys(section, mapping, spec, source)
+    check_section_keys(section, mapping, spec, source)
     values = {}
     for key, (kind, required) in spec.items():
         name = f"{section}.{key}"
@@ -504,7 +495,7 @@ def _parse_fields(section: str, mapping, spec, source, units) -> dict:
 def _parse_atmosphere(mapping, source, units) -> Atmosphere:
     if mapping is None:
         return US76Atmosphere()
-    _check_keys("atmosphere", mapping,
+    check_section_keys("atmosphere", mapping,
                 ("model", "density", "scale_height", "reference_altitude", "density_scale",
                  "temperature"), source)
     model = mapping.get("model", "us76")
@@ -606,7 +597,7 @@ def _case_from_dict(data: dict, source: str | None, name: str) -> Case:
                 raise CaseError(f"simulation.{key}", value,
                                 f"must be {'an integer' if check is int else 'a string'}", source)
             extra[key] = value
-    _check_keys("simulation", sim_map, SIMULATION_FIELDS, source)
+    check_section_keys("simulation", sim_map, SIMULATION_FIELDS, source)
     sim_values = _parse_fields("simulation", sim_map, SIMULATION_FIELDS, source, units)
     simulation = _build(SimulationOptions, "simulation", dict(sim_values, **extra), source)
 

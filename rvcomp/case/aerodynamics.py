@@ -21,8 +21,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..errors import CaseError
-from ..units import parse_quantity
 from .mach_table import evaluate_tables, pchip_slopes
+from .sections import check_section_keys, parse_row
 
 __all__ = ["TABLE_COLUMNS", "MachTables", "parse_aerodynamics_section"]
 
@@ -212,12 +212,8 @@ def _check_column(name, written, values, mach, prefix, source) -> None:
 
 
 def _parse_row(name: str, kind: str, items, source) -> tuple:
-    if not isinstance(items, list):
-        raise CaseError(f"aerodynamics.{name}", items,
-                        "must be an array, one entry per Mach number, e.g. [0.16, 0.145] or "
-                        "[\"0.14 ft\", \"0.15 ft\"]", source)
-    return tuple(parse_quantity(v, kind, f"aerodynamics.{name}[{i}]", source)
-                 for i, v in enumerate(items))
+    return parse_row(f"aerodynamics.{name}", kind, items, "Mach number",
+                     '[0.16, 0.145] or ["0.14 ft", "0.15 ft"]', source)
 
 
 def parse_aerodynamics_section(mapping, source: str | None = None) -> MachTables:
@@ -251,13 +247,7 @@ def parse_aerodynamics_section(mapping, source: str | None = None) -> MachTables
     CaseError
         Naming the first bad key, or the column and row of the first bad entry.
     """
-    if not isinstance(mapping, dict):
-        raise CaseError("aerodynamics", mapping, "must be a TOML table ([aerodynamics])", source)
-    allowed = ("mach", *TABLE_COLUMNS)
-    for key in mapping:
-        if key not in allowed:
-            raise CaseError(f"aerodynamics.{key}", mapping[key],
-                            f"unknown key; allowed keys are {', '.join(allowed)}", source)
+    check_section_keys("aerodynamics", mapping, ("mach", *TABLE_COLUMNS), source)
     if "mach" not in mapping:
         raise CaseError("aerodynamics.mach", "(missing)",
                         "is required: the Mach numbers of the table, increasing", source)

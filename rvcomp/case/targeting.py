@@ -15,6 +15,7 @@ from .atmosphere import STANDARD_GRAVITY
 from .earth import EARTH_MODELS, GRAVITY_MODELS, MEAN_EARTH_RADIUS, Earth
 from .integrator import DEFAULT_INTEGRATOR, VERIFICATION_INTEGRATOR, IntegratorSettings
 from .messages import out_of_range
+from .sections import check_section_keys
 
 __all__ = ["CORRECTION_VARIABLES", "DEFAULT_ANGLE_BOUND", "DEFAULT_SPEED_FRACTION",
            "DISTRIBUTIONS", "TARGETING_KEYS", "ROBUST_KEYS", "RobustSettings",
@@ -212,15 +213,6 @@ ROBUST_KEYS = ("distribution", "orientation_spread", "angle_of_attack_spread",
                 "roll_rate_spread", "samples", "validation_samples", "seed")
 
 
-def _check_table(name, mapping, allowed, source):
-    if not isinstance(mapping, dict):
-        raise CaseError(name, mapping, "must be a TOML table", source)
-    for key in mapping:
-        if key not in allowed:
-            raise CaseError(f"{name}.{key}", mapping[key],
-                            f"unknown key; allowed keys are {', '.join(sorted(allowed))}", source)
-
-
 def _parse_bounds(name, value, kind, source):
     if not (isinstance(value, (list, tuple)) and len(value) == 2):
         raise CaseError(name, value, "must be a pair [low, high], e.g. [\"-2 deg\", \"2 deg\"]",
@@ -281,7 +273,7 @@ def parse_targeting_section(mapping, source: str | None = None) -> TargetingSett
     CaseError
         Naming the first bad key.
     """
-    _check_table("targeting", mapping, TARGETING_KEYS, source)
+    check_section_keys("targeting", mapping, TARGETING_KEYS, source)
     earth = _parse_earth(mapping, source)
     target, target_geodetic = None, None
     pair = (("target_latitude", "target_longitude") if earth.model == "wgs84"
@@ -373,7 +365,7 @@ def _parse_gravity(mapping, source) -> float:
 
 
 def _parse_robust(mapping, source) -> RobustSettings:
-    _check_table("targeting.robust", mapping, ROBUST_KEYS, source)
+    check_section_keys("targeting.robust", mapping, ROBUST_KEYS, source)
     values = {}
     if "distribution" in mapping:
         values["distribution"] = mapping["distribution"]

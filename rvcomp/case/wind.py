@@ -22,7 +22,8 @@ import math
 from dataclasses import dataclass, replace
 
 from ..errors import CaseError
-from ..units import parse_quantity, written
+from ..units import written
+from .sections import check_section_keys, parse_row
 
 __all__ = ["WIND_FRAMES", "WindProfile", "parse_wind_section"]
 
@@ -139,12 +140,8 @@ def _check_speeds(name, written, values, altitude, prefix, source) -> None:
 
 
 def _parse_column(name, kind, items, source) -> tuple:
-    if not isinstance(items, list):
-        raise CaseError(f"wind.{name}", items,
-                        "must be an array, one entry per altitude, e.g. [\"0 km\", \"20 km\"] or "
-                        "[\"5 m/s\", \"30 m/s\"]", source)
-    return tuple(parse_quantity(v, kind, f"wind.{name}[{i}]", source)
-                 for i, v in enumerate(items))
+    return parse_row(f"wind.{name}", kind, items, "altitude",
+                     '["0 km", "20 km"] or ["5 m/s", "30 m/s"]', source)
 
 
 def parse_wind_section(mapping, source: str | None = None) -> WindProfile:
@@ -176,14 +173,8 @@ def parse_wind_section(mapping, source: str | None = None) -> WindProfile:
     CaseError
         Naming the first bad key, or the column and row of the first bad entry.
     """
-    if not isinstance(mapping, dict):
-        raise CaseError("wind", mapping, "must be a TOML table ([wind])", source)
     names = [n for frame in WIND_FRAMES.values() for n in frame[0]]
-    allowed = ("altitude", *names)
-    for key in mapping:
-        if key not in allowed:
-            raise CaseError(f"wind.{key}", mapping[key],
-                            f"unknown key; allowed keys are {', '.join(allowed)}", source)
+    check_section_keys("wind", mapping, ("altitude", *names), source)
     if "altitude" not in mapping:
         raise CaseError("wind.altitude", "(missing)", "is required: the altitudes of the table",
                         source)
