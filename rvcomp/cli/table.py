@@ -21,7 +21,7 @@ from ._common import (
     units_from_args,
 )
 
-__all__ = ["EXAMPLES", "register", "summary_text", "run"]
+__all__ = ["EXAMPLES", "register", "run"]
 
 EXAMPLES = """\
 examples:
@@ -118,63 +118,6 @@ def _check_options(args) -> None:
         raise CaseError("--plot", args.plot, "draws the validation: give --validate N > 0")
 
 
-def _quantity(field: str, value: float, units) -> str:
-    from ..reports.studies import format_field_value
-
-    return format_field_value(field, value, units)
-
-
-def summary_text(data: dict, units=None) -> str:
-    """The readable summary of ``rvcomp table``'s JSON results.
-
-    Parameters
-    ----------
-    data : dict
-        What ``rvcomp table --json`` prints (SI).
-    units : rvcomp.display.DisplayUnits, optional
-        The unit system of the numbers shown; default SI.
-
-    Returns
-    -------
-    str
-    """
-    from ..display import SI_UNITS, format_quantity
-
-    units = units or SI_UNITS
-    lines = [f"rvcomp table: {data['case']} ({data['earth']} Earth), {data['points']} grid "
-             f"points: {data['solved']} solved, {len(data['failed'])} failed, "
-             f"{data['table_wall_s']:.1f} s of solves"]
-    for spec in data["grid"]:
-        lines.append(f"  grid                  {spec}")
-    for failure in data["failed"]:
-        point = ", ".join(f"{k} = {_quantity(k, v, units)}"
-                          for k, v in failure["point"].items())
-        lines.append(f"  failed at {point}: {failure['message']}")
-    model = data["model"]
-    lines.append(f"  model                 {model['method']}"
-                 + (f" (degree {model['degree']})" if model.get("degree") else "")
-                 + f", outputs {', '.join(model['outputs'])}")
-    v = data["validation"]
-    if v is not None:
-        worst = ", ".join(f"{k} = {_quantity(k, val, units)}"
-                          for k, val in v["worst_point"].items()
-                          if k not in ("residual_m", "uncompensated_miss_m"))
-
-        def length(value):
-            return format_quantity(value, "length", units, digits=3, autoscale=False)
-
-        lines += [
-            f"  validation            {v['samples']} random points, residual miss by "
-            "re-simulation:",
-            f"    max {length(v['max_residual_m'])}, RMS {length(v['rms_residual_m'])}, 95th "
-            f"percentile {length(v['p95_residual_m'])}",
-            f"    at most {100 * v['max_fraction_of_uncompensated']:.3g} % of the uncompensated "
-            f"miss (worst at {worst})",
-        ]
-    lines.append(f"  wall time             {data['wall_s']:.1f} s")
-    return "\n".join(lines)
-
-
 def run(args) -> int:
     """Run ``rvcomp table``: solve the grid, fit, validate, export; print the summary or JSON.
 
@@ -255,7 +198,9 @@ def run(args) -> int:
     if args.json:
         emit_json(data)
     else:
-        print(summary_text(data, units_from_args(args, case)))
+        from ..reports.tables import correction_table_report
+
+        print(correction_table_report(data, units_from_args(args, case)))
         report_written(("table", args.out), ("C code", args.c_code),
                        ("C header", data["files"]["header"]), ("figure", args.plot))
     return 0
