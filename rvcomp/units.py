@@ -34,7 +34,7 @@ from .errors import CaseError
 # ``ureg`` and ``Quantity`` are also available, built on first access (see __getattr__).
 __all__ = ["FOOT", "KILOFOOT", "KINDS", "NATURAL_UNITS", "registry", "parse_quantity", "as_si",
            "parse_bounded", "range_text", "range_message", "in_range", "written_unit",
-           "bound_unit", "Written", "written", "convert", "format_quantity", "display_unit"]
+           "bound_unit", "Written", "written", "convert", "display_unit"]
 
 #: The international foot [m] (exact), and a thousand of them: the paper's units.
 FOOT = 0.3048
@@ -533,29 +533,6 @@ def convert(value, unit_from: str, unit_to: str):
         _MEMO.put(key, coefficients)
     slope, offset = coefficients
     return value * slope + offset if offset else value * slope
-
-
-def format_quantity(value_si: float, unit: str, kind: str, digits: int = 4) -> str:
-    """Format an SI value in a display unit, e.g. ``format_quantity(7010.4, "kft/s", "speed")``.
-
-    Parameters
-    ----------
-    value_si : float
-        Value in the SI unit of ``kind``.
-    unit : str
-        Unit to display it in.
-    kind : str
-        One of the keys of :data:`KINDS`.
-    digits : int
-        Significant digits.
-
-    Returns
-    -------
-    str
-        E.g. ``"23 kft/s"``.
-    """
-    si_unit = KINDS[kind][0] or "dimensionless"
-    return f"{convert(value_si, si_unit, unit):.{digits}g} {unit}"
 
 
 def display_unit(text) -> str | None:
